@@ -1,0 +1,74 @@
+// Stage 3, the G-buffer: what rasterization hands to shading, one plane per quantity.
+//
+// Structure of arrays, because the shading kernels load 16 neighbouring pixels of one
+// quantity into one float16 register: each plane is a contiguous, 64-byte aligned array of
+// width·height values, row-major, row 0 at the top of the image.
+#pragma once
+
+#include "kernels/phongcl_shared.h"
+
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <vector>
+
+namespace phongcl {
+
+// A std::allocator that returns 64-byte aligned storage, so OpenCL can wrap a plane with
+// CL_MEM_USE_HOST_PTR without copying it (PoCL keeps host memory when it is aligned) and
+// explicit vector loads never straddle a cache line.
+template <class T>
+struct AlignedAllocator {
+    using value_type = T;
+    static constexpr std::size_t alignment = 64;
+    AlignedAllocator() = default;
+    template <class U>
+    AlignedAllocator(const AlignedAllocator<U>&) {}
+    T* allocate(std::size_t n) {
+        std::size_t bytes = (n * sizeof(T) + alignment - 1) / alignment * alignment;
+        void* p = std::aligned_alloc(alignment, bytes == 0 ? alignment : bytes);
+        if (!p) throw std::bad_alloc();
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, std::size_t) { std::free(p); }
+    template <class U>
+    bool operator==(const AlignedAllocator<U>&) const { return true; }
+    template <class U>
+    bool operator!=(const AlignedAllocator<U>&) const { return false; }
+};
+
+template <class T>
+using AlignedVector = std::vector<T, AlignedAllocator<T>>;
+
+struct GBuffer {
+    int width = 0;
+    int height = 0;
+
+    // Eye-space surface position (camera at the origin looking down −z).
+    AlignedVector<float> pos_x, pos_y, pos_z;
+    // Eye-space normal, interpolated: NOT unit length; the shader renormalizes.
+    // Already flipped toward the viewer on a kept back face (two-sided lighting).
+    AlignedVector<float> normal_x, normal_y, normal_z;
+    // Index into the shading material table, or PHONGCL_BACKGROUND for an uncovered pixel.
+    AlignedVector<std::uint32_t> material;
+
+    GBuffer() = default;
+    GBuffer(int w, int h) { resize(w, h); }
+
+    std::size_t pixel_count() const { return std::size_t(width) * std::size_t(height); }
+
+    // Sizes every plane and marks every pixel background.
+    void resize(int w, int h) {
+        width = w;
+        height = h;
+        const std::size_t n = pixel_count();
+        for (auto* plane : {&pos_x, &pos_y, &pos_z, &normal_x, &normal_y, &normal_z})
+            plane->assign(n, 0.0f);
+        material.assign(n, PHONGCL_BACKGROUND);
+    }
+
+    bool covered(std::size_t i) const { return material[i] != PHONGCL_BACKGROUND; }
+};
+
+}  // namespace phongcl

@@ -1,0 +1,24 @@
+// Stage 4, shading: the one interface every way of evaluating the lighting equation offers.
+#pragma once
+
+#include "gbuffer/gbuffer.h"
+#include "shading/shaded_image.h"
+#include "shading/shading_inputs.h"
+
+#include <memory>
+#include <string>
+
+namespace phongcl {
+
+// Shades every pixel of a G-buffer. A G-buffer of one row serves as a list of points, which
+// is how Gouraud and flat shading light their vertices and faces with the same code.
+class Shader {
+public:
+    virtual ~Shader() = default;
+    virtual std::string name() const = 0;
+    // Fills the outputs `request` asks for; `out` is resized to the G-buffer.
+    virtual void shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const ShadeRequest& request,
+                       ShadedImage& out) = 0;
+};
+
+}  // namespace phongcl
