@@ -59,7 +59,11 @@ add_library(phongcl_core STATIC
     host/cl/kernel_sources.cpp
     ${PHONGCL_EMBEDDED_KERNELS}
     # image
+    host/image/image_io.cpp
+    host/image/image_compare.cpp
     # render (the pipeline end to end)
+    # command line
+    host/cli/cli.cpp
 )
 target_include_directories(phongcl_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
 target_compile_definitions(phongcl_core PUBLIC
@@ -83,6 +87,8 @@ if(PHONGCL_BUILD_TESTS)
     include(Catch)
     add_executable(phongcl_tests
         tests/test_main.cpp
+        tests/test_cli.cpp
+        tests/test_image_io.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)

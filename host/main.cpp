@@ -1,15 +1,78 @@
-// The phongcl command-line program: parses the subcommand and hands over to the library.
+// The phongcl command-line program: the only place that prints, catches and picks exit codes.
 #include "cl/runtime.h"
+#include "cli/cli.h"
+#include "errors.h"
+#include "image/image_compare.h"
 
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
 
-int main() {
+namespace {
+
+using namespace phongcl;
+
+// Exit codes: 0 success, 1 a comparison found differences, 2 bad usage or bad input,
+// 3 the OpenCL device failed.
+constexpr int kExitDifferent = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitDevice = 3;
+
+int run_info(const CliOptions& options) {
+    const std::vector<DeviceDescription> devices = list_devices();
+    const DeviceDescription chosen = choose_device(devices, options.device);
+    for (const DeviceDescription& d : devices) {
+        const bool used = d.platform_index == chosen.platform_index && d.device_index == chosen.device_index;
+        std::printf("%c %d:%d  %s  |  %s  |  %s  |  %u compute units\n", used ? '*' : ' ', d.platform_index,
+                    d.device_index, d.platform_name.c_str(), d.device_name.c_str(), d.version.c_str(),
+                    d.compute_units);
+    }
+    return 0;
+}
+
+int run_compare(const CliOptions& options) {
+    const ImageDifference d = compare_images(options.input, options.second_input, options.fail_threshold);
+    std::printf("max error   %.6g at (%d, %d)\n", d.max_error, d.max_x, d.max_y);
+    std::printf("mean error  %.6g\n", d.mean_error);
+    std::printf("RMS error   %.6g\n", d.rms_error);
+    std::printf("PSNR        %.2f dB\n", d.psnr);
+    std::printf("pixels over %.6g: %lld of %lld\n", options.fail_threshold, d.failing_pixels, d.pixels);
+    return d.failing_pixels == 0 ? 0 : kExitDifferent;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::vector<std::string> args(argv + 1, argv + argc);
     try {
-        auto devices = phongcl::list_devices();
-        for (auto& d : devices) std::printf("%d:%d %s\n", d.platform_index, d.device_index, d.device_name.c_str());
+        const CliOptions options = parse_command_line(args);
+        if (options.subcommand == Subcommand::help || options.help) {
+            std::fputs(usage(options.subcommand == Subcommand::help ? std::nullopt
+                                                                    : std::optional<Subcommand>(options.subcommand))
+                           .c_str(),
+                       stdout);
+            return 0;
+        }
+        switch (options.subcommand) {
+        case Subcommand::info: return run_info(options);
+        case Subcommand::compare: return run_compare(options);
+        default: throw UsageError("not available in this build");
+        }
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "phongcl: %s\n", e.what());
+        return kExitBadInput;
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "phongcl: %s\n", e.what());
+        return kExitBadInput;
+    } catch (const DeviceError& e) {
+        std::fprintf(stderr, "phongcl: %s\n", e.what());
+        return kExitDevice;
+    } catch (const cl::Error& e) {
+        std::fprintf(stderr, "phongcl: OpenCL error %d in %s\n", e.err(), e.what());
+        return kExitDevice;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "phongcl: %s\n", e.what());
-        return 1;
+        return kExitBadInput;
     }
 }

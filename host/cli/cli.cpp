@@ -1,0 +1,138 @@
+// The command line: argument parsing and the help texts.
+#include "cli/cli.h"
+
+#include <cstdlib>
+#include <limits>
+
+namespace phongcl {
+
+namespace {
+
+const char* kOverview =
+    "usage: phongcl <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  render SCENE -o OUT      render a scene file to an image\n"
+    "  shade GBUFFER -o OUT --scene SCENE\n"
+    "                           shade a saved G-buffer (OpenEXR) with a scene's lights and materials\n"
+    "  compare A B              report how two images differ\n"
+    "  info                     list OpenCL platforms and devices, marking the one used\n"
+    "\n"
+    "`phongcl <command> --help` describes a command's options.\n";
+
+const char* kMethods = "phong (per pixel, default), gouraud (per vertex), flat (per face), reference (scalar double)";
+
+int parse_int(const std::string& option, const std::string& text) {
+    char* end = nullptr;
+    const long value = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || value <= 0 || value > 16384)
+        throw UsageError(option + " wants a whole number from 1 to 16384, not '" + text + "'");
+    return int(value);
+}
+
+double parse_double(const std::string& option, const std::string& text) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(value >= 0) || value == std::numeric_limits<double>::infinity())
+        throw UsageError(option + " wants a non-negative number, not '" + text + "'");
+    return value;
+}
+
+}  // namespace
+
+std::string usage(std::optional<Subcommand> subcommand) {
+    if (!subcommand) return kOverview;
+    switch (*subcommand) {
+    case Subcommand::render:
+        return std::string("usage: phongcl render SCENE -o OUT [options]\n"
+                           "  -o OUT              the image; its extension picks the format (.png 8-bit, .exr float)\n"
+                           "  --width W           override the scene's image width\n"
+                           "  --height H          override the scene's image height\n"
+                           "  --method M          ") + kMethods + "\n"
+               "  --device D          OpenCL device: P:D indices or part of its name (see `phongcl info`)\n"
+               "  --hdr               float formats store the sum before the clamp\n"
+               "  --gbuffer FILE.exr  also save the G-buffer\n";
+    case Subcommand::shade:
+        return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
+               "  --scene SCENE       the scene whose lights and materials shade the G-buffer\n"
+               "  -o OUT              the image; its extension picks the format\n"
+               "  --method M          phong (default) or reference\n"
+               "  --device D          OpenCL device (see `phongcl info`)\n"
+               "  --hdr               float formats store the sum before the clamp\n";
+    case Subcommand::compare:
+        return "usage: phongcl compare A B [--fail T]\n"
+               "  prints the largest and mean absolute difference, RMS, PSNR and the pixels that\n"
+               "  differ by more than T (default 1/255, one 8-bit step); exit 0 when none do, 1 otherwise\n";
+    case Subcommand::info:
+        return "usage: phongcl info [--device D]\n"
+               "  lists every OpenCL platform and device; '*' marks the one phongcl will use\n";
+    case Subcommand::help:
+        break;
+    }
+    return kOverview;
+}
+
+CliOptions parse_command_line(const std::vector<std::string>& args) {
+    CliOptions options;
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") return options;
+
+    const std::string& command = args[0];
+    if (command == "render") options.subcommand = Subcommand::render;
+    else if (command == "shade") options.subcommand = Subcommand::shade;
+    else if (command == "compare") options.subcommand = Subcommand::compare;
+    else if (command == "info") options.subcommand = Subcommand::info;
+    else throw UsageError("unknown command '" + command + "' (see phongcl --help)");
+
+    const std::string help_hint = " (see phongcl " + command + " --help)";
+    std::vector<std::string> positional;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+        const std::string& arg = args[i];
+        auto value = [&]() -> const std::string& {
+            if (i + 1 >= args.size()) throw UsageError(arg + " needs a value" + help_hint);
+            return args[++i];
+        };
+        if (arg == "--help" || arg == "-h") options.help = true;
+        else if (arg == "-o" || arg == "--output") options.output = value();
+        else if (arg == "--scene") options.scene = value();
+        else if (arg == "--gbuffer") options.gbuffer_output = value();
+        else if (arg == "--width") options.width = parse_int(arg, value());
+        else if (arg == "--height") options.height = parse_int(arg, value());
+        else if (arg == "--device") options.device = value();
+        else if (arg == "--method") options.method = value();
+        else if (arg == "--hdr") options.hdr = true;
+        else if (arg == "--fail") options.fail_threshold = parse_double(arg, value());
+        else if (!arg.empty() && arg[0] == '-') throw UsageError("unknown option " + arg + help_hint);
+        else positional.push_back(arg);
+    }
+    if (options.help) return options;
+
+    auto expect_positional = [&](std::size_t count, const char* what) {
+        if (positional.size() != count) throw UsageError(std::string("expected ") + what + help_hint);
+    };
+    switch (options.subcommand) {
+    case Subcommand::render:
+        expect_positional(1, "one scene file");
+        if (options.output.empty()) throw UsageError("render needs -o OUT" + help_hint);
+        options.input = positional[0];
+        break;
+    case Subcommand::shade:
+        expect_positional(1, "one G-buffer file");
+        if (options.output.empty()) throw UsageError("shade needs -o OUT" + help_hint);
+        if (options.scene.empty()) throw UsageError("shade needs --scene SCENE" + help_hint);
+        options.input = positional[0];
+        break;
+    case Subcommand::compare:
+        expect_positional(2, "two image files");
+        options.input = positional[0];
+        options.second_input = positional[1];
+        break;
+    case Subcommand::info:
+        expect_positional(0, "no file arguments");
+        break;
+    case Subcommand::help:
+        break;
+    }
+    return options;
+}
+
+}  // namespace phongcl

@@ -1,0 +1,40 @@
+// The command line: subcommands and their options, parsed without printing or exiting.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace phongcl {
+
+// A command line the user got wrong; the message says what and which --help to read.
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+enum class Subcommand { render, shade, info, compare, help };
+
+struct CliOptions {
+    Subcommand subcommand = Subcommand::help;
+    bool help = false;                  // --help after a subcommand: print its usage
+    std::string input;                  // render: the scene; shade: the G-buffer EXR; compare: image A
+    std::string second_input;           // compare: image B
+    std::string scene;                  // shade: --scene
+    std::string output;                 // -o
+    std::string gbuffer_output;         // render: --gbuffer FILE.exr also saves the G-buffer
+    std::optional<int> width, height;   // --width/--height override the scene's image size
+    std::string device;                 // --device: "" = PoCL's CPU device
+    std::string method = "phong";       // --method
+    bool hdr = false;                   // --hdr: float formats get the sum before the clamp
+    double fail_threshold = 1.0 / 255;  // compare --fail
+};
+
+// Throws UsageError on anything it does not understand.
+CliOptions parse_command_line(const std::vector<std::string>& args);
+
+// The usage text: the program's overview, or one subcommand's.
+std::string usage(std::optional<Subcommand> subcommand);
+
+}  // namespace phongcl

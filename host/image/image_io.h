@@ -1,0 +1,40 @@
+// Stage 5, the image: shaded pixels to files, and files back to pixels, through OpenImageIO.
+#pragma once
+
+#include "shading/shaded_image.h"
+
+#include <filesystem>
+#include <vector>
+
+namespace phongcl {
+
+// Which of a ShadedImage's outputs a file format takes.
+enum class ImageEncoding {
+    unorm8,     // PNG, JPEG, BMP, ...: the 8-bit clamped result (ShadedImage::rgba8)
+    float32,    // EXR, HDR, TIFF with --hdr off: the float clamped result (ShadedImage::color)
+};
+
+// What a file at `path` should hold, from its extension: 8-bit for formats that only store
+// integers, float for OpenEXR and Radiance HDR. Throws InputError for an extension no
+// OpenImageIO plugin writes.
+ImageEncoding encoding_for(const std::filesystem::path& path);
+
+// The ShadeRequest that produces what writing to `path` needs (hdr: the unclamped sum).
+ShadeRequest request_for(const std::filesystem::path& path, bool hdr);
+
+// Writes RGB to `path`, format chosen by the extension. The image goes to a temporary file in
+// the same folder, renamed into place only once complete, so a failed or interrupted write
+// never leaves a half-written file. `hdr` writes the unclamped sum instead of the clamped
+// color (float formats only). Throws InputError naming the file on failure.
+void write_image(const std::filesystem::path& path, const ShadedImage& image, bool hdr = false);
+
+// An image file read as interleaved float RGB, for comparisons and tests.
+struct RgbImage {
+    int width = 0;
+    int height = 0;
+    std::vector<float> rgb;  // interleaved, row 0 at the top
+};
+
+RgbImage read_rgb_image(const std::filesystem::path& path);
+
+}  // namespace phongcl

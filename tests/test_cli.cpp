@@ -1,0 +1,48 @@
+// The command line: subcommands, their errors and exit codes, run as a user would.
+#include "cli/cli.h"
+#include "cli_runner.h"
+
+#include <catch2/catch.hpp>
+
+using phongcl::test::run_cli;
+
+TEST_CASE("info lists PoCL's CPU device and marks it as the one used", "[cli]") {
+    const auto result = run_cli("info");
+    REQUIRE(result.exit_code == 0);
+    CHECK(result.output.find("* 0:0  Portable Computing Language") != std::string::npos);
+}
+
+TEST_CASE("a device no platform has is refused with a message and exit code 3", "[cli]") {
+    const auto result = run_cli("info --device no-such-device");
+    CHECK(result.exit_code == 3);
+    CHECK(result.output.find("no-such-device") != std::string::npos);
+}
+
+TEST_CASE("every subcommand has its own --help", "[cli]") {
+    for (const char* command : {"render", "shade", "compare", "info"}) {
+        const auto result = run_cli(std::string(command) + " --help");
+        CHECK(result.exit_code == 0);
+        CHECK(result.output.find(std::string("usage: phongcl ") + command) != std::string::npos);
+    }
+}
+
+TEST_CASE("command lines that make no sense exit 2 and say what is wrong", "[cli]") {
+    CHECK(run_cli("frobnicate").exit_code == 2);
+    CHECK(run_cli("render").output.find("expected one scene file") != std::string::npos);
+    CHECK(run_cli("render scene.json").output.find("needs -o") != std::string::npos);
+    CHECK(run_cli("render scene.json -o x.png --width -3").exit_code == 2);
+    CHECK(run_cli("render scene.json -o x.png --bogus").output.find("unknown option --bogus") != std::string::npos);
+    CHECK(run_cli("shade g.exr -o x.png").output.find("--scene") != std::string::npos);
+}
+
+TEST_CASE("parse_command_line fills the options a render asks for", "[cli]") {
+    const auto o = phongcl::parse_command_line(
+        {"render", "s.json", "-o", "out.exr", "--width", "320", "--height", "200", "--method", "gouraud", "--hdr"});
+    CHECK(o.subcommand == phongcl::Subcommand::render);
+    CHECK(o.input == "s.json");
+    CHECK(o.output == "out.exr");
+    CHECK(o.width == 320);
+    CHECK(o.height == 200);
+    CHECK(o.method == "gouraud");
+    CHECK(o.hdr);
+}
