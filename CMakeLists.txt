@@ -51,6 +51,8 @@ add_custom_command(
 ######## The engine library: scene → geometry → G-buffer → shading → image
 add_library(phongcl_core STATIC
     # scene
+    host/scene/json_fields.cpp
+    host/scene/scene_loader.cpp
     # geometry
     # gbuffer
     # shading
@@ -83,6 +85,7 @@ if(PHONGCL_BUILD_TESTS)
     include(Catch)
     add_executable(phongcl_tests
         tests/test_main.cpp
+        tests/test_scene.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)

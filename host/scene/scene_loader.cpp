@@ -1,0 +1,365 @@
+// Stage 1, the scene: reads a scene file into a Scene, checking every value against what
+// OpenGL's fixed function allows, so the later stages can trust what they are given.
+#include "scene/json_fields.h"
+#include "scene/scene.h"
+
+#include <glm/geometric.hpp>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace phongcl {
+
+namespace {
+
+// Beyond this an image no longer fits comfortably in memory as a float G-buffer.
+constexpr int kMaxImageSize = 16384;
+// A forced subdivision level; each level multiplies the triangle count by four.
+constexpr int kMaxTessellation = 10;
+
+const std::vector<std::string> kPrimitives = {"sphere", "plane", "box"};
+
+class SceneReader {
+public:
+    SceneReader(const Json& root, const std::filesystem::path& source)
+        : root_(root), source_(source), fields_(source.string()) {}
+
+    Scene read() {
+        Scene scene;
+        scene.source = source_;
+        fields_.expect_object(root_, "",
+                              {"image", "camera", "lightModel", "depthCue", "materials", "lights", "objects"});
+        if (auto* v = find_member(root_, "image")) scene.image = read_image(*v, "image");
+        if (auto* v = find_member(root_, "camera")) scene.camera = read_camera(*v, "camera");
+        if (auto* v = find_member(root_, "lightModel")) scene.light_model = read_light_model(*v, "lightModel");
+        if (auto* v = find_member(root_, "depthCue")) scene.depth_cue = read_depth_cue(*v, "depthCue");
+        if (auto* v = find_member(root_, "materials")) read_named_materials(*v, "materials", scene);
+        if (auto* v = find_member(root_, "lights")) {
+            fields_.expect_array(*v, "lights");
+            for (std::size_t i = 0; i < v->size(); ++i)
+                scene.lights.push_back(read_light((*v)[i], element_path("lights", i)));
+        }
+        if (auto* v = find_member(root_, "objects")) {
+            fields_.expect_array(*v, "objects");
+            for (std::size_t i = 0; i < v->size(); ++i)
+                scene.objects.push_back(read_object((*v)[i], element_path("objects", i), scene));
+        }
+        return scene;
+    }
+
+private:
+    ImageSettings read_image(const Json& node, const std::string& path) const {
+        fields_.expect_object(node, path, {"width", "height", "background"});
+        ImageSettings image;
+        if (auto* v = find_member(node, "width"))
+            image.width = fields_.integer_in(*v, member_path(path, "width"), 1, kMaxImageSize);
+        if (auto* v = find_member(node, "height"))
+            image.height = fields_.integer_in(*v, member_path(path, "height"), 1, kMaxImageSize);
+        if (auto* v = find_member(node, "background")) image.background = fields_.color(*v, member_path(path, "background"));
+        return image;
+    }
+
+    Camera read_camera(const Json& node, const std::string& path) const {
+        fields_.expect_object(node, path, {"eye", "target", "up", "fovy", "near", "far", "ortho"});
+        Camera camera;
+        if (auto* v = find_member(node, "eye")) camera.eye = fields_.vec3(*v, member_path(path, "eye"));
+        if (auto* v = find_member(node, "target")) camera.target = fields_.vec3(*v, member_path(path, "target"));
+        if (auto* v = find_member(node, "up")) camera.up = fields_.vec3(*v, member_path(path, "up"));
+        if (auto* v = find_member(node, "fovy")) {
+            camera.fovy = fields_.number(*v, member_path(path, "fovy"));
+            if (!(camera.fovy > 0.0f && camera.fovy < 180.0f))
+                fields_.fail(member_path(path, "fovy"), "must be in (0, 180) degrees, got " + format_number(camera.fovy));
+        }
+        if (auto* v = find_member(node, "near")) {
+            camera.near = fields_.number(*v, member_path(path, "near"));
+            if (!(camera.near > 0.0f))
+                fields_.fail(member_path(path, "near"), "must be > 0, got " + format_number(camera.near));
+        }
+        if (auto* v = find_member(node, "far")) camera.far = fields_.number(*v, member_path(path, "far"));
+        if (!(camera.far > camera.near)) {
+            // Blame the key the file gave: a near beyond the default far is the near's fault.
+            const char* key = find_member(node, "far") ? "far" : "near";
+            fields_.fail(member_path(path, key), "far (" + format_number(camera.far) +
+                                                     ") must be greater than near (" +
+                                                     format_number(camera.near) + ")");
+        }
+        if (auto* v = find_member(node, "ortho")) {
+            const std::string ortho_path = member_path(path, "ortho");
+            camera.ortho = fields_.vec4(*v, ortho_path);
+            if ((*camera.ortho)[0] == (*camera.ortho)[1]) fields_.fail(ortho_path, "left and right must differ");
+            if ((*camera.ortho)[2] == (*camera.ortho)[3]) fields_.fail(ortho_path, "bottom and top must differ");
+        }
+        const glm::vec3 view = camera.target - camera.eye;
+        if (glm::length(view) == 0.0f)
+            fields_.fail(member_path(path, find_member(node, "target") ? "target" : "eye"),
+                         "eye and target must differ");
+        if (glm::length(camera.up) == 0.0f) fields_.fail(member_path(path, "up"), "must not be the zero vector");
+        // sin of the angle between up and the view direction; below this look-at has no
+        // well-defined right vector.
+        const float sine = glm::length(glm::cross(glm::normalize(view), glm::normalize(camera.up)));
+        if (!(sine > 1e-4f))
+            fields_.fail(member_path(path, "up"), "must not be parallel to the view direction (target - eye)");
+        return camera;
+    }
+
+    LightModel read_light_model(const Json& node, const std::string& path) const {
+        fields_.expect_object(node, path, {"ambient", "localViewer", "specularModel", "twoSide"});
+        LightModel model;
+        if (auto* v = find_member(node, "ambient")) model.ambient = fields_.color(*v, member_path(path, "ambient"));
+        if (auto* v = find_member(node, "localViewer"))
+            model.local_viewer = fields_.boolean(*v, member_path(path, "localViewer"));
+        if (auto* v = find_member(node, "specularModel"))
+            model.specular_model = fields_.choice(*v, member_path(path, "specularModel"), {"phong", "blinn"}) == "blinn"
+                                       ? SpecularModel::blinn
+                                       : SpecularModel::phong;
+        if (auto* v = find_member(node, "twoSide")) model.two_side = fields_.boolean(*v, member_path(path, "twoSide"));
+        return model;
+    }
+
+    DepthCue read_depth_cue(const Json& node, const std::string& path) const {
+        fields_.expect_object(node, path, {"zf", "zb", "sf", "sb", "color"});
+        DepthCue cue;
+        if (auto* v = find_member(node, "zf")) cue.zf = fields_.number(*v, member_path(path, "zf"));
+        if (auto* v = find_member(node, "zb")) cue.zb = fields_.number(*v, member_path(path, "zb"));
+        if (auto* v = find_member(node, "sf")) cue.sf = fields_.number_in(*v, member_path(path, "sf"), 0.0f, 1.0f);
+        if (auto* v = find_member(node, "sb")) cue.sb = fields_.number_in(*v, member_path(path, "sb"), 0.0f, 1.0f);
+        if (auto* v = find_member(node, "color")) cue.color = fields_.color(*v, member_path(path, "color"));
+        if (cue.zf == cue.zb)
+            fields_.fail(member_path(path, find_member(node, "zb") ? "zb" : "zf"), "zf and zb must differ");
+        // s0 is held to [sb, sf]; with sb above sf that interval would be empty.
+        if (cue.sb > cue.sf)
+            fields_.fail(member_path(path, find_member(node, "sb") ? "sb" : "sf"),
+                         "sb (" + format_number(cue.sb) + ") must not exceed sf (" + format_number(cue.sf) + ")");
+        return cue;
+    }
+
+    Material read_material(const Json& node, const std::string& path) const {
+        fields_.expect_object(node, path, {"ambient", "diffuse", "specular", "emission", "shininess"});
+        Material material;
+        if (auto* v = find_member(node, "ambient")) material.ambient = fields_.color(*v, member_path(path, "ambient"));
+        if (auto* v = find_member(node, "diffuse")) material.diffuse = fields_.color(*v, member_path(path, "diffuse"));
+        if (auto* v = find_member(node, "specular")) material.specular = fields_.color(*v, member_path(path, "specular"));
+        if (auto* v = find_member(node, "emission")) material.emission = fields_.color(*v, member_path(path, "emission"));
+        if (auto* v = find_member(node, "shininess"))
+            material.shininess = fields_.number_in(*v, member_path(path, "shininess"), 0.0f, kMaxShininess);
+        return material;
+    }
+
+    void read_named_materials(const Json& node, const std::string& path, Scene& scene) const {
+        fields_.expect_object(node, path);
+        for (auto it = node.begin(); it != node.end(); ++it) {
+            // "" marks an inline material in Scene::material_names.
+            if (it.key().empty()) fields_.fail(path, "a material name must not be empty");
+            scene.materials.push_back(read_material(it.value(), member_path(path, it.key())));
+            scene.material_names.push_back(it.key());
+        }
+    }
+
+    Light read_light(const Json& node, const std::string& path) const {
+        fields_.expect_object(node, path,
+                              {"ambient", "diffuse", "specular", "position", "spotDirection", "spotExponent",
+                               "spotCutoff", "constantAttenuation", "linearAttenuation", "quadraticAttenuation"});
+        Light light;
+        if (auto* v = find_member(node, "ambient")) light.ambient = fields_.color(*v, member_path(path, "ambient"));
+        if (auto* v = find_member(node, "diffuse")) light.diffuse = fields_.color(*v, member_path(path, "diffuse"));
+        if (auto* v = find_member(node, "specular")) light.specular = fields_.color(*v, member_path(path, "specular"));
+        if (auto* v = find_member(node, "position")) {
+            const std::string position_path = member_path(path, "position");
+            light.position = fields_.vec4(*v, position_path);
+            if (light.position.w != 0.0f && light.position.w != 1.0f)
+                fields_.fail(element_path(position_path, 3), "w must be 0 (directional) or 1 (positional), got " +
+                                                                  format_number(light.position.w));
+            if (light.position.w == 0.0f && glm::length(glm::vec3(light.position)) == 0.0f)
+                fields_.fail(position_path, "a directional light (w = 0) needs a non-zero direction");
+        }
+        if (auto* v = find_member(node, "spotDirection")) {
+            light.spot_direction = fields_.vec3(*v, member_path(path, "spotDirection"));
+            if (glm::length(light.spot_direction) == 0.0f)
+                fields_.fail(member_path(path, "spotDirection"), "must not be the zero vector");
+        }
+        if (auto* v = find_member(node, "spotExponent"))
+            light.spot_exponent = fields_.number_in(*v, member_path(path, "spotExponent"), 0.0f, 128.0f);
+        if (auto* v = find_member(node, "spotCutoff")) {
+            light.spot_cutoff = fields_.number(*v, member_path(path, "spotCutoff"));
+            if (!((light.spot_cutoff >= 0.0f && light.spot_cutoff <= 90.0f) || light.spot_cutoff == 180.0f))
+                fields_.fail(member_path(path, "spotCutoff"),
+                             "must be in [0, 90] or exactly 180, got " + format_number(light.spot_cutoff));
+        }
+        const std::pair<const char*, float*> attenuations[] = {
+            {"constantAttenuation", &light.constant_attenuation},
+            {"linearAttenuation", &light.linear_attenuation},
+            {"quadraticAttenuation", &light.quadratic_attenuation}};
+        for (const auto& [key, value] : attenuations) {
+            if (auto* v = find_member(node, key)) {
+                *value = fields_.number(*v, member_path(path, key));
+                if (*value < 0.0f) fields_.fail(member_path(path, key), "must be ≥ 0, got " + format_number(*value));
+            }
+        }
+        if (light.constant_attenuation == 0.0f && light.linear_attenuation == 0.0f &&
+            light.quadratic_attenuation == 0.0f)
+            fields_.fail(member_path(path, "constantAttenuation"),
+                         "the attenuation coefficients must not all be zero (the light would be divided by zero)");
+        return light;
+    }
+
+    Transform read_transform(const Json& node, const std::string& path) const {
+        fields_.expect_object(node, path, {"translate", "rotate", "scale"});
+        Transform transform;
+        if (auto* v = find_member(node, "translate")) transform.translate = fields_.vec3(*v, member_path(path, "translate"));
+        if (auto* v = find_member(node, "rotate")) transform.rotate_degrees = fields_.vec3(*v, member_path(path, "rotate"));
+        if (auto* v = find_member(node, "scale")) {
+            const std::string scale_path = member_path(path, "scale");
+            transform.scale = fields_.vec3(*v, scale_path);
+            for (int i = 0; i < 3; ++i)
+                if (transform.scale[i] == 0.0f)
+                    fields_.fail(element_path(scale_path, static_cast<std::size_t>(i)),
+                                 "must not be 0 (it would flatten the object and leave its normals undefined)");
+        }
+        return transform;
+    }
+
+    int read_object_material(const Json& node, const std::string& path, Scene& scene) const {
+        if (node.is_string()) {
+            const std::string name = node.get<std::string>();
+            for (std::size_t i = 0; i < scene.material_names.size(); ++i)
+                if (!name.empty() && scene.material_names[i] == name) return static_cast<int>(i);
+            std::vector<std::string> named;
+            for (const auto& n : scene.material_names)
+                if (!n.empty()) named.push_back(n);
+            std::string reason = "unknown material \"" + name + "\"";
+            const std::string suggestion = closest_name(name, named);
+            if (!suggestion.empty()) reason += " (did you mean " + suggestion + "?)";
+            else if (named.empty()) reason += " (the scene defines no materials)";
+            fields_.fail(path, reason);
+        }
+        if (!node.is_object())
+            fields_.fail(path, "must be a material name or a material object, got " +
+                                   std::string(node.is_number() ? "number" : node.type_name()));
+        scene.materials.push_back(read_material(node, path));
+        scene.material_names.emplace_back();
+        return static_cast<int>(scene.materials.size() - 1);
+    }
+
+    std::filesystem::path resolve_mesh(const std::string& mesh, const std::string& path) const {
+        if (mesh.empty()) fields_.fail(path, "must name a primitive (sphere, plane, box) or an OBJ file");
+        std::filesystem::path file = mesh;
+        if (file.is_relative()) file = source_.parent_path() / file;
+        file = file.lexically_normal();
+        std::error_code error;
+        if (!std::filesystem::is_regular_file(file, error)) {
+            std::string reason = "mesh file not found: " + file.string();
+            const std::string suggestion = closest_name(mesh, kPrimitives);
+            if (!suggestion.empty()) reason += " (did you mean the primitive " + suggestion + "?)";
+            fields_.fail(path, reason);
+        }
+        return file;
+    }
+
+    Object read_object(const Json& node, const std::string& path, Scene& scene) const {
+        fields_.expect_object(node, path,
+                              {"mesh", "material", "transform", "color", "colorMaterial", "cull", "tessellation",
+                               "creaseAngle"});
+        Object object;
+        const std::string mesh_path = member_path(path, "mesh");
+        const Json* mesh = find_member(node, "mesh");
+        if (!mesh) fields_.fail(mesh_path, "missing: every object needs a mesh");
+        object.mesh = fields_.string(*mesh, mesh_path);
+        const bool primitive = std::find(kPrimitives.begin(), kPrimitives.end(), object.mesh) != kPrimitives.end();
+        if (!primitive) object.mesh_path = resolve_mesh(object.mesh, mesh_path);
+
+        if (auto* v = find_member(node, "material")) object.material = read_object_material(*v, member_path(path, "material"), scene);
+        if (auto* v = find_member(node, "transform")) object.transform = read_transform(*v, member_path(path, "transform"));
+        if (auto* v = find_member(node, "color")) object.color = fields_.color(*v, member_path(path, "color"));
+        if (auto* v = find_member(node, "colorMaterial")) {
+            static const std::map<std::string, ColorMaterialMode> modes = {
+                {"ambientAndDiffuse", ColorMaterialMode::ambient_and_diffuse},
+                {"diffuse", ColorMaterialMode::diffuse},
+                {"ambient", ColorMaterialMode::ambient},
+                {"specular", ColorMaterialMode::specular},
+                {"emission", ColorMaterialMode::emission}};
+            object.color_material = modes.at(fields_.choice(
+                *v, member_path(path, "colorMaterial"), {"ambientAndDiffuse", "diffuse", "ambient", "specular", "emission"}));
+        }
+        if (auto* v = find_member(node, "cull")) {
+            const std::string cull = fields_.choice(*v, member_path(path, "cull"), {"back", "front", "none"});
+            object.cull = cull == "back" ? CullFace::back : cull == "front" ? CullFace::front : CullFace::none;
+        }
+        if (auto* v = find_member(node, "tessellation")) {
+            if (!primitive)
+                fields_.fail(member_path(path, "tessellation"),
+                             "applies only to the primitives sphere, plane and box, not to an OBJ mesh");
+            object.tessellation = fields_.integer_in(*v, member_path(path, "tessellation"), 0, kMaxTessellation);
+        }
+        if (auto* v = find_member(node, "creaseAngle"))
+            object.crease_angle_degrees = fields_.number_in(*v, member_path(path, "creaseAngle"), 0.0f, 180.0f);
+        return object;
+    }
+
+    const Json& root_;
+    std::filesystem::path source_;
+    JsonFields fields_;
+};
+
+// Line and column (both from 1) of the character at byte offset `byte` (from 0).
+std::string line_and_column(const std::string& text, std::size_t byte) {
+    byte = std::min(byte, text.size());
+    std::size_t line = 1;
+    std::size_t line_start = 0;
+    for (std::size_t i = 0; i < byte; ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            line_start = i + 1;
+        }
+    }
+    return "line " + std::to_string(line) + ", column " + std::to_string(byte - line_start + 1);
+}
+
+// nlohmann's message without its "[json.exception.parse_error.101] parse error at line 3,
+// column 7: " prefix, since the InputError states the position itself.
+std::string bare_reason(const std::string& what) {
+    std::string reason = what;
+    if (auto bracket = reason.find("] "); reason.rfind("[json.exception.", 0) == 0 && bracket != std::string::npos)
+        reason = reason.substr(bracket + 2);
+    if (reason.rfind("parse error at ", 0) == 0)
+        if (auto colon = reason.find(": "); colon != std::string::npos) reason = reason.substr(colon + 2);
+    return reason;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& json_text, const std::filesystem::path& source) {
+    Json root;
+    try {
+        root = Json::parse(json_text);
+    } catch (const Json::parse_error& e) {
+        // e.byte counts the characters read, the offending one included.
+        throw InputError(source.string(), line_and_column(json_text, e.byte == 0 ? 0 : e.byte - 1),
+                         "invalid JSON: " + bare_reason(e.what()));
+    } catch (const Json::exception& e) {
+        // A number too large for a double: nlohmann names the literal but not where it is.
+        std::string where;
+        const std::string message = e.what();
+        if (auto open = message.find('\''), close = message.rfind('\'');
+            open != std::string::npos && close > open + 1) {
+            if (auto at = json_text.find(message.substr(open + 1, close - open - 1)); at != std::string::npos)
+                where = line_and_column(json_text, at);
+        }
+        throw InputError(source.string(), where, bare_reason(message));
+    }
+    return SceneReader(root, source).read();
+}
+
+Scene load_scene(const std::filesystem::path& path) {
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error))
+        throw InputError(path.string(), "", std::filesystem::exists(path, error) ? "not a regular file"
+                                                                                 : "no such scene file");
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in) throw InputError(path.string(), "", "cannot read the scene file");
+    return parse_scene(text.str(), path);
+}
+
+}  // namespace phongcl
