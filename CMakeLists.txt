@@ -53,6 +53,7 @@ add_library(phongcl_core STATIC
     # scene
     host/scene/json_fields.cpp
     host/scene/scene_loader.cpp
+    host/scene/obj_loader.cpp
     # geometry
     # gbuffer
     # shading
@@ -86,6 +87,7 @@ if(PHONGCL_BUILD_TESTS)
     add_executable(phongcl_tests
         tests/test_main.cpp
         tests/test_scene.cpp
+        tests/test_obj_loader.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)
