@@ -51,6 +51,9 @@ add_custom_command(
 ######## The engine library: scene → geometry → G-buffer → shading → image
 add_library(phongcl_core STATIC
     # scene
+    host/scene/json_fields.cpp
+    host/scene/scene_loader.cpp
+    host/scene/obj_loader.cpp
     # geometry
     # gbuffer
     # shading
@@ -89,6 +92,8 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_main.cpp
         tests/test_cli.cpp
         tests/test_image_io.cpp
+        tests/test_scene.cpp
+        tests/test_obj_loader.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)
