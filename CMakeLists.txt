@@ -39,6 +39,7 @@ target_compile_options(phongcl_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 ######## Kernels, embedded in the binary at build time
 set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/phongcl_shared.h
+    ${CMAKE_SOURCE_DIR}/kernels/bench_ceilings.cl
 )
 set(PHONGCL_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
 # A command argument would split the list at its semicolons; $<SEMICOLON> keeps it whole.
@@ -109,5 +110,20 @@ endif()
 
 ######## Benchmarks
 if(PHONGCL_BUILD_BENCH)
-endif()
+    # What the benchmark programs and their tests share: ceilings, peers, statistics, output.
+    add_library(phongcl_bench_support STATIC
+        bench/ceilings.cpp
+        bench/csv_writer.cpp
+        bench/machine.cpp
+        bench/statistics.cpp
+    )
+    target_include_directories(phongcl_bench_support PUBLIC ${CMAKE_SOURCE_DIR})
+    target_link_libraries(phongcl_bench_support PUBLIC phongcl_core Threads::Threads PRIVATE phongcl_warnings)
+    # The C++ peer is compiled as a user who wants speed would compile it; only this library
+    # gets -march=native, so the engine itself stays portable. -fno-math-errno changes no
+    # result (only whether sqrt/pow set errno) but lets GCC vectorize loops holding a sqrt.
+    target_compile_options(phongcl_bench_support PRIVATE -O3 -march=native -fno-math-errno)
+
+    add_executable(phongcl_bench_ceilings bench/ceilings_main.cpp)
+    target_link_libraries(phongcl_bench_ceilings PRIVATE phongcl_bench_support phongcl_warnings)
 endif()
