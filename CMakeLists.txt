@@ -112,10 +112,14 @@ endif()
 if(PHONGCL_BUILD_BENCH)
     # What the benchmark programs and their tests share: ceilings, peers, statistics, output.
     add_library(phongcl_bench_support STATIC
+        bench/accuracy.cpp
         bench/ceilings.cpp
         bench/csv_writer.cpp
         bench/machine.cpp
+        bench/measurement.cpp
+        bench/progress.cpp
         bench/statistics.cpp
+        bench/synthetic.cpp
     )
     target_include_directories(phongcl_bench_support PUBLIC ${CMAKE_SOURCE_DIR})
     target_link_libraries(phongcl_bench_support PUBLIC phongcl_core Threads::Threads PRIVATE phongcl_warnings)
@@ -126,4 +130,12 @@ if(PHONGCL_BUILD_BENCH)
 
     add_executable(phongcl_bench_ceilings bench/ceilings_main.cpp)
     target_link_libraries(phongcl_bench_ceilings PRIVATE phongcl_bench_support phongcl_warnings)
+
+    # The harness's own tests join the one test program; they need the library above.
+    if(PHONGCL_BUILD_TESTS)
+        target_sources(phongcl_tests PRIVATE
+            tests/test_bench_support.cpp
+        )
+        target_link_libraries(phongcl_tests PRIVATE phongcl_bench_support)
+    endif()
 endif()

@@ -1,0 +1,48 @@
+// Benchmarks, one measurement: its rate and its row in the results file.
+#include "bench/measurement.h"
+
+#include "bench/csv_writer.h"
+
+namespace phongcl::bench {
+
+double Measurement::pixel_lights_per_second() const {
+    return double(width) * double(height) * double(lights) / shade_seconds.median;
+}
+
+const std::vector<std::string>& measurement_columns() {
+    static const std::vector<std::string> columns = {
+        "scene", "method", "light_kind", "lights", "width", "height", "threads", "repetitions",
+        "shade_s_median", "shade_s_min", "shade_s_max", "shade_s_q1", "shade_s_q3",
+        "frame_s_median", "frame_s_min", "frame_s_max", "pixel_lights_per_s",
+        "max_abs_error", "rmse", "psnr_db", "differing_8bit_share",
+    };
+    return columns;
+}
+
+std::vector<std::string> measurement_row(const Measurement& m) {
+    std::vector<std::string> row = {
+        m.scene, m.method, m.light_kind, std::to_string(m.lights), std::to_string(m.width),
+        std::to_string(m.height), std::to_string(m.threads), std::to_string(m.shade_seconds.count),
+        format_number(m.shade_seconds.median), format_number(m.shade_seconds.min),
+        format_number(m.shade_seconds.max), format_number(m.shade_seconds.q1), format_number(m.shade_seconds.q3),
+    };
+    if (m.frame_seconds) {
+        row.push_back(format_number(m.frame_seconds->median));
+        row.push_back(format_number(m.frame_seconds->min));
+        row.push_back(format_number(m.frame_seconds->max));
+    } else {
+        row.insert(row.end(), 3, "");
+    }
+    row.push_back(format_number(m.pixel_lights_per_second()));
+    if (m.accuracy) {
+        row.push_back(format_number(m.accuracy->max_abs_error));
+        row.push_back(format_number(m.accuracy->rmse));
+        row.push_back(format_number(m.accuracy->psnr_db));
+        row.push_back(format_number(m.accuracy->differing_8bit_share));
+    } else {
+        row.insert(row.end(), 4, "");
+    }
+    return row;
+}
+
+}  // namespace phongcl::bench

@@ -1,0 +1,39 @@
+// Benchmarks, one measurement: a method timed on one input, as one row of the results file.
+//
+// The column names are the contract with bench/plot.py: change them in both places.
+#pragma once
+
+#include "bench/accuracy.h"
+#include "bench/statistics.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace phongcl::bench {
+
+struct Measurement {
+    std::string scene;        // "synthetic" (fully covered G-buffer) or a scene's name, e.g. "bunny"
+    std::string method;       // the Shader's name(): "reference", "cpp_loop", a kernel variant
+    std::string light_kind;   // point, directional, spot
+    int lights = 0;
+    int width = 0;
+    int height = 0;
+    int threads = 0;          // worker threads (PoCL's or std::thread's) the method ran on
+    Summary shade_seconds;    // kernel time from profiling events; a host method's shade() call
+    std::optional<Summary> frame_seconds;     // rasterize + shade + read back, where measured
+    std::optional<AccuracyMetrics> accuracy;  // against the double reference on the same input
+
+    // pixels × L over the median shading time: the rate the charts plot.
+    double pixel_lights_per_second() const;
+};
+
+// The columns, in order: scene, method, light_kind, lights, width, height, threads,
+// repetitions, shade_s_median, shade_s_min, shade_s_max, shade_s_q1, shade_s_q3,
+// frame_s_median, frame_s_min, frame_s_max, pixel_lights_per_s, max_abs_error, rmse,
+// psnr_db, differing_8bit_share. A value not measured is an empty field.
+const std::vector<std::string>& measurement_columns();
+
+std::vector<std::string> measurement_row(const Measurement& m);
+
+}  // namespace phongcl::bench
