@@ -114,6 +114,7 @@ if(PHONGCL_BUILD_BENCH)
     add_library(phongcl_bench_support STATIC
         bench/accuracy.cpp
         bench/ceilings.cpp
+        bench/cpp_loop_shader.cpp
         bench/csv_writer.cpp
         bench/machine.cpp
         bench/measurement.cpp
@@ -135,7 +136,10 @@ if(PHONGCL_BUILD_BENCH)
     if(PHONGCL_BUILD_TESTS)
         target_sources(phongcl_tests PRIVATE
             tests/test_bench_support.cpp
+            tests/test_cpp_loop_shader_values.cpp
         )
+        # tests/test_cpp_loop_shader.cpp checks the C++ loop against ReferenceShader; it joins
+        # this list when the shading stage brings the reference into phongcl_core.
         target_link_libraries(phongcl_tests PRIVATE phongcl_bench_support)
     endif()
 endif()
