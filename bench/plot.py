@@ -1,0 +1,349 @@
+#!/usr/bin/python3
+"""Benchmarks, charts: draws the PNG charts from a results CSV of the benchmark program.
+
+usage: bench/plot.py RESULTS.csv [--out DIR] [--scene S] [--kind K] [--error METRIC]
+
+The CSV starts with "# key = value" lines (the machine and its measured ceilings, see
+bench/machine.h) followed by one row per measurement (columns in bench/measurement.h).
+Charts, each drawn only when the CSV holds what it needs, so a partial run still plots:
+
+  throughput_<scene>_<kind>.png    pixel-lights/s against L, log-log, one line per method,
+                                   with the machine's ceiling (roofline) where the header
+                                   gives flops_per_pixel_light.<kind> and bytes_per_pixel
+  error_vs_throughput_<scene>_<kind>_L<n>.png
+                                   error (log) against throughput, one point per method,
+                                   one chart per light count, the Pareto front drawn
+  scaling_resolution_<scene>_<kind>.png   throughput against pixels per frame
+  scaling_threads_<scene>_<kind>.png      throughput at each thread count, per method
+
+Runs on Debian's python3-matplotlib (and the numpy it brings); hence /usr/bin/python3.
+"""
+
+import argparse
+import collections
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only, no display needed
+import matplotlib.pyplot as plt  # noqa: E402  (must follow the backend choice)
+
+INTEGER_COLUMNS = {"lights", "width", "height", "threads", "repetitions"}
+TEXT_COLUMNS = {"scene", "method", "light_kind"}
+REQUIRED_COLUMNS = {"scene", "method", "light_kind", "lights", "width", "height", "threads",
+                    "shade_s_median", "pixel_lights_per_s"}
+ERROR_METRICS = {"max_abs_error": "max absolute error", "rmse": "RMSE",
+                 "differing_8bit_share": "share of 8-bit pixels that differ"}
+# Where an error of exactly 0 is drawn on a log axis (labelled "exact").
+EXACT_FLOOR = 1e-9
+
+
+class ResultsError(Exception):
+    """The results file cannot be used: the message names the file and the reason."""
+
+
+def read_results(path):
+    """Returns (header dict, list of row dicts with numbers parsed, None where empty)."""
+    header = {}
+    lines = []
+    try:
+        with open(path, newline="") as f:
+            for line in f:
+                if line.startswith("#"):
+                    key, sep, value = line[1:].partition("=")
+                    if sep:
+                        header[key.strip()] = value.strip()
+                elif line.strip():
+                    lines.append(line)
+    except OSError as e:
+        raise ResultsError(f"{path}: cannot read: {e.strerror}")
+    if not lines:
+        raise ResultsError(f"{path}: no column row and no measurements")
+    reader = csv.DictReader(lines)
+    missing = REQUIRED_COLUMNS - set(reader.fieldnames or [])
+    if missing:
+        raise ResultsError(f"{path}: missing columns {', '.join(sorted(missing))}")
+    rows = []
+    for number, raw in enumerate(reader, start=1):
+        row = {}
+        for key, text in raw.items():
+            if key in TEXT_COLUMNS or key is None:
+                row[key] = text
+            elif text is None or text == "":
+                row[key] = None
+            else:
+                try:
+                    row[key] = int(text) if key in INTEGER_COLUMNS else float(text)
+                except ValueError:
+                    raise ResultsError(f"{path}: measurement {number}: column {key}: '{text}' is not a number")
+        rows.append(row)
+    if not rows:
+        raise ResultsError(f"{path}: a column row but no measurements")
+    return header, rows
+
+
+def header_float(header, key):
+    try:
+        return float(header[key])
+    except (KeyError, ValueError):
+        return None
+
+
+def method_colors(rows):
+    """One color per method, the same in every chart."""
+    methods = sorted({r["method"] for r in rows})
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    return {m: cycle[i % len(cycle)] for i, m in enumerate(methods)}
+
+
+def most_common(values):
+    return collections.Counter(values).most_common(1)[0][0]
+
+
+def rate_range(row):
+    """(low, high) pixel-lights/s from the slowest and fastest repetition."""
+    work = row["width"] * row["height"] * row["lights"]
+    slow, fast = row.get("shade_s_max"), row.get("shade_s_min")
+    low = work / slow if slow else row["pixel_lights_per_s"]
+    high = work / fast if fast else row["pixel_lights_per_s"]
+    return low, high
+
+
+def sweep_rows(rows):
+    """The rows of the main sweep: the most common frame size, each method at its most threads."""
+    if not rows:
+        return []
+    size = most_common((r["width"], r["height"]) for r in rows)
+    at_size = [r for r in rows if (r["width"], r["height"]) == size]
+    most_threads = {}
+    for r in at_size:
+        most_threads[r["method"]] = max(most_threads.get(r["method"], 0), r["threads"])
+    return [r for r in at_size if r["threads"] == most_threads[r["method"]]]
+
+
+def save(fig, out_dir, name, written):
+    path = os.path.join(out_dir, name)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    written.append(path)
+
+
+def machine_caption(header):
+    parts = [header.get("cpu_model", "")]
+    peak, bandwidth = header_float(header, "fma_peak_gflops"), header_float(header, "bandwidth_gbs")
+    if peak:
+        parts.append(f"FMA peak {peak:.0f} GFLOP/s")
+    if bandwidth:
+        parts.append(f"bandwidth {bandwidth:.0f} GB/s")
+    return ", ".join(p for p in parts if p)
+
+
+def plot_throughput(header, rows, scene, kind, colors, out_dir, written):
+    rows = sweep_rows(rows)
+    by_method = collections.defaultdict(list)
+    for r in rows:
+        by_method[r["method"]].append(r)
+    if not any(len(v) >= 1 for v in by_method.values()):
+        return
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    all_lights = sorted({r["lights"] for r in rows})
+    for method in sorted(by_method):
+        points = sorted(by_method[method], key=lambda r: r["lights"])
+        xs = [r["lights"] for r in points]
+        ys = [r["pixel_lights_per_s"] for r in points]
+        ranges = [rate_range(r) for r in points]
+        yerr = [[y - lo for y, (lo, _) in zip(ys, ranges)], [hi - y for y, (_, hi) in zip(ys, ranges)]]
+        ax.errorbar(xs, ys, yerr=yerr, marker="o", markersize=4, capsize=2, color=colors[method], label=method)
+
+    # The roofline: compute-bound at peak / flops, memory-bound at bandwidth · L / bytes.
+    peak = header_float(header, "fma_peak_gflops")
+    flops = header_float(header, f"flops_per_pixel_light.{kind}")
+    bandwidth = header_float(header, "bandwidth_gbs")
+    bytes_per_pixel = header_float(header, "bytes_per_pixel")
+    lo, hi = min(all_lights), max(all_lights)
+    xs = [lo * (hi / lo) ** (i / 50) for i in range(51)] if hi > lo else [lo]
+    compute = peak * 1e9 / flops if peak and flops else None
+    if compute or (bandwidth and bytes_per_pixel):
+        ys = []
+        for x in xs:
+            limits = []
+            if compute:
+                limits.append(compute)
+            if bandwidth and bytes_per_pixel:
+                limits.append(bandwidth * 1e9 * x / bytes_per_pixel)
+            ys.append(min(limits))
+        what = "compute" if compute and not (bandwidth and bytes_per_pixel) else \
+               "memory" if not compute else "compute and memory"
+        ax.plot(xs, ys, color="black", linestyle="--", linewidth=1.2, label=f"machine ceiling ({what})")
+
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    width, height = rows[0]["width"], rows[0]["height"]
+    ax.set_xlabel("lights L")
+    ax.set_ylabel("pixel-lights per second (median; bars: min–max)")
+    ax.set_title(f"Shading throughput, {kind} lights, {scene} {width}×{height}\n{machine_caption(header)}",
+                 fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out_dir, f"throughput_{scene}_{kind}.png", written)
+
+
+def pareto_front(points):
+    """The points no other point beats on both speed (higher) and error (lower)."""
+    front = []
+    best_error = math.inf
+    for rate, error, method in sorted(points, key=lambda p: (-p[0], p[1])):
+        if error < best_error:
+            front.append((rate, error, method))
+            best_error = error
+    return front
+
+
+def plot_error_vs_throughput(rows, scene, kind, metric, colors, out_dir, written):
+    rows = [r for r in sweep_rows(rows) if r.get(metric) is not None]
+    for lights in sorted({r["lights"] for r in rows}):
+        at_l = [r for r in rows if r["lights"] == lights]
+        points = [(r["pixel_lights_per_s"], max(r[metric], EXACT_FLOOR), r["method"]) for r in at_l]
+        if not points:
+            continue
+        fig, ax = plt.subplots(figsize=(7, 5))
+        for rate, error, method in points:
+            ax.scatter([rate], [error], color=colors[method], s=40, zorder=3)
+            label = method + (" (exact)" if error <= EXACT_FLOOR else "")
+            ax.annotate(label, (rate, error), textcoords="offset points", xytext=(5, 4), fontsize=8)
+        front = pareto_front(points)
+        if len(front) > 1:
+            xs, ys = [p[0] for p in front], [p[1] for p in front]
+            ax.step(xs, ys, where="post", color="gray", linestyle="-", linewidth=1, zorder=2, label="Pareto front")
+            ax.legend(fontsize=8)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("pixel-lights per second (median)")
+        ax.set_ylabel(f"{ERROR_METRICS[metric]} against the double reference")
+        ax.set_title(f"Speed against accuracy, L = {lights} {kind} lights, {scene}", fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        save(fig, out_dir, f"error_vs_throughput_{scene}_{kind}_L{lights}.png", written)
+
+
+def plot_resolution_scaling(rows, scene, kind, colors, out_dir, written):
+    # Each method at its most threads; L is the light count measured at the most frame sizes.
+    most_threads = {}
+    for r in rows:
+        most_threads[r["method"]] = max(most_threads.get(r["method"], 0), r["threads"])
+    rows = [r for r in rows if r["threads"] == most_threads[r["method"]]]
+    sizes_per_l = collections.defaultdict(set)
+    for r in rows:
+        sizes_per_l[r["lights"]].add((r["width"], r["height"]))
+    if not sizes_per_l:
+        return
+    lights = max(sizes_per_l, key=lambda l: (len(sizes_per_l[l]), l))
+    if len(sizes_per_l[lights]) < 2:
+        return
+    fig, ax = plt.subplots(figsize=(7, 5))
+    by_method = collections.defaultdict(list)
+    for r in rows:
+        if r["lights"] == lights:
+            by_method[r["method"]].append(r)
+    for method in sorted(by_method):
+        points = sorted(by_method[method], key=lambda r: r["width"] * r["height"])
+        if len(points) < 2:
+            continue
+        ax.plot([r["width"] * r["height"] for r in points], [r["pixel_lights_per_s"] for r in points],
+                marker="o", color=colors[method], label=method)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    # The frame sizes themselves as the ticks: a reader knows 1920×1080 better than 2.07e6.
+    sizes = sorted(sizes_per_l[lights], key=lambda s: s[0] * s[1])
+    ax.set_xticks([w * h for w, h in sizes])
+    ax.set_xticklabels([f"{w}×{h}" for w, h in sizes], rotation=20, fontsize=8)
+    ax.minorticks_off()
+    ax.set_xlabel("frame size (log of pixels per frame)")
+    ax.set_ylabel("pixel-lights per second (median)")
+    ax.set_title(f"Scaling with resolution, L = {lights} {kind} lights, {scene}", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out_dir, f"scaling_resolution_{scene}_{kind}.png", written)
+
+
+def plot_thread_scaling(rows, scene, kind, colors, out_dir, written):
+    if not rows:
+        return
+    size = most_common((r["width"], r["height"]) for r in rows)
+    rows = [r for r in rows if (r["width"], r["height"]) == size]
+    threads_per_l = collections.defaultdict(set)
+    for r in rows:
+        threads_per_l[r["lights"]].add(r["threads"])
+    lights = max(threads_per_l, key=lambda l: (len(threads_per_l[l]), l))
+    thread_counts = sorted(threads_per_l[lights])
+    if len(thread_counts) < 2:
+        return
+    rate = {(r["method"], r["threads"]): r["pixel_lights_per_s"] for r in rows if r["lights"] == lights}
+    methods = sorted({m for m, t in rate if any((m, u) in rate for u in thread_counts if u != t)})
+    if not methods:
+        return
+    fig, ax = plt.subplots(figsize=(max(6, 1.4 * len(methods) + 2), 5))
+    width = 0.8 / len(thread_counts)
+    for j, threads in enumerate(thread_counts):
+        xs = [i + (j - (len(thread_counts) - 1) / 2) * width for i in range(len(methods))]
+        ys = [rate.get((m, threads), 0) for m in methods]
+        bars = ax.bar(xs, ys, width=width, label=f"{threads} thread{'s' if threads > 1 else ''}",
+                      color=[colors[m] for m in methods], alpha=0.45 + 0.55 * (j + 1) / len(thread_counts),
+                      edgecolor="black", linewidth=0.5)
+        if j > 0:
+            for bar, m in zip(bars, methods):
+                base = rate.get((m, thread_counts[0]))
+                here = rate.get((m, threads))
+                if base and here:
+                    ax.annotate(f"×{here / base:.2f}", (bar.get_x() + bar.get_width() / 2, here),
+                                textcoords="offset points", xytext=(0, 2), ha="center", fontsize=7)
+    ax.set_xticks(range(len(methods)))
+    ax.set_xticklabels(methods, rotation=20, ha="right", fontsize=8)
+    ax.set_yscale("log")
+    ax.set_ylabel("pixel-lights per second (median)")
+    ax.set_title(f"Scaling with threads, L = {lights} {kind} lights, {scene} {size[0]}×{size[1]}\n"
+                 f"(×: speed-up over {thread_counts[0]} thread{'s' if thread_counts[0] > 1 else ''})", fontsize=10)
+    ax.grid(True, axis="y", which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out_dir, f"scaling_threads_{scene}_{kind}.png", written)
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description="Draw the benchmark charts from a results CSV.")
+    parser.add_argument("results", help="the CSV the benchmark program wrote")
+    parser.add_argument("--out", default=".", help="folder for the PNG files (default: here)")
+    parser.add_argument("--scene", help="only this scene (default: every scene in the file)")
+    parser.add_argument("--kind", help="only this light kind (default: every kind in the file)")
+    parser.add_argument("--error", default="max_abs_error", choices=sorted(ERROR_METRICS),
+                        help="the error metric of the speed-against-accuracy charts")
+    args = parser.parse_args(argv)
+
+    try:
+        header, rows = read_results(args.results)
+    except ResultsError as e:
+        print(f"plot.py: {e}", file=sys.stderr)
+        return 1
+    os.makedirs(args.out, exist_ok=True)
+    colors = method_colors(rows)
+    written = []
+    groups = sorted({(r["scene"], r["light_kind"]) for r in rows})
+    for scene, kind in groups:
+        if (args.scene and scene != args.scene) or (args.kind and kind != args.kind):
+            continue
+        group = [r for r in rows if r["scene"] == scene and r["light_kind"] == kind]
+        plot_throughput(header, group, scene, kind, colors, args.out, written)
+        plot_error_vs_throughput(group, scene, kind, args.error, colors, args.out, written)
+        plot_resolution_scaling(group, scene, kind, colors, args.out, written)
+        plot_thread_scaling(group, scene, kind, colors, args.out, written)
+    if not written:
+        print(f"plot.py: {args.results}: no rows match the scene and kind asked for", file=sys.stderr)
+        return 1
+    for path in written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,115 @@
+// Benchmarks, charts: bench/plot.py draws every chart from a results file the C++ side wrote.
+//
+// The results here are made up inside the test to exercise the script; they are no measurement.
+#include "bench/csv_writer.h"
+#include "bench/machine.h"
+#include "bench/measurement.h"
+#include "temp_folder.h"
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
+
+using namespace phongcl;
+using namespace phongcl::bench;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Made-up rows: `methods` on point and spot lights, L = 1..64 at 320x240 with 2 threads,
+// plus 1-thread rows and two more frame sizes at L = 16. The first method has no accuracy,
+// as the double reference does not.
+std::string sample_results(const std::vector<std::string>& methods) {
+    MachineDescription machine;
+    machine.cpu_model = "Sample CPU";
+    machine.cpu_cores = 2;
+    machine.fma_peak_gflops = 400;
+    machine.bandwidth_gbs = 60;
+    auto header = header_entries(machine);
+    header.push_back({"flops_per_pixel_light.point", "50"});
+    header.push_back({"bytes_per_pixel", "44"});
+    std::ostringstream out;
+    CsvWriter csv(out, header, measurement_columns());
+    auto add = [&](const std::string& method, std::size_t index, const std::string& kind, int lights, int w, int h,
+                   int threads) {
+        Measurement m;
+        m.scene = "synthetic";
+        m.method = method;
+        m.light_kind = kind;
+        m.lights = lights;
+        m.width = w;
+        m.height = h;
+        m.threads = threads;
+        const double seconds = 1e-3 * double(lights) * double(w * h) / (320.0 * 240.0) / double(index + 1) / threads;
+        m.shade_seconds = summarize({seconds, seconds * 1.1, seconds * 0.95});
+        if (index > 0) {
+            AccuracyMetrics a;
+            a.max_abs_error = index == 1 ? 0.0 : 1e-6 * double(index * index);
+            a.rmse = a.max_abs_error / 3;
+            a.psnr_db = 100;
+            a.differing_8bit_share = 1e-4 * double(index);
+            m.accuracy = a;
+        }
+        csv.write_row(measurement_row(m));
+    };
+    for (std::size_t i = 0; i < methods.size(); ++i) {
+        for (const std::string kind : {"point", "spot"}) {
+            for (int lights = 1; lights <= 64; lights *= 2) add(methods[i], i, kind, lights, 320, 240, 2);
+            add(methods[i], i, kind, 16, 320, 240, 1);
+            add(methods[i], i, kind, 16, 160, 120, 2);
+            add(methods[i], i, kind, 16, 640, 480, 2);
+        }
+    }
+    return out.str();
+}
+
+int run_plot(const fs::path& csv, const fs::path& out_dir) {
+    const std::string command = std::string(PHONGCL_PLOT_SCRIPT) + " '" + csv.string() + "' --out '" +
+                                out_dir.string() + "' > '" + (out_dir / "log.txt").string() + "' 2>&1";
+    fs::create_directories(out_dir);
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+bool nonempty_png(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    char magic[4] = {};
+    in.read(magic, 4);
+    return in && magic[1] == 'P' && magic[2] == 'N' && magic[3] == 'G' && fs::file_size(path) > 1000;
+}
+
+}  // namespace
+
+TEST_CASE("plot.py draws throughput, error-against-speed and scaling charts from a results file", "[bench]") {
+    testing::TempFolder folder;
+    const fs::path csv = folder.write("sample.csv", sample_results({"reference", "exact", "fast_pow", "table_pow"}));
+    const fs::path charts = folder.path / "charts";
+    REQUIRE(run_plot(csv, charts) == 0);
+    for (const char* name : {"throughput_synthetic_point.png", "throughput_synthetic_spot.png",
+                             "error_vs_throughput_synthetic_point_L1.png", "error_vs_throughput_synthetic_point_L64.png",
+                             "scaling_resolution_synthetic_point.png", "scaling_threads_synthetic_spot.png"}) {
+        INFO(name);
+        CHECK(nonempty_png(charts / name));
+    }
+}
+
+TEST_CASE("plot.py draws what it can when methods are missing, and names a bad file", "[bench]") {
+    testing::TempFolder folder;
+    const fs::path one = folder.write("one.csv", sample_results({"reference"}));
+    REQUIRE(run_plot(one, folder.path / "one") == 0);
+    CHECK(nonempty_png(folder.path / "one" / "throughput_synthetic_point.png"));
+    // The reference has no accuracy against itself: no error chart, and no failure for it.
+    CHECK_FALSE(fs::exists(folder.path / "one" / "error_vs_throughput_synthetic_point_L1.png"));
+
+    const fs::path bad = folder.write("bad.csv", "# cpu_model = x\nscene,method\nsynthetic,exact\n");
+    CHECK(run_plot(bad, folder.path / "bad") == 1);
+    std::ifstream log(folder.path / "bad" / "log.txt");
+    const std::string message((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    CHECK(message.find("bad.csv") != std::string::npos);
+    CHECK(message.find("missing columns") != std::string::npos);
+}
