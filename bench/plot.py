@@ -79,9 +79,11 @@ def read_results(path):
                     row[key] = int(text) if key in INTEGER_COLUMNS else float(text)
                 except ValueError:
                     raise ResultsError(f"{path}: measurement {number}: column {key}: '{text}' is not a number")
-        rows.append(row)
+        # A row without a rate (an interrupted measurement) has nothing to draw.
+        if row.get("pixel_lights_per_s") and row["pixel_lights_per_s"] > 0:
+            rows.append(row)
     if not rows:
-        raise ResultsError(f"{path}: a column row but no measurements")
+        raise ResultsError(f"{path}: a column row but no measured rates")
     return header, rows
 
 

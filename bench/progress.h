@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <iostream>
 #include <ostream>
 #include <string>
 
@@ -12,7 +13,7 @@ namespace phongcl::bench {
 // steps grow by powers of two is not estimated by its cheap first steps.
 class ProgressLine {
 public:
-    explicit ProgressLine(double total_work, std::ostream& out);
+    explicit ProgressLine(double total_work, std::ostream& out = std::cerr);
 
     // Adds `work` to what is done and redraws the line with `label` (what just finished).
     void advance(double work, const std::string& label);
