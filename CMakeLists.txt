@@ -52,6 +52,11 @@ add_custom_command(
 add_library(phongcl_core STATIC
     # scene
     # geometry
+    host/geometry/transforms.cpp
+    host/geometry/vertex_normals.cpp
+    host/geometry/primitives.cpp
+    host/geometry/sphere_tessellation.cpp
+    host/geometry/scene_meshes.cpp
     # gbuffer
     # shading
     # OpenCL runtime
@@ -83,6 +88,10 @@ if(PHONGCL_BUILD_TESTS)
     include(Catch)
     add_executable(phongcl_tests
         tests/test_main.cpp
+        tests/test_transforms.cpp
+        tests/test_vertex_normals.cpp
+        tests/test_primitives.cpp
+        tests/test_scene_meshes.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)

@@ -1,0 +1,137 @@
+// Stage 2, geometry: vertex normals for meshes that come without them.
+#include "geometry/vertex_normals.h"
+
+#include <glm/gtc/constants.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace phongcl {
+namespace {
+
+struct FaceNormals {
+    std::vector<glm::dvec3> unit;      // zero for a degenerate face
+    std::vector<glm::dvec3> angles;    // the face's angle at each of its three corners
+    std::vector<bool> degenerate;
+};
+
+bool is_finite(const glm::dvec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// The angle between two edges leaving a corner; atan2 of |a×b| and a·b stays accurate near 0
+// and π, where acos of the normalized dot product loses half its digits.
+double corner_angle(const glm::dvec3& a, const glm::dvec3& b) {
+    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+}
+
+FaceNormals face_normals(const Mesh& mesh) {
+    const std::size_t face_count = mesh.triangles.size();
+    FaceNormals faces;
+    faces.unit.assign(face_count, glm::dvec3(0.0));
+    faces.angles.assign(face_count, glm::dvec3(0.0));
+    faces.degenerate.assign(face_count, true);
+    for (std::size_t f = 0; f < face_count; ++f) {
+        const glm::uvec3 t = mesh.triangles[f];
+        const glm::dvec3 p0(mesh.positions[t.x]), p1(mesh.positions[t.y]), p2(mesh.positions[t.z]);
+        const glm::dvec3 cross = glm::cross(p1 - p0, p2 - p0);
+        const double length = glm::length(cross);
+        if (!(length > 0.0) || !std::isfinite(length) || !is_finite(p0) || !is_finite(p1) || !is_finite(p2))
+            continue;
+        faces.degenerate[f] = false;
+        faces.unit[f] = cross / length;
+        faces.angles[f] = glm::dvec3(corner_angle(p1 - p0, p2 - p0), corner_angle(p2 - p1, p0 - p1),
+                                     corner_angle(p0 - p2, p1 - p2));
+    }
+    return faces;
+}
+
+glm::vec3 unit_or_fallback(const glm::dvec3& sum) {
+    const double length = glm::length(sum);
+    if (!(length > 0.0) || !std::isfinite(length)) return kFallbackNormal;
+    return glm::vec3(sum / length);
+}
+
+void smooth_normals(Mesh& mesh, const FaceNormals& faces) {
+    std::vector<glm::dvec3> sums(mesh.positions.size(), glm::dvec3(0.0));
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+        if (faces.degenerate[f]) continue;
+        const glm::uvec3 t = mesh.triangles[f];
+        for (int k = 0; k < 3; ++k) sums[t[k]] += faces.angles[f][k] * faces.unit[f];
+    }
+    mesh.normals.resize(mesh.positions.size());
+    for (std::size_t v = 0; v < sums.size(); ++v) mesh.normals[v] = unit_or_fallback(sums[v]);
+}
+
+void creased_normals(Mesh& mesh, const FaceNormals& faces, double cos_crease) {
+    const std::size_t vertex_count = mesh.positions.size();
+    // The corners around each vertex, as (face, k) pairs in face order, so every sum below adds
+    // its terms in the same order and corners with the same neighbour set agree bit for bit.
+    std::vector<std::size_t> first(vertex_count + 1, 0);
+    for (const glm::uvec3& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) ++first[t[k] + 1];
+    for (std::size_t v = 0; v < vertex_count; ++v) first[v + 1] += first[v];
+    std::vector<std::size_t> corners(first[vertex_count]);
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+        for (int k = 0; k < 3; ++k) corners[fill[mesh.triangles[f][k]]++] = f * 3 + std::size_t(k);
+
+    std::vector<glm::vec3> normals(vertex_count, kFallbackNormal);
+    std::vector<glm::vec3> corner_normal;
+    std::vector<std::size_t> corner_vertex;  // the vertex each distinct normal of this vertex became
+    std::vector<glm::vec3> distinct;
+    for (std::size_t v = 0; v < vertex_count; ++v) {
+        const std::size_t begin = first[v], end = first[v + 1];
+        glm::dvec3 smooth_sum(0.0);
+        for (std::size_t c = begin; c < end; ++c) {
+            const std::size_t g = corners[c] / 3;
+            if (!faces.degenerate[g]) smooth_sum += faces.angles[g][corners[c] % 3] * faces.unit[g];
+        }
+        const glm::vec3 smooth = unit_or_fallback(smooth_sum);
+
+        distinct.clear();
+        corner_vertex.clear();
+        for (std::size_t c = begin; c < end; ++c) {
+            const std::size_t f = corners[c] / 3;
+            glm::vec3 n = smooth;  // a degenerate face's corner has no normal of its own
+            if (!faces.degenerate[f]) {
+                glm::dvec3 sum(0.0);
+                for (std::size_t d = begin; d < end; ++d) {
+                    const std::size_t g = corners[d] / 3;
+                    if (!faces.degenerate[g] && glm::dot(faces.unit[f], faces.unit[g]) >= cos_crease)
+                        sum += faces.angles[g][corners[d] % 3] * faces.unit[g];
+                }
+                n = unit_or_fallback(sum);
+            }
+            std::size_t which = 0;
+            while (which < distinct.size() && distinct[which] != n) ++which;
+            if (which == distinct.size()) {
+                distinct.push_back(n);
+                if (which == 0) {
+                    corner_vertex.push_back(v);
+                    normals[v] = n;
+                } else {
+                    const glm::vec3 position = mesh.positions[v];
+                    corner_vertex.push_back(mesh.positions.size());
+                    mesh.positions.push_back(position);
+                    normals.push_back(n);
+                }
+            }
+            mesh.triangles[f][int(corners[c] % 3)] = static_cast<std::uint32_t>(corner_vertex[which]);
+        }
+    }
+    mesh.normals = std::move(normals);
+}
+
+}  // namespace
+
+void compute_vertex_normals(Mesh& mesh, float crease_angle_degrees) {
+    const FaceNormals faces = face_normals(mesh);
+    if (crease_angle_degrees >= 180.0f)
+        smooth_normals(mesh, faces);
+    else
+        creased_normals(mesh, faces, std::cos(double(crease_angle_degrees) * glm::pi<double>() / 180.0));
+}
+
+}  // namespace phongcl
