@@ -57,7 +57,11 @@ add_library(phongcl_core STATIC
     host/geometry/primitives.cpp
     host/geometry/sphere_tessellation.cpp
     host/geometry/scene_meshes.cpp
+    host/geometry/view_geometry.cpp
+    host/geometry/clipping.cpp
+    host/geometry/rasterizer.cpp
     # gbuffer
+    host/gbuffer/shading_points.cpp
     # shading
     # OpenCL runtime
     host/cl/runtime.cpp
@@ -92,6 +96,11 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_vertex_normals.cpp
         tests/test_primitives.cpp
         tests/test_scene_meshes.cpp
+        tests/test_clipping.cpp
+        tests/test_raster_coverage.cpp
+        tests/test_raster_interpolation.cpp
+        tests/test_depth_test.cpp
+        tests/test_shading_points.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)

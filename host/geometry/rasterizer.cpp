@@ -1,0 +1,565 @@
+// Stage 3, rasterization: triangles in eye space → visible surface per pixel (a G-buffer or colors).
+#include "geometry/rasterizer.h"
+
+#include "geometry/clipping.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <thread>
+
+namespace phongcl {
+namespace {
+
+constexpr std::int64_t kOne = std::int64_t(1) << kSubpixelBits;  // one pixel in fixed point
+constexpr std::int64_t kHalf = kOne / 2;                          // pixel centers sit at +½
+constexpr int kTilePixels = kTileSize * kTileSize;
+
+// A vertex in window space: x, y in fixed point (row 0 at the top, so y grows downward),
+// z the depth in [0, 1] (glDepthRange(0, 1)), inv_w = 1/w_clip for perspective correction.
+struct WindowVertex {
+    std::int32_t x = 0, y = 0;
+    float z = 0.0f, inv_w = 0.0f;
+};
+
+bool to_window(const glm::vec4& clip, int width, int height, WindowVertex& out) {
+    if (!(clip.w > 0.0f)) return false;
+    const double inv_w = 1.0 / double(clip.w);
+    const double x = (double(clip.x) * inv_w + 1.0) * 0.5 * double(width);
+    const double y = (1.0 - double(clip.y) * inv_w) * 0.5 * double(height);
+    out.x = static_cast<std::int32_t>(std::llround(x * double(kOne)));
+    out.y = static_cast<std::int32_t>(std::llround(y * double(kOne)));
+    out.z = static_cast<float>((double(clip.z) * inv_w + 1.0) * 0.5);
+    out.inv_w = static_cast<float>(inv_w);
+    return true;
+}
+
+// floor(a / b) for b > 0.
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+// A triangle ready to rasterize: vertices ordered so its edge functions are positive inside.
+struct Triangle {
+    std::int32_t x[3], y[3];
+    float z[3];
+    float inv_w[3];
+    float attributes[3][kMaxClipAttributes];
+    std::uint32_t material;
+    std::int32_t px0, py0, px1, py1;  // the pixels whose centers the bounding box holds, clipped to the frame
+    bool front;
+};
+
+// Edge k runs from vertex k+1 to vertex k+2; E_k(P) = (Xb−Xa)(Py−Ya) − (Yb−Ya)(Px−Xa) is
+// twice the area of (a, b, P), so E_k / (E_0 + E_1 + E_2) is P's barycentric weight of vertex k.
+struct Edge {
+    std::int64_t a_x, a_y;  // dE/dPx = −(Yb−Ya), dE/dPy = Xb−Xa, in fixed-point units
+    std::int64_t ax, ay;    // the edge's start
+    bool top_left;
+};
+
+Edge edge(const Triangle& t, int k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    Edge e;
+    e.a_x = -(std::int64_t(t.y[b]) - t.y[a]);
+    e.a_y = std::int64_t(t.x[b]) - t.x[a];
+    e.ax = t.x[a];
+    e.ay = t.y[a];
+    // Top-left rule: a pixel center exactly on an edge belongs to the triangle when the edge is
+    // a left edge (the inside lies toward +x) or a top edge (horizontal, inside below, +y).
+    // The two triangles sharing an edge see opposite gradients, so exactly one of them owns it.
+    e.top_left = e.a_x > 0 || (e.a_x == 0 && e.a_y > 0);
+    return e;
+}
+
+std::int64_t edge_value(const Edge& e, std::int64_t px, std::int64_t py) {
+    return e.a_y * (py - e.ay) + e.a_x * (px - e.ax);
+}
+
+enum class Mode { gbuffer, vertex_colors, face_colors };
+
+struct Inputs {
+    Mode mode = Mode::gbuffer;
+    const ViewGeometry* view = nullptr;
+    const VertexShadingPoints* vertices = nullptr;
+    const FaceShadingPoints* faces = nullptr;
+    const ShadedImage* colors = nullptr;
+};
+
+int attribute_count(Mode mode) {
+    switch (mode) {
+        case Mode::gbuffer: return 6;        // position, normal
+        case Mode::vertex_colors: return 6;  // front color, back color
+        default: return 0;                   // a face's color is constant: nothing to clip or interpolate
+    }
+}
+
+template <class F>
+void run_on_threads(int threads, const F& work) {
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+    auto guarded = [&](int t) {
+        try {
+            work(t);
+        } catch (...) {
+            errors[std::size_t(t)] = std::current_exception();
+        }
+    };
+    std::vector<std::thread> helpers;
+    int started = 1;
+    try {
+        for (; started < threads; ++started) helpers.emplace_back(guarded, started);
+    } catch (const std::system_error&) {
+        // No thread to be had: the caller's thread does the rest of the shares itself.
+    }
+    guarded(0);
+    for (int t = started; t < threads; ++t) guarded(t);
+    for (std::thread& h : helpers) h.join();
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
+
+struct Rasterizer::Scratch {
+    std::vector<std::vector<glm::vec4>> clip;           // per object, per vertex
+    std::vector<std::vector<unsigned>> outcode;
+    std::vector<std::vector<WindowVertex>> window;      // valid where the outcode has no clip plane
+    std::vector<std::vector<Triangle>> triangles;       // per setup thread, in submission order
+    std::vector<std::vector<std::vector<std::uint32_t>>> bins;  // per setup thread, per tile
+};
+
+namespace {
+
+struct Frame {
+    const Inputs& in;
+    Rasterizer::Scratch& scratch;
+    int width, height;
+    int tiles_x, tiles_y;
+    FragmentCounts* counts;
+};
+
+void load_attributes(const Inputs& in, std::size_t o, std::size_t t, int corner, float* out) {
+    const ViewObject& object = in.view->objects[o];
+    if (in.mode == Mode::gbuffer) {
+        const std::uint32_t v = object.mesh->triangles[t][corner];
+        const glm::vec3 p = object.pos_view[v], n = object.normal_view[v];
+        out[0] = p.x, out[1] = p.y, out[2] = p.z, out[3] = n.x, out[4] = n.y, out[5] = n.z;
+    } else if (in.mode == Mode::vertex_colors) {
+        const ShadedImage& c = *in.colors;
+        const std::uint32_t front = in.vertices->front_corners[o][t][corner];
+        const auto& back_corners = in.vertices->back_corners[o];
+        const std::uint32_t back = back_corners.empty() ? front : back_corners[t][corner];
+        out[0] = c.red[front], out[1] = c.green[front], out[2] = c.blue[front];
+        out[3] = c.red[back], out[4] = c.green[back], out[5] = c.blue[back];
+    }
+}
+
+// What depends on the facing, once it is known.
+void finish_attributes(const Inputs& in, std::size_t o, std::size_t t, Triangle& tri) {
+    if (in.mode == Mode::gbuffer) {
+        if (!tri.front && in.view->two_side)
+            for (auto& a : tri.attributes) a[3] = -a[3], a[4] = -a[4], a[5] = -a[5];
+    } else if (in.mode == Mode::vertex_colors) {
+        if (!tri.front)
+            for (auto& a : tri.attributes) a[0] = a[3], a[1] = a[4], a[2] = a[5];
+    } else {
+        const std::size_t point = in.faces->first_face[o] + t;
+        tri.attributes[0][0] = in.colors->red[point];
+        tri.attributes[0][1] = in.colors->green[point];
+        tri.attributes[0][2] = in.colors->blue[point];
+    }
+}
+
+bool culled(CullFace cull, bool front) {
+    return (cull == CullFace::back && !front) || (cull == CullFace::front && front);
+}
+
+// Twice the signed area in window space; negative = counter-clockwise as seen on screen
+// (y grows downward here), which is OpenGL's front face.
+std::int64_t signed_area(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c) {
+    return (std::int64_t(b.x) - a.x) * (std::int64_t(c.y) - a.y) - (std::int64_t(b.y) - a.y) * (std::int64_t(c.x) - a.x);
+}
+
+// Sets up one triangle and bins it. `facing` is −1 to take the facing from this triangle, or the
+// facing (0 back, 1 front) of the clipped polygon it was cut from.
+void emit(Frame& f, int setup_thread, std::size_t o, std::size_t t, const WindowVertex* v[3], const float* attributes[3],
+          int facing) {
+    const ViewObject& object = f.in.view->objects[o];
+    const std::int64_t area = signed_area(*v[0], *v[1], *v[2]);
+    if (area == 0) return;
+    const bool counter_clockwise = area < 0;
+    const bool front = counter_clockwise != object.mirrored;
+    if (facing >= 0 && front != (facing == 1)) return;  // a sliver that snapping turned over
+    if (facing < 0 && culled(object.cull, front)) return;
+
+    const int order[3] = {0, counter_clockwise ? 2 : 1, counter_clockwise ? 1 : 2};
+    std::int64_t min_x = INT64_MAX, min_y = INT64_MAX, max_x = INT64_MIN, max_y = INT64_MIN;
+    for (int k = 0; k < 3; ++k) {
+        min_x = std::min<std::int64_t>(min_x, v[k]->x), max_x = std::max<std::int64_t>(max_x, v[k]->x);
+        min_y = std::min<std::int64_t>(min_y, v[k]->y), max_y = std::max<std::int64_t>(max_y, v[k]->y);
+    }
+    // The pixels whose centers x·one + ½ lie in [min, max].
+    const std::int64_t px0 = std::max<std::int64_t>(0, floor_div(min_x - kHalf + kOne - 1, kOne));
+    const std::int64_t py0 = std::max<std::int64_t>(0, floor_div(min_y - kHalf + kOne - 1, kOne));
+    const std::int64_t px1 = std::min<std::int64_t>(f.width - 1, floor_div(max_x - kHalf, kOne));
+    const std::int64_t py1 = std::min<std::int64_t>(f.height - 1, floor_div(max_y - kHalf, kOne));
+    if (px0 > px1 || py0 > py1) return;
+
+    auto& triangles = f.scratch.triangles[std::size_t(setup_thread)];
+    const auto index = static_cast<std::uint32_t>(triangles.size());
+    Triangle& tri = triangles.emplace_back();
+    const int count = attribute_count(f.in.mode);
+    for (int k = 0; k < 3; ++k) {
+        const WindowVertex& w = *v[order[k]];
+        tri.x[k] = w.x, tri.y[k] = w.y, tri.z[k] = w.z, tri.inv_w[k] = w.inv_w;
+        for (int j = 0; j < count; ++j) tri.attributes[k][j] = attributes[order[k]][j];
+    }
+    tri.material = object.triangle_material(t);
+    tri.px0 = std::int32_t(px0), tri.py0 = std::int32_t(py0), tri.px1 = std::int32_t(px1), tri.py1 = std::int32_t(py1);
+    tri.front = front;
+    finish_attributes(f.in, o, t, tri);
+
+    auto& bins = f.scratch.bins[std::size_t(setup_thread)];
+    for (std::int64_t ty = py0 / kTileSize; ty <= py1 / kTileSize; ++ty)
+        for (std::int64_t tx = px0 / kTileSize; tx <= px1 / kTileSize; ++tx)
+            bins[std::size_t(ty * f.tiles_x + tx)].push_back(index);
+}
+
+void clip_and_emit(Frame& f, int setup_thread, std::size_t o, std::size_t t, unsigned planes) {
+    const ViewObject& object = f.in.view->objects[o];
+    const glm::uvec3 tri = object.mesh->triangles[t];
+    const int count = attribute_count(f.in.mode);
+    ClipVertex corners[3];
+    for (int k = 0; k < 3; ++k) {
+        corners[k].clip = f.scratch.clip[o][tri[k]];
+        corners[k].attributes.fill(0.0f);
+        load_attributes(f.in, o, t, k, corners[k].attributes.data());
+    }
+    ClipPolygon polygon;
+    const int n = clip_triangle(corners[0], corners[1], corners[2], planes, count, polygon);
+    if (n == 0) return;
+    WindowVertex window[kMaxClipVertices];
+    for (int i = 0; i < n; ++i)
+        if (!to_window(polygon[std::size_t(i)].clip, f.width, f.height, window[i])) return;
+    // The polygon's facing, from its whole area (as OpenGL defines it for clipped polygons).
+    std::int64_t area = 0;
+    for (int i = 1; i + 1 < n; ++i) area += signed_area(window[0], window[i], window[i + 1]);
+    if (area == 0) return;
+    const bool front = (area < 0) != object.mirrored;
+    if (culled(object.cull, front)) return;
+    for (int i = 1; i + 1 < n; ++i) {
+        const WindowVertex* v[3] = {&window[0], &window[i], &window[i + 1]};
+        const float* a[3] = {polygon[0].attributes.data(), polygon[std::size_t(i)].attributes.data(),
+                             polygon[std::size_t(i + 1)].attributes.data()};
+        emit(f, setup_thread, o, t, v, a, front ? 1 : 0);
+    }
+}
+
+void setup_triangles(Frame& f, int setup_thread, std::size_t begin, std::size_t end,
+                     const std::vector<std::size_t>& first_triangle) {
+    const auto& objects = f.in.view->objects;
+    std::size_t o = std::size_t(std::upper_bound(first_triangle.begin(), first_triangle.end(), begin) -
+                                first_triangle.begin()) - 1;
+    for (std::size_t g = begin; g < end; ++g) {
+        while (g >= first_triangle[o + 1]) ++o;
+        const std::size_t t = g - first_triangle[o];
+        const glm::uvec3 tri = objects[o].mesh->triangles[t];
+        const auto& outcode = f.scratch.outcode[o];
+        const unsigned c0 = outcode[tri.x], c1 = outcode[tri.y], c2 = outcode[tri.z];
+        if (c0 & c1 & c2) continue;  // all three beyond one plane or one side of the viewport
+        const unsigned planes = (c0 | c1 | c2) & kClipPlanes;
+        if (planes) {
+            clip_and_emit(f, setup_thread, o, t, planes);
+            continue;
+        }
+        const auto& window = f.scratch.window[o];
+        const WindowVertex* v[3] = {&window[tri.x], &window[tri.y], &window[tri.z]};
+        float attributes[3][kMaxClipAttributes];
+        for (int k = 0; k < 3; ++k) load_attributes(f.in, o, t, k, attributes[k]);
+        const float* a[3] = {attributes[0], attributes[1], attributes[2]};
+        emit(f, setup_thread, o, t, v, a, -1);
+    }
+}
+
+struct Tile {
+    int x0, y0, x1, y1;  // inclusive pixel bounds, inside the frame
+};
+
+struct TileBuffers {
+    std::vector<float> depth = std::vector<float>(kTilePixels);
+    std::vector<const Triangle*> owner = std::vector<const Triangle*>(kTilePixels);
+};
+
+template <bool kCount>
+void rasterize_in_tile(const Triangle& t, const Tile& tile, TileBuffers& buffers, FragmentCounts* counts, int width) {
+    const int x0 = std::max(t.px0, tile.x0), x1 = std::min(t.px1, tile.x1);
+    const int y0 = std::max(t.py0, tile.y0), y1 = std::min(t.py1, tile.y1);
+    if (x0 > x1 || y0 > y1) return;
+    const std::int64_t px = x0 * kOne + kHalf, py = y0 * kOne + kHalf;
+    std::int64_t row[3], step_x[3], step_y[3];
+    for (int k = 0; k < 3; ++k) {
+        const Edge e = edge(t, k);
+        // Integer edge values: E ≥ 1 on the inside, E = 0 on the edge; subtracting 1 on edges
+        // that are not top-left makes "E ≥ 0" the whole fill rule.
+        row[k] = edge_value(e, px, py) - (e.top_left ? 0 : 1);
+        step_x[k] = e.a_x * kOne;
+        step_y[k] = e.a_y * kOne;
+    }
+    // Depth is affine in window space: z = z0 + λ1 (z1 − z0) + λ2 (z2 − z0), λk = E_k / area.
+    const std::int64_t area = (std::int64_t(t.x[1]) - t.x[0]) * (std::int64_t(t.y[2]) - t.y[0]) -
+                              (std::int64_t(t.y[1]) - t.y[0]) * (std::int64_t(t.x[2]) - t.x[0]);
+    const float inv_area = 1.0f / float(area);
+    const float dz1 = (t.z[1] - t.z[0]) * inv_area, dz2 = (t.z[2] - t.z[0]) * inv_area;
+    for (int y = y0; y <= y1; ++y) {
+        std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+        float* depth = buffers.depth.data() + (y - tile.y0) * kTileSize - tile.x0;
+        const Triangle** owner = buffers.owner.data() + (y - tile.y0) * kTileSize - tile.x0;
+        bool entered = false;
+        for (int x = x0; x <= x1; ++x) {
+            if ((e0 | e1 | e2) >= 0) {
+                entered = true;
+                const float z = t.z[0] + float(e1) * dz1 + float(e2) * dz2;
+                if (kCount) {
+                    auto& plane = t.front ? counts->front : counts->back;
+                    ++plane[std::size_t(y) * std::size_t(width) + std::size_t(x)];
+                }
+                if (z < depth[x]) {  // GL_LESS: an equal depth keeps the triangle drawn first
+                    depth[x] = z;
+                    owner[x] = &t;
+                }
+            } else if (entered) {
+                break;  // a triangle is convex: its span on a row ends once left
+            }
+            e0 += step_x[0], e1 += step_x[1], e2 += step_x[2];
+        }
+        row[0] += step_y[0], row[1] += step_y[1], row[2] += step_y[2];
+    }
+}
+
+// The perspective-correct weights of the three vertices at the center of pixel (x, y):
+// b_k = (λ_k / w_k) / Σ (λ_j / w_j), from exact integer edge values, so they never leave [0, 1].
+void perspective_weights(const Triangle& t, int x, int y, float b[3]) {
+    const std::int64_t px = x * kOne + kHalf, py = y * kOne + kHalf;
+    float sum = 0.0f;
+    for (int k = 0; k < 3; ++k) {
+        b[k] = float(edge_value(edge(t, k), px, py)) * t.inv_w[k];
+        sum += b[k];
+    }
+    const float inv_sum = 1.0f / sum;
+    for (int k = 0; k < 3; ++k) b[k] *= inv_sum;
+}
+
+float interpolate(const Triangle& t, const float b[3], int j) {
+    return b[0] * t.attributes[0][j] + b[1] * t.attributes[1][j] + b[2] * t.attributes[2][j];
+}
+
+void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out) {
+    for (int y = tile.y0; y <= tile.y1; ++y)
+        for (int x = tile.x0; x <= tile.x1; ++x) {
+            const Triangle* t = buffers.owner[std::size_t((y - tile.y0) * kTileSize + (x - tile.x0))];
+            const std::size_t i = std::size_t(y) * std::size_t(out.width) + std::size_t(x);
+            if (!t) {
+                out.pos_x[i] = out.pos_y[i] = out.pos_z[i] = 0.0f;
+                out.normal_x[i] = out.normal_y[i] = out.normal_z[i] = 0.0f;
+                out.material[i] = PHONGCL_BACKGROUND;
+                continue;
+            }
+            float b[3];
+            perspective_weights(*t, x, y, b);
+            out.pos_x[i] = interpolate(*t, b, 0);
+            out.pos_y[i] = interpolate(*t, b, 1);
+            out.pos_z[i] = interpolate(*t, b, 2);
+            out.normal_x[i] = interpolate(*t, b, 3);
+            out.normal_y[i] = interpolate(*t, b, 4);
+            out.normal_z[i] = interpolate(*t, b, 5);
+            out.material[i] = t->material;
+        }
+}
+
+void resolve_colors(const Tile& tile, const TileBuffers& buffers, bool per_face, const glm::vec3& background,
+                    ColorFrame& out) {
+    for (int y = tile.y0; y <= tile.y1; ++y)
+        for (int x = tile.x0; x <= tile.x1; ++x) {
+            const Triangle* t = buffers.owner[std::size_t((y - tile.y0) * kTileSize + (x - tile.x0))];
+            const std::size_t i = std::size_t(y) * std::size_t(out.width) + std::size_t(x);
+            glm::vec3 color = background;
+            if (t && per_face) {
+                color = glm::vec3(t->attributes[0][0], t->attributes[0][1], t->attributes[0][2]);
+            } else if (t) {
+                float b[3];
+                perspective_weights(*t, x, y, b);
+                color = glm::vec3(interpolate(*t, b, 0), interpolate(*t, b, 1), interpolate(*t, b, 2));
+            }
+            out.red[i] = color.r;
+            out.green[i] = color.g;
+            out.blue[i] = color.b;
+            out.covered[i] = t ? 1 : 0;
+        }
+}
+
+int thread_count(const RasterOptions& options) {
+    if (options.threads > 0) return std::min(options.threads, 256);
+    return std::max(1, std::min(int(std::thread::hardware_concurrency()), 256));
+}
+
+void check_frame(const ViewGeometry& view) {
+    if (view.width <= 0 || view.height <= 0 || view.width > kMaxImageSide || view.height > kMaxImageSide)
+        throw std::invalid_argument("rasterizer: image size " + std::to_string(view.width) + "x" +
+                                    std::to_string(view.height) + " outside [1, " + std::to_string(kMaxImageSide) + "]");
+}
+
+// The whole frame; `resolve(tile, buffers)` writes a finished tile's pixels.
+template <class Resolve>
+void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& options, const Resolve& resolve) {
+    const ViewGeometry& view = *in.view;
+    check_frame(view);
+    const int threads = thread_count(options);
+    Frame f{in, scratch, view.width, view.height, (view.width + kTileSize - 1) / kTileSize,
+            (view.height + kTileSize - 1) / kTileSize, options.fragment_counts};
+    if (f.counts) {
+        f.counts->width = view.width;
+        f.counts->height = view.height;
+        f.counts->front.assign(std::size_t(view.width) * std::size_t(view.height), 0);
+        f.counts->back.assign(std::size_t(view.width) * std::size_t(view.height), 0);
+    }
+
+    const std::size_t object_count = view.objects.size();
+    std::vector<std::size_t> first_vertex(object_count + 1, 0), first_triangle(object_count + 1, 0);
+    for (std::size_t o = 0; o < object_count; ++o) {
+        first_vertex[o + 1] = first_vertex[o] + view.objects[o].pos_view.size();
+        first_triangle[o + 1] = first_triangle[o] + view.objects[o].mesh->triangles.size();
+    }
+    scratch.clip.resize(object_count);
+    scratch.outcode.resize(object_count);
+    scratch.window.resize(object_count);
+    for (std::size_t o = 0; o < object_count; ++o) {
+        const std::size_t n = view.objects[o].pos_view.size();
+        scratch.clip[o].resize(n);
+        scratch.outcode[o].resize(n);
+        scratch.window[o].resize(n);
+    }
+    const glm::mat4 clip_from_view = view.camera.clip_from_view;
+    run_on_threads(threads, [&](int thread) {
+        const std::size_t total = first_vertex[object_count];
+        const std::size_t begin = total * std::size_t(thread) / std::size_t(threads);
+        const std::size_t end = total * std::size_t(thread + 1) / std::size_t(threads);
+        for (std::size_t o = 0; o < object_count; ++o) {
+            const std::size_t lo = std::max(begin, first_vertex[o]), hi = std::min(end, first_vertex[o + 1]);
+            for (std::size_t g = lo; g < hi; ++g) {
+                const std::size_t v = g - first_vertex[o];
+                const glm::vec4 clip = clip_from_view * glm::vec4(view.objects[o].pos_view[v], 1.0f);
+                unsigned code = clip_outcode(clip);
+                if (!(code & kClipPlanes) && !to_window(clip, f.width, f.height, scratch.window[o][v]))
+                    code |= kClipNear;  // w ≤ 0 inside every plane: only a degenerate projection; clipping drops it
+                scratch.clip[o][v] = clip;
+                scratch.outcode[o][v] = code;
+            }
+        }
+    });
+
+    const std::size_t tile_count = std::size_t(f.tiles_x) * std::size_t(f.tiles_y);
+    scratch.triangles.resize(std::size_t(threads));
+    scratch.bins.resize(std::size_t(threads));
+    for (int s = 0; s < threads; ++s) {
+        scratch.triangles[std::size_t(s)].clear();
+        auto& bins = scratch.bins[std::size_t(s)];
+        bins.resize(tile_count);
+        for (auto& bin : bins) bin.clear();
+    }
+    run_on_threads(threads, [&](int thread) {
+        const std::size_t total = first_triangle[object_count];
+        setup_triangles(f, thread, total * std::size_t(thread) / std::size_t(threads),
+                        total * std::size_t(thread + 1) / std::size_t(threads), first_triangle);
+    });
+
+    std::atomic<std::size_t> next_tile{0};
+    run_on_threads(threads, [&](int) {
+        TileBuffers buffers;
+        for (std::size_t i = next_tile++; i < tile_count; i = next_tile++) {
+            const int tx = int(i % std::size_t(f.tiles_x)), ty = int(i / std::size_t(f.tiles_x));
+            const Tile tile{tx * kTileSize, ty * kTileSize, std::min(f.width, (tx + 1) * kTileSize) - 1,
+                            std::min(f.height, (ty + 1) * kTileSize) - 1};
+            std::fill(buffers.depth.begin(), buffers.depth.end(), 1.0f);
+            std::fill(buffers.owner.begin(), buffers.owner.end(), nullptr);
+            for (int s = 0; s < threads; ++s) {
+                const auto& triangles = scratch.triangles[std::size_t(s)];
+                for (std::uint32_t index : scratch.bins[std::size_t(s)][i]) {
+                    if (f.counts)
+                        rasterize_in_tile<true>(triangles[index], tile, buffers, f.counts, f.width);
+                    else
+                        rasterize_in_tile<false>(triangles[index], tile, buffers, nullptr, f.width);
+                }
+            }
+            resolve(tile, buffers);
+        }
+    });
+}
+
+void check_colors(const ShadedImage& colors, std::size_t points, const char* what) {
+    if (colors.red.size() != points || colors.green.size() != points || colors.blue.size() != points)
+        throw std::invalid_argument(std::string("rasterizer: ") + what + " colors must have one entry per point (" +
+                                    std::to_string(points) + ")");
+}
+
+}  // namespace
+
+Rasterizer::Rasterizer() : scratch_(std::make_unique<Scratch>()) {}
+Rasterizer::~Rasterizer() = default;
+
+void Rasterizer::draw_gbuffer(const ViewGeometry& view, GBuffer& out, const RasterOptions& options) {
+    check_frame(view);
+    if (out.width != view.width || out.height != view.height || out.material.size() != out.pixel_count())
+        out.resize(view.width, view.height);
+    Inputs in;
+    in.mode = Mode::gbuffer;
+    in.view = &view;
+    draw(in, *scratch_, options, [&](const Tile& tile, const TileBuffers& buffers) { resolve_gbuffer(tile, buffers, out); });
+}
+
+void Rasterizer::draw_vertex_colors(const ViewGeometry& view, const VertexShadingPoints& vertices,
+                                    const ShadedImage& colors, const glm::vec3& background, ColorFrame& out,
+                                    const RasterOptions& options) {
+    check_frame(view);
+    check_colors(colors, vertices.points.pixel_count(), "vertex");
+    if (vertices.front_corners.size() != view.objects.size() || vertices.back_corners.size() != view.objects.size())
+        throw std::invalid_argument("rasterizer: vertex points were packed for another view");
+    if (out.width != view.width || out.height != view.height || out.covered.size() != out.pixel_count())
+        out.resize(view.width, view.height);
+    Inputs in;
+    in.mode = Mode::vertex_colors;
+    in.view = &view;
+    in.vertices = &vertices;
+    in.colors = &colors;
+    draw(in, *scratch_, options,
+         [&](const Tile& tile, const TileBuffers& buffers) { resolve_colors(tile, buffers, false, background, out); });
+}
+
+void Rasterizer::draw_face_colors(const ViewGeometry& view, const FaceShadingPoints& faces, const ShadedImage& colors,
+                                  const glm::vec3& background, ColorFrame& out, const RasterOptions& options) {
+    check_frame(view);
+    check_colors(colors, faces.points.pixel_count(), "face");
+    if (faces.first_face.size() != view.objects.size())
+        throw std::invalid_argument("rasterizer: face points were packed for another view");
+    if (out.width != view.width || out.height != view.height || out.covered.size() != out.pixel_count())
+        out.resize(view.width, view.height);
+    Inputs in;
+    in.mode = Mode::face_colors;
+    in.view = &view;
+    in.faces = &faces;
+    in.colors = &colors;
+    draw(in, *scratch_, options,
+         [&](const Tile& tile, const TileBuffers& buffers) { resolve_colors(tile, buffers, true, background, out); });
+}
+
+GBuffer rasterize_gbuffer(const ViewGeometry& view, const RasterOptions& options) {
+    GBuffer out;
+    Rasterizer rasterizer;
+    rasterizer.draw_gbuffer(view, out, options);
+    return out;
+}
+
+}  // namespace phongcl

@@ -1,0 +1,82 @@
+// Stage 3, rasterization: triangles in eye space → visible surface per pixel (a G-buffer or colors).
+//
+// The stages, per frame (details in README.md, "The pipeline"):
+//  1. vertices: clip = clip_from_view · pos_view, outcodes, window coordinates snapped to
+//     fixed point with kSubpixelBits fractional bits (one snap per vertex, so shared edges match);
+//  2. triangles: dropped when all three vertices lie beyond one plane; clipped in homogeneous
+//     space (geometry/clipping.h) against near, far and the guard band when they cross one;
+//     culled by facing (counter-clockwise in the window, as glFrontFace(GL_CCW), after undoing a
+//     mirroring transform); binned into kTileSize² tiles, split across threads in order;
+//  3. tiles, spread over the threads: integer edge functions at pixel centers (x+½, y+½) with
+//     the top-left fill rule, the depth test GL_LESS against a depth buffer cleared to 1 (the
+//     first triangle drawn wins a tie), then each pixel's winner is interpolated perspective-
+//     correctly (attribute/w and 1/w) and written out; every pixel of the frame is written, so
+//     the output needs no clearing.
+// Results do not depend on the thread count: triangles reach each tile in submission order.
+#pragma once
+
+#include "gbuffer/gbuffer.h"
+#include "gbuffer/shading_points.h"
+#include "geometry/color_frame.h"
+#include "geometry/view_geometry.h"
+#include "shading/shaded_image.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace phongcl {
+
+inline constexpr int kSubpixelBits = 8;
+inline constexpr int kTileSize = 64;
+// The largest image side: keeps window coordinates (≤ 4.5 × the side, see clipping.h) and the
+// edge functions' products inside 64-bit integers with room to spare.
+inline constexpr int kMaxImageSide = 32768;
+
+// A test and debugging hook: how many fragments each pixel received, before the depth test,
+// from front-facing and from back-facing triangles (culled ones generate none).
+struct FragmentCounts {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint32_t> front, back;  // row-major, row 0 at the top
+};
+
+struct RasterOptions {
+    int threads = 0;                            // 0: std::thread::hardware_concurrency()
+    FragmentCounts* fragment_counts = nullptr;  // filled when given
+};
+
+// Holds scratch memory between frames; one Rasterizer per thread of the caller.
+class Rasterizer {
+public:
+    Rasterizer();
+    ~Rasterizer();
+    Rasterizer(const Rasterizer&) = delete;
+    Rasterizer& operator=(const Rasterizer&) = delete;
+
+    // Per-pixel shading: writes every pixel of `out` (resized to the view when it differs):
+    // eye-space position, the interpolated (not unit) normal, flipped on a kept back face when
+    // view.two_side, and the triangle's material; background pixels get PHONGCL_BACKGROUND and
+    // zero position and normal.
+    void draw_gbuffer(const ViewGeometry& view, GBuffer& out, const RasterOptions& options = {});
+
+    // Gouraud: colors.red/green/blue[k] is the color of point k of `vertices` (the `color`
+    // planes of Shader::shade on vertices.points). Each triangle interpolates its corners'
+    // colors perspective-correctly; a kept back face uses its back_corners when the object has them.
+    void draw_vertex_colors(const ViewGeometry& view, const VertexShadingPoints& vertices, const ShadedImage& colors,
+                            const glm::vec3& background, ColorFrame& out, const RasterOptions& options = {});
+
+    // Flat: each triangle is filled with the color of its point in `faces` (colors as above).
+    void draw_face_colors(const ViewGeometry& view, const FaceShadingPoints& faces, const ShadedImage& colors,
+                          const glm::vec3& background, ColorFrame& out, const RasterOptions& options = {});
+
+    struct Scratch;
+
+private:
+    std::unique_ptr<Scratch> scratch_;
+};
+
+// One frame with a temporary Rasterizer.
+GBuffer rasterize_gbuffer(const ViewGeometry& view, const RasterOptions& options = {});
+
+}  // namespace phongcl
