@@ -62,6 +62,7 @@ add_library(phongcl_core STATIC
     host/geometry/rasterizer.cpp
     # gbuffer
     host/gbuffer/shading_points.cpp
+    host/gbuffer/gbuffer_exr.cpp
     # shading
     # OpenCL runtime
     host/cl/runtime.cpp
@@ -101,6 +102,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_raster_interpolation.cpp
         tests/test_depth_test.cpp
         tests/test_shading_points.cpp
+        tests/test_gbuffer_exr.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)

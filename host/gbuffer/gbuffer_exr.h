@@ -1,0 +1,36 @@
+// Stage 3, the G-buffer: saved to and loaded from one multi-channel OpenEXR file.
+//
+// The file is a public interface (other tools may write one for `phongcl shade`):
+//   channels  P.X P.Y P.Z  FLOAT  eye-space position
+//             N.X N.Y N.Z  FLOAT  eye-space normal, interpolated, not unit
+//             material     UINT   index into the scene's material table; 4294967295 on background
+//             mask         FLOAT  1 where a surface covers the pixel, 0 for background
+//   header    phongcl:view_from_world  m44f  world → eye space, as OpenGL lays it out
+//             phongcl:clip_from_view   m44f  eye → clip space (the projection), the same way
+//             phongcl:near, phongcl:far float eye-space distances of the near and far planes
+//   Matrices are the 16 floats in GLM/OpenGL (column-major) order, which is also Imath's
+//   row-vector layout of the same transform. Row 0 of the image is its top row; zip compression.
+#pragma once
+
+#include "gbuffer/gbuffer.h"
+#include "geometry/transforms.h"
+
+#include <filesystem>
+
+namespace phongcl {
+
+struct GBufferFile {
+    GBuffer gbuffer;
+    CameraTransforms camera;  // orthographic is read back from the projection's last row
+};
+
+// Writes `path` by way of a temporary file in the same folder, renamed into place, so a failed
+// write leaves no half-written file. Throws std::runtime_error naming the file when it cannot.
+void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& gbuffer, const CameraTransforms& camera);
+
+// Reads a file saved by save_gbuffer_exr or by another tool following the layout above. Throws
+// InputError naming the file and the channel or attribute that is missing or of the wrong type,
+// or the first pixel whose mask says covered while its material says background.
+GBufferFile load_gbuffer_exr(const std::filesystem::path& path);
+
+}  // namespace phongcl
