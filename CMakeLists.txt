@@ -115,4 +115,8 @@ endif()
 
 ######## Benchmarks
 if(PHONGCL_BUILD_BENCH)
+    add_executable(phongcl_bench_raster bench/bench_raster.cpp)
+    target_include_directories(phongcl_bench_raster PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+    target_link_libraries(phongcl_bench_raster PRIVATE phongcl_core phongcl_warnings)
+    target_compile_definitions(phongcl_bench_raster PRIVATE PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes")
 endif()

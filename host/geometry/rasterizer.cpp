@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
@@ -442,6 +443,11 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
         scratch.outcode[o].resize(n);
         scratch.window[o].resize(n);
     }
+    using Clock = std::chrono::steady_clock;
+    const auto seconds_since = [](Clock::time_point start) {
+        return std::chrono::duration<double>(Clock::now() - start).count();
+    };
+    auto start = Clock::now();
     const glm::mat4 clip_from_view = view.camera.clip_from_view;
     run_on_threads(threads, [&](int thread) {
         const std::size_t total = first_vertex[object_count];
@@ -461,6 +467,9 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
         }
     });
 
+    if (options.stats) options.stats->vertex_seconds = seconds_since(start);
+
+    start = Clock::now();
     const std::size_t tile_count = std::size_t(f.tiles_x) * std::size_t(f.tiles_y);
     scratch.triangles.resize(std::size_t(threads));
     scratch.bins.resize(std::size_t(threads));
@@ -476,6 +485,16 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
                         total * std::size_t(thread + 1) / std::size_t(threads), first_triangle);
     });
 
+    if (options.stats) {
+        options.stats->setup_seconds = seconds_since(start);
+        options.stats->triangles = options.stats->bin_entries = 0;
+        for (int s = 0; s < threads; ++s) {
+            options.stats->triangles += scratch.triangles[std::size_t(s)].size();
+            for (const auto& bin : scratch.bins[std::size_t(s)]) options.stats->bin_entries += bin.size();
+        }
+    }
+
+    start = Clock::now();
     std::atomic<std::size_t> next_tile{0};
     run_on_threads(threads, [&](int) {
         TileBuffers buffers;
@@ -497,6 +516,7 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
             resolve(tile, buffers);
         }
     });
+    if (options.stats) options.stats->tile_seconds = seconds_since(start);
 }
 
 void check_colors(const ShadedImage& colors, std::size_t points, const char* what) {

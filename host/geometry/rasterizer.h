@@ -41,9 +41,19 @@ struct FragmentCounts {
     std::vector<std::uint32_t> front, back;  // row-major, row 0 at the top
 };
 
+// A benchmarking hook: where one frame's time went.
+struct RasterStats {
+    double vertex_seconds = 0.0;  // clip coordinates, outcodes, window coordinates
+    double setup_seconds = 0.0;   // clipping, culling, triangle setup, binning
+    double tile_seconds = 0.0;    // edge functions, depth test, resolve into the output
+    std::size_t triangles = 0;    // set up and binned (after culling and clipping)
+    std::size_t bin_entries = 0;  // triangle-tile pairs
+};
+
 struct RasterOptions {
     int threads = 0;                            // 0: std::thread::hardware_concurrency()
     FragmentCounts* fragment_counts = nullptr;  // filled when given
+    RasterStats* stats = nullptr;               // filled when given
 };
 
 // Holds scratch memory between frames; one Rasterizer per thread of the caller.
