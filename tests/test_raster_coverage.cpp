@@ -10,6 +10,7 @@
 #include <glm/gtc/constants.hpp>
 
 #include <cstring>
+#include <limits>
 #include <map>
 #include <random>
 #include <utility>
@@ -319,4 +320,25 @@ TEST_CASE("A mirroring transform keeps outward faces in front", "[raster]") {
         REQUIRE(glm::dot(n, -pos) > 0.0f);
     }
     REQUIRE(covered > 100);
+}
+
+TEST_CASE("Triangles touching a non-finite vertex are dropped and nothing else changes", "[raster]") {
+    Scene scene = camera_scene(48, 48);
+    scene.objects.push_back(object_with(CullFace::none));
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const Mesh clean = triangle_mesh({{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, {{0, 1, 2}, {0, 2, 3}});
+    Mesh dirty = clean;
+    dirty.positions.push_back({nan, 0, 0});
+    dirty.positions.push_back({0, inf, 0});
+    dirty.normals.resize(dirty.positions.size(), glm::vec3(0, 0, 1));
+    dirty.triangles.push_back({0, 4, 2});
+    dirty.triangles.push_back({5, 1, 3});
+    const Drawn a = draw(scene, {clean}), b = draw(scene, {dirty});
+    REQUIRE(covered_count(a.gbuffer) > 100);
+    REQUIRE(a.gbuffer.material == b.gbuffer.material);
+    REQUIRE(std::memcmp(a.gbuffer.pos_z.data(), b.gbuffer.pos_z.data(), a.gbuffer.pixel_count() * 4) == 0);
+    for (std::size_t i = 0; i < b.gbuffer.pixel_count(); ++i) {
+        REQUIRE(std::isfinite(b.gbuffer.pos_x[i]));
+        REQUIRE(std::isfinite(b.gbuffer.normal_x[i]));
+    }
 }

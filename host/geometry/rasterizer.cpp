@@ -4,7 +4,9 @@
 #include "geometry/clipping.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -13,12 +15,17 @@
 #include <system_error>
 #include <thread>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace phongcl {
 namespace {
 
 constexpr std::int64_t kOne = std::int64_t(1) << kSubpixelBits;  // one pixel in fixed point
 constexpr std::int64_t kHalf = kOne / 2;                          // pixel centers sit at +½
 constexpr int kTilePixels = kTileSize * kTileSize;
+constexpr std::size_t kPrefetchAhead = 4;  // triangles
 
 // A vertex in window space: x, y in fixed point (row 0 at the top, so y grows downward),
 // z the depth in [0, 1] (glDepthRange(0, 1)), inv_w = 1/w_clip for perspective correction.
@@ -27,14 +34,20 @@ struct WindowVertex {
     float z = 0.0f, inv_w = 0.0f;
 };
 
+// Snaps to the fixed-point grid, rounding halves away from zero (truncation is one instruction,
+// where llround is a library call). False for a point that is not finite or not in front of the
+// eye, which inside the guard band only a degenerate projection produces.
 bool to_window(const glm::vec4& clip, int width, int height, WindowVertex& out) {
     if (!(clip.w > 0.0f)) return false;
     const double inv_w = 1.0 / double(clip.w);
-    const double x = (double(clip.x) * inv_w + 1.0) * 0.5 * double(width);
-    const double y = (1.0 - double(clip.y) * inv_w) * 0.5 * double(height);
-    out.x = static_cast<std::int32_t>(std::llround(x * double(kOne)));
-    out.y = static_cast<std::int32_t>(std::llround(y * double(kOne)));
-    out.z = static_cast<float>((double(clip.z) * inv_w + 1.0) * 0.5);
+    const double x = (double(clip.x) * inv_w + 1.0) * 0.5 * double(width) * double(kOne);
+    const double y = (1.0 - double(clip.y) * inv_w) * 0.5 * double(height) * double(kOne);
+    const double z = (double(clip.z) * inv_w + 1.0) * 0.5;
+    constexpr double kLimit = 2147483000.0;  // int32, with room for the rounding
+    if (!(std::abs(x) < kLimit && std::abs(y) < kLimit && std::abs(z) < 2.0)) return false;
+    out.x = static_cast<std::int32_t>(x >= 0.0 ? x + 0.5 : x - 0.5);
+    out.y = static_cast<std::int32_t>(y >= 0.0 ? y + 0.5 : y - 0.5);
+    out.z = static_cast<float>(z);
     out.inv_w = static_cast<float>(inv_w);
     return true;
 }
@@ -123,14 +136,37 @@ void run_on_threads(int threads, const F& work) {
         if (e) std::rethrow_exception(e);
 }
 
+// Runs work(chunk) for chunks 0..count−1, handed out one at a time to whichever thread is free,
+// so a thread the system schedules late (the machine may be busy) never holds a stage up.
+template <class F>
+void for_each_chunk(int threads, std::size_t count, const F& work) {
+    std::atomic<std::size_t> next{0};
+    run_on_threads(std::min<int>(threads, int(std::max<std::size_t>(count, 1))), [&](int) {
+        for (std::size_t chunk = next++; chunk < count; chunk = next++) work(chunk);
+    });
+}
+
+constexpr std::size_t kVerticesPerChunk = 4096;
+constexpr std::size_t kMinTrianglesPerChunk = 2048;
+constexpr std::size_t kChunksPerThread = 8;
+
 }  // namespace
 
 struct Rasterizer::Scratch {
     std::vector<std::vector<glm::vec4>> clip;           // per object, per vertex
     std::vector<std::vector<unsigned>> outcode;
     std::vector<std::vector<WindowVertex>> window;      // valid where the outcode has no clip plane
-    std::vector<std::vector<Triangle>> triangles;       // per setup thread, in submission order
-    std::vector<std::vector<std::vector<std::uint32_t>>> bins;  // per setup thread, per tile
+    // Triangles are set up in chunks of consecutive triangles, each into its own list (on its
+    // own cache line: two threads growing neighbouring lists would otherwise fight over the
+    // line that holds both end pointers).
+    struct alignas(64) Chunk {
+        std::vector<Triangle> triangles;
+    };
+    std::vector<Chunk> chunks;
+    // Then binned by a counting sort over the chunks in order, so each tile's list keeps the
+    // submission order: tile i draws bin_entries[bin_start[i] .. bin_start[i + 1]).
+    std::vector<std::size_t> bin_start;
+    std::vector<const Triangle*> bin_entries;
 };
 
 namespace {
@@ -146,9 +182,11 @@ struct Frame {
 void load_attributes(const Inputs& in, std::size_t o, std::size_t t, int corner, float* out) {
     const ViewObject& object = in.view->objects[o];
     if (in.mode == Mode::gbuffer) {
+        // Copied as bytes: through glm::vec3 temporaries the compiler went by the stack and
+        // stalled on store forwarding, which cost more than the rest of triangle setup.
         const std::uint32_t v = object.mesh->triangles[t][corner];
-        const glm::vec3 p = object.pos_view[v], n = object.normal_view[v];
-        out[0] = p.x, out[1] = p.y, out[2] = p.z, out[3] = n.x, out[4] = n.y, out[5] = n.z;
+        std::memcpy(out, &object.pos_view[v], sizeof(glm::vec3));
+        std::memcpy(out + 3, &object.normal_view[v], sizeof(glm::vec3));
     } else if (in.mode == Mode::vertex_colors) {
         const ShadedImage& c = *in.colors;
         const std::uint32_t front = in.vertices->front_corners[o][t][corner];
@@ -186,9 +224,11 @@ std::int64_t signed_area(const WindowVertex& a, const WindowVertex& b, const Win
 }
 
 // Sets up one triangle and bins it. `facing` is −1 to take the facing from this triangle, or the
-// facing (0 back, 1 front) of the clipped polygon it was cut from.
-void emit(Frame& f, int setup_thread, std::size_t o, std::size_t t, const WindowVertex* v[3], const float* attributes[3],
-          int facing) {
+// facing (0 back, 1 front) of the clipped polygon it was cut from. `attributes` null: the
+// triangle is unclipped and its attributes are read from the mesh, after culling, so culled
+// faces never touch the vertex attributes.
+void emit(Frame& f, std::size_t chunk, std::size_t o, std::size_t t, const WindowVertex* v[3],
+          const float* const* attributes, int facing) {
     const ViewObject& object = f.in.view->objects[o];
     const std::int64_t area = signed_area(*v[0], *v[1], *v[2]);
     if (area == 0) return;
@@ -210,27 +250,23 @@ void emit(Frame& f, int setup_thread, std::size_t o, std::size_t t, const Window
     const std::int64_t py1 = std::min<std::int64_t>(f.height - 1, floor_div(max_y - kHalf, kOne));
     if (px0 > px1 || py0 > py1) return;
 
-    auto& triangles = f.scratch.triangles[std::size_t(setup_thread)];
-    const auto index = static_cast<std::uint32_t>(triangles.size());
-    Triangle& tri = triangles.emplace_back();
+    Triangle& tri = f.scratch.chunks[chunk].triangles.emplace_back();
     const int count = attribute_count(f.in.mode);
     for (int k = 0; k < 3; ++k) {
         const WindowVertex& w = *v[order[k]];
         tri.x[k] = w.x, tri.y[k] = w.y, tri.z[k] = w.z, tri.inv_w[k] = w.inv_w;
-        for (int j = 0; j < count; ++j) tri.attributes[k][j] = attributes[order[k]][j];
+        if (attributes)
+            for (int j = 0; j < count; ++j) tri.attributes[k][j] = attributes[order[k]][j];
+        else
+            load_attributes(f.in, o, t, order[k], tri.attributes[k]);
     }
     tri.material = object.triangle_material(t);
     tri.px0 = std::int32_t(px0), tri.py0 = std::int32_t(py0), tri.px1 = std::int32_t(px1), tri.py1 = std::int32_t(py1);
     tri.front = front;
     finish_attributes(f.in, o, t, tri);
-
-    auto& bins = f.scratch.bins[std::size_t(setup_thread)];
-    for (std::int64_t ty = py0 / kTileSize; ty <= py1 / kTileSize; ++ty)
-        for (std::int64_t tx = px0 / kTileSize; tx <= px1 / kTileSize; ++tx)
-            bins[std::size_t(ty * f.tiles_x + tx)].push_back(index);
 }
 
-void clip_and_emit(Frame& f, int setup_thread, std::size_t o, std::size_t t, unsigned planes) {
+void clip_and_emit(Frame& f, std::size_t chunk, std::size_t o, std::size_t t, unsigned planes) {
     const ViewObject& object = f.in.view->objects[o];
     const glm::uvec3 tri = object.mesh->triangles[t];
     const int count = attribute_count(f.in.mode);
@@ -256,11 +292,11 @@ void clip_and_emit(Frame& f, int setup_thread, std::size_t o, std::size_t t, uns
         const WindowVertex* v[3] = {&window[0], &window[i], &window[i + 1]};
         const float* a[3] = {polygon[0].attributes.data(), polygon[std::size_t(i)].attributes.data(),
                              polygon[std::size_t(i + 1)].attributes.data()};
-        emit(f, setup_thread, o, t, v, a, front ? 1 : 0);
+        emit(f, chunk, o, t, v, a, front ? 1 : 0);
     }
 }
 
-void setup_triangles(Frame& f, int setup_thread, std::size_t begin, std::size_t end,
+void setup_triangles(Frame& f, std::size_t chunk, std::size_t begin, std::size_t end,
                      const std::vector<std::size_t>& first_triangle) {
     const auto& objects = f.in.view->objects;
     std::size_t o = std::size_t(std::upper_bound(first_triangle.begin(), first_triangle.end(), begin) -
@@ -274,15 +310,12 @@ void setup_triangles(Frame& f, int setup_thread, std::size_t begin, std::size_t 
         if (c0 & c1 & c2) continue;  // all three beyond one plane or one side of the viewport
         const unsigned planes = (c0 | c1 | c2) & kClipPlanes;
         if (planes) {
-            clip_and_emit(f, setup_thread, o, t, planes);
+            clip_and_emit(f, chunk, o, t, planes);
             continue;
         }
         const auto& window = f.scratch.window[o];
         const WindowVertex* v[3] = {&window[tri.x], &window[tri.y], &window[tri.z]};
-        float attributes[3][kMaxClipAttributes];
-        for (int k = 0; k < 3; ++k) load_attributes(f.in, o, t, k, attributes[k]);
-        const float* a[3] = {attributes[0], attributes[1], attributes[2]};
-        emit(f, setup_thread, o, t, v, a, -1);
+        emit(f, chunk, o, t, v, nullptr, -1);
     }
 }
 
@@ -290,9 +323,15 @@ struct Tile {
     int x0, y0, x1, y1;  // inclusive pixel bounds, inside the frame
 };
 
+// A tile's depth buffer and, per pixel, the triangle that won it. Only depth is cleared: a
+// pixel is covered exactly when its depth is below the cleared 1 (GL_LESS never writes 1), so
+// owner is read only there and never needs clearing itself.
 struct TileBuffers {
     std::vector<float> depth = std::vector<float>(kTilePixels);
     std::vector<const Triangle*> owner = std::vector<const Triangle*>(kTilePixels);
+    bool empty = true;  // no triangle reached this tile: every pixel is background
+
+    const Triangle* owner_at(std::size_t i) const { return depth[i] < 1.0f ? owner[i] : nullptr; }
 };
 
 template <bool kCount>
@@ -311,19 +350,24 @@ void rasterize_in_tile(const Triangle& t, const Tile& tile, TileBuffers& buffers
         step_y[k] = e.a_y * kOne;
     }
     // Depth is affine in window space: z = z0 + λ1 (z1 − z0) + λ2 (z2 − z0), λk = E_k / area.
+    // Each row starts from an exact evaluation (double) and steps by the float slope times the
+    // pixel's offset in the row: one rounding per pixel, nothing accumulates along the row.
     const std::int64_t area = (std::int64_t(t.x[1]) - t.x[0]) * (std::int64_t(t.y[2]) - t.y[0]) -
                               (std::int64_t(t.y[1]) - t.y[0]) * (std::int64_t(t.x[2]) - t.x[0]);
-    const float inv_area = 1.0f / float(area);
-    const float dz1 = (t.z[1] - t.z[0]) * inv_area, dz2 = (t.z[2] - t.z[0]) * inv_area;
+    const double dz1 = (double(t.z[1]) - t.z[0]) / double(area), dz2 = (double(t.z[2]) - t.z[0]) / double(area);
+    const float z_step = float(double(step_x[1]) * dz1 + double(step_x[2]) * dz2);
+    const std::int64_t unbias1 = row[1] - (edge_value(edge(t, 1), px, py)), unbias2 = row[2] - edge_value(edge(t, 2), px, py);
     for (int y = y0; y <= y1; ++y) {
         std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+        const float z_row = float(t.z[0] + double(e1 - unbias1) * dz1 + double(e2 - unbias2) * dz2);
         float* depth = buffers.depth.data() + (y - tile.y0) * kTileSize - tile.x0;
         const Triangle** owner = buffers.owner.data() + (y - tile.y0) * kTileSize - tile.x0;
         bool entered = false;
-        for (int x = x0; x <= x1; ++x) {
+        float offset = 0.0f;  // x − x0, exact in float
+        for (int x = x0; x <= x1; ++x, offset += 1.0f) {
             if ((e0 | e1 | e2) >= 0) {
                 entered = true;
-                const float z = t.z[0] + float(e1) * dz1 + float(e2) * dz2;
+                const float z = z_row + z_step * offset;
                 if (kCount) {
                     auto& plane = t.front ? counts->front : counts->back;
                     ++plane[std::size_t(y) * std::size_t(width) + std::size_t(x)];
@@ -343,56 +387,137 @@ void rasterize_in_tile(const Triangle& t, const Tile& tile, TileBuffers& buffers
 
 // The perspective-correct weights of the three vertices at the center of pixel (x, y):
 // b_k = (λ_k / w_k) / Σ (λ_j / w_j), from exact integer edge values, so they never leave [0, 1].
-void perspective_weights(const Triangle& t, int x, int y, float b[3]) {
-    const std::int64_t px = x * kOne + kHalf, py = y * kOne + kHalf;
-    float sum = 0.0f;
-    for (int k = 0; k < 3; ++k) {
-        b[k] = float(edge_value(edge(t, k), px, py)) * t.inv_w[k];
-        sum += b[k];
+// Walks the pixels of a tile row in order and yields the perspective-correct weights at each.
+// Neighbouring pixels usually belong to the same triangle, so its edge values are stepped by
+// one pixel instead of evaluated afresh; both give the same exact integers.
+class WeightWalker {
+public:
+    void weights(const Triangle& t, int x, int y, float b[3]) {
+        if (&t != triangle_ || x != x_ + 1 || y != y_) {
+            const std::int64_t px = x * kOne + kHalf, py = y * kOne + kHalf;
+            for (int k = 0; k < 3; ++k) {
+                const Edge e = edge(t, k);
+                e_[k] = edge_value(e, px, py);
+                step_[k] = e.a_x * kOne;
+            }
+            triangle_ = &t;
+        } else {
+            for (int k = 0; k < 3; ++k) e_[k] += step_[k];
+        }
+        x_ = x;
+        y_ = y;
+        perspective_weights(t, e_, b);
     }
-    const float inv_sum = 1.0f / sum;
-    for (int k = 0; k < 3; ++k) b[k] *= inv_sum;
-}
+
+    // b_k = (λ_k / w_k) / Σ (λ_j / w_j), from exact integer edge values, so they never leave [0, 1].
+    static void perspective_weights(const Triangle& t, const std::int64_t e[3], float b[3]) {
+        float sum = 0.0f;
+        for (int k = 0; k < 3; ++k) {
+            b[k] = float(e[k]) * t.inv_w[k];
+            sum += b[k];
+        }
+        const float inv_sum = 1.0f / sum;
+        for (int k = 0; k < 3; ++k) b[k] *= inv_sum;
+    }
+
+private:
+    const Triangle* triangle_ = nullptr;
+    int x_ = 0, y_ = 0;
+    std::int64_t e_[3] = {0, 0, 0};
+    std::int64_t step_[3] = {0, 0, 0};
+};
 
 float interpolate(const Triangle& t, const float b[3], int j) {
     return b[0] * t.attributes[0][j] + b[1] * t.attributes[1][j] + b[2] * t.attributes[2][j];
 }
 
+// Copies a resolved row into a plane. The G-buffer is far larger than the caches and is not
+// read again here, so where the row is 16-byte aligned it goes out with non-temporal stores:
+// they skip reading each line before overwriting it, which halves the memory traffic.
+template <class T>
+void store_row(T* destination, const T* source, int count) {
+    static_assert(sizeof(T) == 4, "rows hold 4-byte values");
+#if defined(__SSE2__)
+    if ((reinterpret_cast<std::uintptr_t>(destination) & 15) == 0) {
+        int i = 0;
+        for (; i + 4 <= count; i += 4)
+            _mm_stream_si128(reinterpret_cast<__m128i*>(destination + i),
+                             _mm_load_si128(reinterpret_cast<const __m128i*>(source + i)));
+        for (; i < count; ++i) destination[i] = source[i];
+        return;
+    }
+#endif
+    std::memcpy(destination, source, std::size_t(count) * sizeof(T));
+}
+
+// Makes this thread's non-temporal stores visible before the frame is handed back.
+void finish_stores() {
+#if defined(__SSE2__)
+    _mm_sfence();
+#endif
+}
+
+// One tile row of every G-buffer plane, resolved in L1 before it is stored.
+struct GBufferRow {
+    alignas(64) float planes[6][kTileSize];
+    alignas(64) std::uint32_t material[kTileSize];
+};
+
 void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out) {
-    for (int y = tile.y0; y <= tile.y1; ++y)
-        for (int x = tile.x0; x <= tile.x1; ++x) {
-            const Triangle* t = buffers.owner[std::size_t((y - tile.y0) * kTileSize + (x - tile.x0))];
-            const std::size_t i = std::size_t(y) * std::size_t(out.width) + std::size_t(x);
+    alignas(64) static const float kZeroRow[kTileSize] = {};
+    alignas(64) static const std::array<std::uint32_t, kTileSize> kBackgroundRow = [] {
+        std::array<std::uint32_t, kTileSize> row;
+        row.fill(PHONGCL_BACKGROUND);
+        return row;
+    }();
+    GBufferRow row;
+    WeightWalker walker;
+    float* const destinations[6] = {out.pos_x.data(), out.pos_y.data(), out.pos_z.data(),
+                                    out.normal_x.data(), out.normal_y.data(), out.normal_z.data()};
+    const int count = tile.x1 - tile.x0 + 1;
+    for (int y = tile.y0; y <= tile.y1; ++y) {
+        const std::size_t row_start = std::size_t((y - tile.y0) * kTileSize);
+        const float* depth = buffers.depth.data() + row_start;
+        const std::size_t start = std::size_t(y) * std::size_t(out.width) + std::size_t(tile.x0);
+        bool any = false;
+        if (!buffers.empty)
+            for (int j = 0; j < count; ++j) any |= depth[j] < 1.0f;
+        if (!any) {  // most rows of most frames: background only, stored straight from constants
+            for (int k = 0; k < 6; ++k) store_row(destinations[k] + start, kZeroRow, count);
+            store_row(out.material.data() + start, kBackgroundRow.data(), count);
+            continue;
+        }
+        for (int j = 0; j < count; ++j) {
+            const Triangle* t = buffers.owner_at(row_start + std::size_t(j));
             if (!t) {
-                out.pos_x[i] = out.pos_y[i] = out.pos_z[i] = 0.0f;
-                out.normal_x[i] = out.normal_y[i] = out.normal_z[i] = 0.0f;
-                out.material[i] = PHONGCL_BACKGROUND;
+                for (auto& plane : row.planes) plane[j] = 0.0f;
+                row.material[j] = PHONGCL_BACKGROUND;
                 continue;
             }
             float b[3];
-            perspective_weights(*t, x, y, b);
-            out.pos_x[i] = interpolate(*t, b, 0);
-            out.pos_y[i] = interpolate(*t, b, 1);
-            out.pos_z[i] = interpolate(*t, b, 2);
-            out.normal_x[i] = interpolate(*t, b, 3);
-            out.normal_y[i] = interpolate(*t, b, 4);
-            out.normal_z[i] = interpolate(*t, b, 5);
-            out.material[i] = t->material;
+            walker.weights(*t, tile.x0 + j, y, b);
+            for (int k = 0; k < 6; ++k) row.planes[k][j] = interpolate(*t, b, k);
+            row.material[j] = t->material;
         }
+        for (int k = 0; k < 6; ++k) store_row(destinations[k] + start, row.planes[k], count);
+        store_row(out.material.data() + start, row.material, count);
+    }
 }
 
 void resolve_colors(const Tile& tile, const TileBuffers& buffers, bool per_face, const glm::vec3& background,
                     ColorFrame& out) {
+    WeightWalker walker;
     for (int y = tile.y0; y <= tile.y1; ++y)
         for (int x = tile.x0; x <= tile.x1; ++x) {
-            const Triangle* t = buffers.owner[std::size_t((y - tile.y0) * kTileSize + (x - tile.x0))];
+            const Triangle* t =
+                buffers.empty ? nullptr : buffers.owner_at(std::size_t((y - tile.y0) * kTileSize + (x - tile.x0)));
             const std::size_t i = std::size_t(y) * std::size_t(out.width) + std::size_t(x);
             glm::vec3 color = background;
             if (t && per_face) {
                 color = glm::vec3(t->attributes[0][0], t->attributes[0][1], t->attributes[0][2]);
             } else if (t) {
                 float b[3];
-                perspective_weights(*t, x, y, b);
+                walker.weights(*t, x, y, b);
                 color = glm::vec3(interpolate(*t, b, 0), interpolate(*t, b, 1), interpolate(*t, b, 2));
             }
             out.red[i] = color.r;
@@ -449,49 +574,59 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
     };
     auto start = Clock::now();
     const glm::mat4 clip_from_view = view.camera.clip_from_view;
-    run_on_threads(threads, [&](int thread) {
-        const std::size_t total = first_vertex[object_count];
-        const std::size_t begin = total * std::size_t(thread) / std::size_t(threads);
-        const std::size_t end = total * std::size_t(thread + 1) / std::size_t(threads);
+    const std::size_t vertex_total = first_vertex[object_count];
+    for_each_chunk(threads, (vertex_total + kVerticesPerChunk - 1) / kVerticesPerChunk, [&](std::size_t chunk) {
+        const std::size_t begin = chunk * kVerticesPerChunk;
+        const std::size_t end = std::min(vertex_total, begin + kVerticesPerChunk);
         for (std::size_t o = 0; o < object_count; ++o) {
             const std::size_t lo = std::max(begin, first_vertex[o]), hi = std::min(end, first_vertex[o + 1]);
             for (std::size_t g = lo; g < hi; ++g) {
                 const std::size_t v = g - first_vertex[o];
                 const glm::vec4 clip = clip_from_view * glm::vec4(view.objects[o].pos_view[v], 1.0f);
                 unsigned code = clip_outcode(clip);
+                // A vertex that cannot be placed in the window (not finite, or w ≤ 0 inside every
+                // plane, which only a degenerate projection gives) goes through clipping, which
+                // drops what it cannot place.
                 if (!(code & kClipPlanes) && !to_window(clip, f.width, f.height, scratch.window[o][v]))
-                    code |= kClipNear;  // w ≤ 0 inside every plane: only a degenerate projection; clipping drops it
+                    code |= kClipNear;
                 scratch.clip[o][v] = clip;
                 scratch.outcode[o][v] = code;
             }
         }
     });
-
     if (options.stats) options.stats->vertex_seconds = seconds_since(start);
 
     start = Clock::now();
     const std::size_t tile_count = std::size_t(f.tiles_x) * std::size_t(f.tiles_y);
-    scratch.triangles.resize(std::size_t(threads));
-    scratch.bins.resize(std::size_t(threads));
-    for (int s = 0; s < threads; ++s) {
-        scratch.triangles[std::size_t(s)].clear();
-        auto& bins = scratch.bins[std::size_t(s)];
-        bins.resize(tile_count);
-        for (auto& bin : bins) bin.clear();
-    }
-    run_on_threads(threads, [&](int thread) {
-        const std::size_t total = first_triangle[object_count];
-        setup_triangles(f, thread, total * std::size_t(thread) / std::size_t(threads),
-                        total * std::size_t(thread + 1) / std::size_t(threads), first_triangle);
+    const std::size_t triangle_total = first_triangle[object_count];
+    const std::size_t chunks = std::max<std::size_t>(
+        1, std::min(std::size_t(threads) * kChunksPerThread, triangle_total / kMinTrianglesPerChunk));
+    scratch.chunks.resize(chunks);
+    for (auto& chunk : scratch.chunks) chunk.triangles.clear();
+    for_each_chunk(threads, chunks, [&](std::size_t chunk) {
+        setup_triangles(f, chunk, triangle_total * chunk / chunks, triangle_total * (chunk + 1) / chunks, first_triangle);
     });
+    auto for_each_binning = [&](auto&& add) {
+        for (std::size_t c = 0; c < chunks; ++c)
+            for (const Triangle& t : scratch.chunks[c].triangles)
+                for (int ty = t.py0 / kTileSize; ty <= t.py1 / kTileSize; ++ty)
+                    for (int tx = t.px0 / kTileSize; tx <= t.px1 / kTileSize; ++tx)
+                        add(std::size_t(ty) * std::size_t(f.tiles_x) + std::size_t(tx), t);
+    };
+    scratch.bin_start.assign(tile_count + 1, 0);
+    for_each_binning([&](std::size_t tile, const Triangle&) { ++scratch.bin_start[tile + 1]; });
+    for (std::size_t i = 0; i < tile_count; ++i) scratch.bin_start[i + 1] += scratch.bin_start[i];
+    scratch.bin_entries.resize(scratch.bin_start[tile_count]);
+    {
+        std::vector<std::size_t> fill(scratch.bin_start.begin(), scratch.bin_start.end() - 1);
+        for_each_binning([&](std::size_t tile, const Triangle& t) { scratch.bin_entries[fill[tile]++] = &t; });
+    }
 
     if (options.stats) {
         options.stats->setup_seconds = seconds_since(start);
-        options.stats->triangles = options.stats->bin_entries = 0;
-        for (int s = 0; s < threads; ++s) {
-            options.stats->triangles += scratch.triangles[std::size_t(s)].size();
-            for (const auto& bin : scratch.bins[std::size_t(s)]) options.stats->bin_entries += bin.size();
-        }
+        options.stats->triangles = 0;
+        for (const auto& chunk : scratch.chunks) options.stats->triangles += chunk.triangles.size();
+        options.stats->bin_entries = scratch.bin_entries.size();
     }
 
     start = Clock::now();
@@ -502,19 +637,25 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
             const int tx = int(i % std::size_t(f.tiles_x)), ty = int(i / std::size_t(f.tiles_x));
             const Tile tile{tx * kTileSize, ty * kTileSize, std::min(f.width, (tx + 1) * kTileSize) - 1,
                             std::min(f.height, (ty + 1) * kTileSize) - 1};
-            std::fill(buffers.depth.begin(), buffers.depth.end(), 1.0f);
-            std::fill(buffers.owner.begin(), buffers.owner.end(), nullptr);
-            for (int s = 0; s < threads; ++s) {
-                const auto& triangles = scratch.triangles[std::size_t(s)];
-                for (std::uint32_t index : scratch.bins[std::size_t(s)][i]) {
-                    if (f.counts)
-                        rasterize_in_tile<true>(triangles[index], tile, buffers, f.counts, f.width);
-                    else
-                        rasterize_in_tile<false>(triangles[index], tile, buffers, nullptr, f.width);
+            const std::size_t begin = scratch.bin_start[i], end = scratch.bin_start[i + 1];
+            buffers.empty = begin == end;
+            if (!buffers.empty) std::fill(buffers.depth.begin(), buffers.depth.end(), 1.0f);
+            for (std::size_t b = begin; b < end; ++b) {
+                // Tiles visit triangles out of setup order, so each record would be a cache
+                // miss; fetching a few ahead overlaps the misses.
+                if (b + kPrefetchAhead < end) {
+                    const char* ahead = reinterpret_cast<const char*>(scratch.bin_entries[b + kPrefetchAhead]);
+                    for (std::size_t line = 0; line < sizeof(Triangle); line += 64) __builtin_prefetch(ahead + line);
                 }
+                const Triangle& t = *scratch.bin_entries[b];
+                if (f.counts)
+                    rasterize_in_tile<true>(t, tile, buffers, f.counts, f.width);
+                else
+                    rasterize_in_tile<false>(t, tile, buffers, nullptr, f.width);
             }
             resolve(tile, buffers);
         }
+        finish_stores();
     });
     if (options.stats) options.stats->tile_seconds = seconds_since(start);
 }
