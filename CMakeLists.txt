@@ -59,7 +59,18 @@ add_library(phongcl_core STATIC
     host/scene/scene_loader.cpp
     host/scene/obj_loader.cpp
     # geometry
+    host/geometry/transforms.cpp
+    host/geometry/vertex_normals.cpp
+    host/geometry/mesh_order.cpp
+    host/geometry/primitives.cpp
+    host/geometry/sphere_tessellation.cpp
+    host/geometry/scene_meshes.cpp
+    host/geometry/view_geometry.cpp
+    host/geometry/clipping.cpp
+    host/geometry/rasterizer.cpp
     # gbuffer
+    host/gbuffer/shading_points.cpp
+    host/gbuffer/gbuffer_exr.cpp
     # shading
     # OpenCL runtime
     host/cl/runtime.cpp
@@ -98,6 +109,17 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_image_io.cpp
         tests/test_scene.cpp
         tests/test_obj_loader.cpp
+        tests/test_transforms.cpp
+        tests/test_vertex_normals.cpp
+        tests/test_mesh_order.cpp
+        tests/test_primitives.cpp
+        tests/test_scene_meshes.cpp
+        tests/test_clipping.cpp
+        tests/test_raster_coverage.cpp
+        tests/test_raster_interpolation.cpp
+        tests/test_depth_test.cpp
+        tests/test_shading_points.cpp
+        tests/test_gbuffer_exr.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)
@@ -144,4 +166,8 @@ if(PHONGCL_BUILD_BENCH)
         target_link_libraries(phongcl_tests PRIVATE phongcl_bench_support)
         target_compile_definitions(phongcl_tests PRIVATE PHONGCL_PLOT_SCRIPT="${CMAKE_SOURCE_DIR}/bench/plot.py")
     endif()
+    add_executable(phongcl_bench_raster bench/bench_raster.cpp)
+    target_include_directories(phongcl_bench_raster PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+    target_link_libraries(phongcl_bench_raster PRIVATE phongcl_core phongcl_warnings)
+    target_compile_definitions(phongcl_bench_raster PRIVATE PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes")
 endif()
