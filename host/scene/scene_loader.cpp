@@ -16,7 +16,7 @@ namespace {
 // Beyond this an image no longer fits comfortably in memory as a float G-buffer.
 constexpr int kMaxImageSize = 16384;
 // A forced subdivision level; each level multiplies the triangle count by four.
-constexpr int kMaxTessellation = 10;
+constexpr int kMaxTessellation = 1024;  // the finest level a primitive offers (geometry/primitives.h)
 
 const std::vector<std::string> kPrimitives = {"sphere", "plane", "box"};
 
@@ -289,7 +289,7 @@ private:
             if (!primitive)
                 fields_.fail(member_path(path, "tessellation"),
                              "applies only to the primitives sphere, plane and box, not to an OBJ mesh");
-            object.tessellation = fields_.integer_in(*v, member_path(path, "tessellation"), 0, kMaxTessellation);
+            object.tessellation = fields_.integer_in(*v, member_path(path, "tessellation"), 1, kMaxTessellation);
         }
         if (auto* v = find_member(node, "creaseAngle"))
             object.crease_angle_degrees = fields_.number_in(*v, member_path(path, "creaseAngle"), 0.0f, 180.0f);
