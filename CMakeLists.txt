@@ -41,12 +41,15 @@ set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/phongcl_shared.h
 )
 set(PHONGCL_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
+# A command argument would split the list at its semicolons; $<SEMICOLON> keeps it whole.
+string(REPLACE ";" "$<SEMICOLON>" _phongcl_kernel_files_arg "${PHONGCL_KERNEL_FILES}")
 add_custom_command(
     OUTPUT ${PHONGCL_EMBEDDED_KERNELS}
     COMMAND ${CMAKE_COMMAND} -DOUTPUT=${PHONGCL_EMBEDDED_KERNELS}
-            "-DKERNEL_FILES=${PHONGCL_KERNEL_FILES}" -P ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+            "-DKERNEL_FILES=${_phongcl_kernel_files_arg}" -P ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
     DEPENDS ${PHONGCL_KERNEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
-    COMMENT "Embedding OpenCL kernels")
+    COMMENT "Embedding OpenCL kernels"
+    VERBATIM)
 
 ######## The engine library: scene → geometry → G-buffer → shading → image
 add_library(phongcl_core STATIC
@@ -64,6 +67,7 @@ add_library(phongcl_core STATIC
 target_include_directories(phongcl_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
 target_compile_definitions(phongcl_core PUBLIC
     CL_HPP_ENABLE_EXCEPTIONS
+    CL_TARGET_OPENCL_VERSION=300        # kernels/phongcl_shared.h includes CL/cl_platform.h directly
     CL_HPP_TARGET_OPENCL_VERSION=300
     CL_HPP_MINIMUM_OPENCL_VERSION=200   # Debian's opencl.hpp fails with target 300 and minimum 120
     PHONGCL_KERNEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}/kernels")
