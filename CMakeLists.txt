@@ -57,6 +57,7 @@ add_library(phongcl_core STATIC
     # geometry
     # gbuffer
     # shading
+    host/shading/shading_inputs.cpp
     # OpenCL runtime
     host/cl/runtime.cpp
     host/cl/kernel_sources.cpp
@@ -87,6 +88,7 @@ if(PHONGCL_BUILD_TESTS)
     include(Catch)
     add_executable(phongcl_tests
         tests/test_main.cpp
+        tests/test_shading_inputs.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)

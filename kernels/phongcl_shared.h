@@ -20,6 +20,24 @@ typedef cl_uint phongcl_uint;
 /* The material index of a pixel no surface covers. */
 #define PHONGCL_BACKGROUND 0xFFFFFFFFu
 
+/* Which G-buffer entries the shaders light. Both the kernels and the reference test the raw
+ * values against these bounds, so they agree on every pixel whatever the G-buffer holds:
+ * a normal is usable when every component lies within +-PHONGCL_NORMAL_MAX and the largest
+ * is at least PHONGCL_NORMAL_MIN (its squared length then neither overflows nor underflows
+ * in float); a position is usable when every component lies within +-PHONGCL_POSITION_MAX
+ * (squared distances to the lights stay finite). A pixel failing either test gets emission
+ * and global ambient only, depth-cued as if at the far plane. Under a local viewer, a
+ * position whose components all lie within +-PHONGCL_AT_EYE is at the eye, and V falls back
+ * to (0,0,1). NaN fails every comparison, so it is never usable. */
+#define PHONGCL_NORMAL_MIN 0x1p-40f
+#define PHONGCL_NORMAL_MAX 0x1p+40f
+#define PHONGCL_POSITION_MAX 0x1p+60f
+#define PHONGCL_AT_EYE 0x1p-40f
+
+/* The largest attenuation factor: 1/(kc + kl*d + kq*d^2) grows without bound as a light with
+ * kc = 0 nears the surface, and both shaders cap it here so sums stay finite in float. */
+#define PHONGCL_ATTENUATION_MAX 0x1p+64f
+
 /* A light, moved into eye space by the host. */
 typedef struct {
     phongcl_float4 position;       /* xyz eye space; w = 0: xyz is the unit direction toward the light; w = 1: a point */
