@@ -39,6 +39,9 @@ target_compile_options(phongcl_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 ######## Kernels, embedded in the binary at build time
 set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/phongcl_shared.h
+    ${CMAKE_SOURCE_DIR}/kernels/shade_phong.cl
+    ${CMAKE_SOURCE_DIR}/kernels/shade_per_pixel.cl
+    ${CMAKE_SOURCE_DIR}/kernels/copy_gbuffer.cl
 )
 set(PHONGCL_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
 # A command argument would split the list at its semicolons; $<SEMICOLON> keeps it whole.
@@ -58,6 +61,9 @@ add_library(phongcl_core STATIC
     # gbuffer
     # shading
     host/shading/shading_inputs.cpp
+    host/shading/reference_shader.cpp
+    host/shading/kernel_plan.cpp
+    host/shading/cl_shader.cpp
     # OpenCL runtime
     host/cl/runtime.cpp
     host/cl/kernel_sources.cpp
@@ -88,7 +94,15 @@ if(PHONGCL_BUILD_TESTS)
     include(Catch)
     add_executable(phongcl_tests
         tests/test_main.cpp
+        tests/shading_test_support.cpp
+        tests/shading_conditioning.cpp
+        tests/test_shading_conditioning.cpp
         tests/test_shading_inputs.cpp
+        tests/test_reference_shader.cpp
+        tests/test_shading_hand_values.cpp
+        tests/test_kernel_vs_reference.cpp
+        tests/test_kernel_robustness.cpp
+        tests/test_kernel_specialization.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)

@@ -1,0 +1,551 @@
+/* Stage 4, shading: the summed multi-light Phong equation, 16 pixels per work-item.
+ *
+ * This kernel is clever on purpose; host/shading/reference_shader.cpp is the plain version
+ * of the same equation, and the tests hold the two together. What is clever, and why:
+ *
+ * - Explicit float16 vectors, 16 neighbouring pixels per work-item, loaded from the planar
+ *   G-buffer with vload16. PoCL 3.1 does not vectorize across work-items when the kernel
+ *   has a loop (the light loop), so a one-pixel-per-work-item kernel runs scalar; here every
+ *   arithmetic operation is one AVX-512 instruction over 16 pixels.
+ * - The light loop has no data-dependent branches: f = 0 behind the surface, the spot cone
+ *   and the shininess bits are selects, so all 16 lanes stay in step. It takes two lights
+ *   per iteration, because one light's chain of dependent operations is longer than the
+ *   processor can overlap with the next light's on its own.
+ * - Integer powers by repeated squaring (log2(q) + popcount(q) steps) instead of pow/powr,
+ *   which cost about 500 cycles a call in PoCL. Exponents above 32 work on t = 1 - x to
+ *   stay accurate (see t_square). Non-integer exponents fall back to pow or exp/log1p,
+ *   which are correct and slow.
+ * - The host sorts the lights by kind and compiles only the loops and terms the scene
+ *   uses (see the PHONGCL_* options below), so a scene pays for nothing it does not have.
+ * - Per-light terms are summed per light colour and multiplied by the material once, at the
+ *   end: I = e + ka*(A' + Sa) + kd*Sd + ks*Ss with Sa = sum(att*spot*Ia),
+ *   Sd = sum(att*spot*Id*max(N.L,0)), Ss = sum(att*spot*f*Is*s^q). The ambient of lights whose
+ *   att*spot is 1 everywhere is constant, so the host folds it into A' once.
+ *
+ * Options (-D), chosen by host/shading/kernel_plan.cpp from the scene:
+ *   PHONGCL_DIRECTIONAL, PHONGCL_POINT, PHONGCL_SPOT    which light loops exist
+ *   PHONGCL_ATTENUATION, PHONGCL_LINEAR_ATTENUATION    attenuation of positional lights
+ *   PHONGCL_SPOT_EXPONENT=e | PHONGCL_SPOT_EXPONENT_BITS=b | neither (pow)
+ *   PHONGCL_SPOT_T                                     some spot exponent exceeds 32
+ *   PHONGCL_SPECULAR                                   some light and material have specular
+ *   PHONGCL_SHININESS=q | PHONGCL_SHININESS_BITS=b | neither (pow)
+ *   PHONGCL_SPECULAR_T                                 some shininess exceeds 32
+ *   PHONGCL_BLINN, PHONGCL_LOCAL_VIEWER, PHONGCL_DEPTH_CUE
+ *   PHONGCL_LIGHTS_IN_CONSTANT, PHONGCL_MATERIALS_IN_CONSTANT
+ *   PHONGCL_WRITE_COLOR, PHONGCL_WRITE_UNCLAMPED, PHONGCL_WRITE_RGBA8
+ *   PHONGCL_LIBRARY_POW                                pow even for integers (benchmarks only)
+ */
+
+#ifdef PHONGCL_LIGHTS_IN_CONSTANT
+#define LIGHT_SPACE __constant
+#else
+#define LIGHT_SPACE __global
+#endif
+#ifdef PHONGCL_MATERIALS_IN_CONSTANT
+#define MATERIAL_SPACE __constant
+#else
+#define MATERIAL_SPACE __global
+#endif
+
+#define PIXELS_PER_ITEM 16
+#define EXPONENT_BITS_MAX 10  /* kMaxShininess = 1000 < 2^10; spot exponents are at most 128 */
+
+/* ---- Powers x^q, directly ------------------------------------------------------------ */
+
+/* x^q for an integer q < 2^EXPONENT_BITS_MAX, the same in all lanes. The loop has a fixed
+ * trip count, so with q a compile-time constant it unrolls into log2(q) squarings and
+ * popcount(q) multiplications; with q known only at run time its branches depend on q
+ * alone and are predicted once per work-item. */
+inline float16 power_uniform(float16 x, uint q) {
+    float16 result = 1.0f;
+    for (uint bit = 0; bit < EXPONENT_BITS_MAX; ++bit) {
+        if ((q >> bit) & 1u) result *= x;
+        if ((q >> (bit + 1u)) == 0u) break;
+        x *= x;
+    }
+    return result;
+}
+
+/* The same with a per-lane q < 2^bits (pixels of different materials): each bit multiplies
+ * in or not through a select, so the lanes stay in step. */
+inline float16 power_lanes(float16 x, uint16 q, uint bits) {
+    float16 result = 1.0f;
+    for (uint bit = 0; bit < bits; ++bit) {
+        result = select(result, result * x, ((q >> bit) & 1u) != 0u);
+        x *= x;
+    }
+    return result;
+}
+
+/* The same with one exponent e < 2^bits for all lanes, branch-free: spot exponents change
+ * from light to light, so branching on their bits would mispredict. */
+inline float16 power_bits(float16 x, uint e, uint bits) {
+    float16 result = 1.0f;
+    for (uint bit = 0; bit < bits; ++bit) {
+        result = ((e >> bit) & 1u) ? result * x : result;
+        x *= x;
+    }
+    return result;
+}
+
+/* ---- Powers on t = 1 - x ---------------------------------------------------------------
+ * Near x = 1, x^q loses everything to rounding: a float x carries an absolute error of up
+ * to 2^-24, and x^q multiplies it by q (2e-5 at q = 300, beyond the 2^-16 the tests hold
+ * the kernel to). t = 1 - x keeps its relative precision as x approaches 1, and squaring
+ * becomes t -> 2t - t^2, multiplying a, b -> a + b - ab: one fma and one add each, twice
+ * the cost, which the host only pays for exponents above 32. Each returns 1 - x^q. */
+inline float16 t_square(float16 t) { return fma(-t, t, t + t); }
+inline float16 t_multiply(float16 a, float16 b) { return fma(-a, b, a + b); }
+
+inline float16 t_power_uniform(float16 t, uint q) {
+    float16 result = 0.0f;  /* 1 - x^0 */
+    int empty = 1;
+    for (uint bit = 0; bit < EXPONENT_BITS_MAX; ++bit) {
+        if ((q >> bit) & 1u) {
+            result = empty ? t : t_multiply(result, t);
+            empty = 0;
+        }
+        if ((q >> (bit + 1u)) == 0u) break;
+        t = t_square(t);
+    }
+    return result;
+}
+
+inline float16 t_power_lanes(float16 t, uint16 q, uint bits) {
+    float16 result = 0.0f;
+    for (uint bit = 0; bit < bits; ++bit) {
+        result = select(result, t_multiply(result, t), ((q >> bit) & 1u) != 0u);
+        t = t_square(t);
+    }
+    return result;
+}
+
+inline float16 t_power_bits(float16 t, uint e, uint bits) {
+    float16 result = 0.0f;
+    for (uint bit = 0; bit < bits; ++bit) {
+        result = ((e >> bit) & 1u) ? t_multiply(result, t) : result;
+        t = t_square(t);
+    }
+    return result;
+}
+
+/* (1 - t)^q for a real q >= 0 through log1p, which keeps t's precision; 0^0 = 1 as pow. */
+inline float16 t_power_real(float16 t, float16 q) {
+    return select(exp(q * log1p(-t)), (float16)1.0f, q == 0.0f);
+}
+
+/* 1 - cos of the angle between a and b (unit up to rounding), as |a x b|^2 / (1 + a.b):
+ * unlike 1 - a.b it keeps its relative precision as the angle closes, and the norms'
+ * rounding only scales it by 1 + O(2^-23). 1 where a.b <= 0, where only max(a.b, 0) = 0
+ * matters. */
+inline float16 one_minus_cos(float16 ax, float16 ay, float16 az, float16 bx, float16 by, float16 bz,
+                             float16 a_dot_b) {
+    const float16 cx = fma(ay, bz, -az * by);
+    const float16 cy = fma(az, bx, -ax * bz);
+    const float16 cz = fma(ax, by, -ay * bx);
+    const float16 sin2 = fma(cx, cx, fma(cy, cy, cz * cz));
+    return select((float16)1.0f, fmin(sin2 / (1.0f + a_dot_b), 1.0f), a_dot_b > 0.0f);
+}
+
+/* ---- The two exponentiated factors -------------------------------------------------- */
+
+/* The material's shininess as each power method wants it. */
+typedef struct {
+    uint uniform;      /* q when every lane has the same material */
+    uint16 lanes;      /* q per lane otherwise */
+    float16 real;      /* q as given */
+    int same;          /* every lane has the same material */
+} Shininess;
+
+/* max(s, 0)^q from b = max(s, 0) clamped to 1, or b = 1 - max(s, 0) under PHONGCL_SPECULAR_T. */
+inline float16 specular_power(float16 b, const Shininess* q) {
+#if defined(PHONGCL_SPECULAR_T)
+#if defined(PHONGCL_LIBRARY_POW)
+    return pow(1.0f - b, q->real);
+#elif defined(PHONGCL_SHININESS)
+    return 1.0f - t_power_uniform(b, PHONGCL_SHININESS);
+#elif defined(PHONGCL_SHININESS_BITS)
+    return 1.0f - (q->same ? t_power_uniform(b, q->uniform) : t_power_lanes(b, q->lanes, PHONGCL_SHININESS_BITS));
+#else
+    return t_power_real(b, q->real);  /* some shininess is not an integer: correct, and slow */
+#endif
+#else
+#if defined(PHONGCL_LIBRARY_POW)
+    return pow(b, q->real);
+#elif defined(PHONGCL_SHININESS)
+    return power_uniform(b, PHONGCL_SHININESS);
+#elif defined(PHONGCL_SHININESS_BITS)
+    return q->same ? power_uniform(b, q->uniform) : power_lanes(b, q->lanes, PHONGCL_SHININESS_BITS);
+#else
+    return pow(b, q->real);  /* some shininess is not an integer: correct, and slow */
+#endif
+#endif
+}
+
+/* One surface sample per lane, in eye space; n and v are unit vectors, m is v mirrored
+ * about n (R.V = L.M, so Phong's highlight needs no R per light). */
+typedef struct {
+    float16 nx, ny, nz;
+    float16 px, py, pz;
+    float16 vx, vy, vz;
+    float16 mx, my, mz;
+    float16 n_dot_v;
+} Surface;
+
+inline float16 clamp01(float16 x) { return fmin(fmax(x, 0.0f), 1.0f); }
+
+/* The highlight's base for a unit L, as specular_power takes it: s = R.V = L.M (Phong) or
+ * s = N.H (Blinn). */
+inline float16 highlight_base(const Surface* s, float16 n_dot_l, float16 lx, float16 ly, float16 lz) {
+#ifdef PHONGCL_BLINN
+    /* H = (L + V)/|L + V|; the floor keeps L = -V finite. */
+    const float16 hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
+    const float16 h2 = fmax(fma(hx, hx, fma(hy, hy, hz * hz)), FLT_MIN);
+    const float16 n_dot_h = n_dot_l + s->n_dot_v;  /* N.(L + V), not normalized */
+#ifdef PHONGCL_SPECULAR_T
+    /* 1 - N.H = |N x (L+V)|^2 / (|L+V|^2 + |L+V| N.(L+V)): one_minus_cos with |L+V| kept */
+    const float16 h_length = h2 * rsqrt(h2);
+    const float16 cx = fma(s->ny, hz, -s->nz * hy);
+    const float16 cy = fma(s->nz, hx, -s->nx * hz);
+    const float16 cz = fma(s->nx, hy, -s->ny * hx);
+    const float16 sin2_h2 = fma(cx, cx, fma(cy, cy, cz * cz));
+    return select((float16)1.0f, fmin(sin2_h2 / fma(h_length, n_dot_h, h2), 1.0f), n_dot_h > 0.0f);
+#else
+    return clamp01(n_dot_h * rsqrt(h2));
+#endif
+#else
+    const float16 l_dot_m = fma(lx, s->mx, fma(ly, s->my, lz * s->mz));
+#ifdef PHONGCL_SPECULAR_T
+    return one_minus_cos(lx, ly, lz, s->mx, s->my, s->mz, l_dot_m);
+#else
+    return clamp01(l_dot_m);
+#endif
+#endif
+}
+
+/* spot = max(-L.S, 0)^exponent inside the cone (-L.S >= cos cutoff), 0 outside. */
+inline float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const PhongclLight* light) {
+    const float sx = -light->spot.x, sy = -light->spot.y, sz = -light->spot.z;
+    const float16 c = fma(lx, sx, fma(ly, sy, lz * sz));
+    const float exponent = light->attenuation.w;
+#if defined(PHONGCL_SPOT_T)
+    const float16 t = one_minus_cos(lx, ly, lz, sx, sy, sz, c);
+#if defined(PHONGCL_LIBRARY_POW)
+    const float16 power = pow(1.0f - t, (float16)exponent);
+#elif defined(PHONGCL_SPOT_EXPONENT)
+    const float16 power = 1.0f - t_power_uniform(t, PHONGCL_SPOT_EXPONENT);
+#elif defined(PHONGCL_SPOT_EXPONENT_BITS)
+    const float16 power = 1.0f - t_power_bits(t, (uint)exponent, PHONGCL_SPOT_EXPONENT_BITS);
+#else
+    const float16 power = t_power_real(t, (float16)exponent);  /* some spot exponent is not an integer */
+#endif
+#else
+    const float16 x = clamp01(c);
+#if defined(PHONGCL_LIBRARY_POW)
+    const float16 power = pow(x, (float16)exponent);
+#elif defined(PHONGCL_SPOT_EXPONENT)
+    const float16 power = power_uniform(x, PHONGCL_SPOT_EXPONENT);
+#elif defined(PHONGCL_SPOT_EXPONENT_BITS)
+    const float16 power = power_bits(x, (uint)exponent, PHONGCL_SPOT_EXPONENT_BITS);
+#else
+    const float16 power = pow(x, (float16)exponent);  /* some spot exponent is not an integer */
+#endif
+#endif
+    return select((float16)0.0f, power, c >= light->spot.w);
+}
+
+/* ---- One light's terms ----------------------------------------------------------------- */
+
+/* What a light contributes at each lane before its colours: unit L, N.L, and w = att*spot. */
+typedef struct {
+    float16 lx, ly, lz;
+    float16 n_dot_l;
+    float16 w;
+} LightTerm;
+
+inline LightTerm directional_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
+    LightTerm term;
+    term.lx = light->position.x;
+    term.ly = light->position.y;
+    term.lz = light->position.z;
+    term.n_dot_l = fma(s->nx, term.lx, fma(s->ny, term.ly, s->nz * term.lz));
+    term.w = 1.0f;  /* the host folded any spot factor into the colours */
+    return term;
+}
+
+inline LightTerm point_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
+    LightTerm term;
+    const float16 x = light->position.x - s->px, y = light->position.y - s->py, z = light->position.z - s->pz;
+    /* The floor keeps a light exactly at the surface point finite: L = 0, no diffuse. */
+    const float16 d2 = fmax(fma(x, x, fma(y, y, z * z)), FLT_MIN);
+    const float16 inv_d = rsqrt(d2);
+    term.lx = x * inv_d;
+    term.ly = y * inv_d;
+    term.lz = z * inv_d;
+    term.n_dot_l = fma(s->nx, term.lx, fma(s->ny, term.ly, s->nz * term.lz));
+#ifdef PHONGCL_ATTENUATION
+#ifdef PHONGCL_LINEAR_ATTENUATION
+    const float16 denominator = fma(light->attenuation.z, d2, fma(light->attenuation.y, d2 * inv_d, light->attenuation.x));
+#else
+    const float16 denominator = fma(light->attenuation.z, d2, light->attenuation.x);
+#endif
+    term.w = fmin(1.0f / denominator, PHONGCL_ATTENUATION_MAX);
+#else
+    term.w = 1.0f;
+#endif
+    return term;
+}
+
+inline LightTerm spot_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
+    LightTerm term = point_term(s, light);
+    term.w *= spot_factor(term.lx, term.ly, term.lz, light);
+    return term;
+}
+
+/* The per-light-colour sums, each later multiplied by the material's coefficient. */
+typedef struct {
+    float16 a_r, a_g, a_b;  /* sum of att*spot*Ia */
+    float16 d_r, d_g, d_b;  /* sum of att*spot*Id*max(N.L, 0) */
+    float16 s_r, s_g, s_b;  /* sum of att*spot*f*Is*s^q */
+} Sums;
+
+inline void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPACE const PhongclLight* light,
+                      const LightTerm* term, int ambient_varies) {
+    if (ambient_varies) {
+        sum->a_r = fma(term->w, light->ambient.x, sum->a_r);
+        sum->a_g = fma(term->w, light->ambient.y, sum->a_g);
+        sum->a_b = fma(term->w, light->ambient.z, sum->a_b);
+    }
+    const float16 w_diffuse = term->w * fmax(term->n_dot_l, 0.0f);
+    sum->d_r = fma(w_diffuse, light->diffuse.x, sum->d_r);
+    sum->d_g = fma(w_diffuse, light->diffuse.y, sum->d_g);
+    sum->d_b = fma(w_diffuse, light->diffuse.z, sum->d_b);
+#ifdef PHONGCL_SPECULAR
+    /* f = 0 where N.L <= 0: no highlight from a light behind the surface */
+    const float16 highlight =
+        select((float16)0.0f, specular_power(highlight_base(s, term->n_dot_l, term->lx, term->ly, term->lz), q),
+               term->n_dot_l > 0.0f);
+    const float16 w_specular = term->w * highlight;
+    sum->s_r = fma(w_specular, light->specular.x, sum->s_r);
+    sum->s_g = fma(w_specular, light->specular.y, sum->s_g);
+    sum->s_b = fma(w_specular, light->specular.z, sum->s_b);
+#endif
+}
+
+/* Sums `count` lights of one kind starting at `first`, two per iteration so that their
+ * independent chains overlap (see the top of this file). */
+#define SUM_LIGHTS(term_of, first, count, ambient_varies)                                     \
+    {                                                                                         \
+        LIGHT_SPACE const PhongclLight* light = (first);                                      \
+        uint m = 0;                                                                           \
+        for (; m + 2u <= (count); m += 2u, light += 2) {                                      \
+            const LightTerm a = term_of(&s, light), b = term_of(&s, light + 1);               \
+            add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
+            add_light(&sum, &s, &q, light + 1, &b, (ambient_varies));                         \
+        }                                                                                     \
+        if (m < (count)) {                                                                    \
+            const LightTerm a = term_of(&s, light);                                           \
+            add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
+        }                                                                                     \
+    }
+
+inline float16 load_float16(__global const float* plane, uint base, uint count, float pad) {
+    if (count == PIXELS_PER_ITEM) return vload16(0, plane + base);
+    float lanes[PIXELS_PER_ITEM];
+    for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? plane[base + k] : pad;
+    return vload16(0, lanes);
+}
+
+inline uint16 load_uint16(__global const uint* plane, uint base, uint count, uint pad) {
+    if (count == PIXELS_PER_ITEM) return vload16(0, plane + base);
+    uint lanes[PIXELS_PER_ITEM];
+    for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? plane[base + k] : pad;
+    return vload16(0, lanes);
+}
+
+inline void store_float16(__global float* plane, uint base, uint count, float16 value) {
+    if (count == PIXELS_PER_ITEM) {
+        vstore16(value, 0, plane + base);
+        return;
+    }
+    float lanes[PIXELS_PER_ITEM];
+    vstore16(value, 0, lanes);
+    for (uint k = 0; k < count; ++k) plane[base + k] = lanes[k];
+}
+
+inline void store_uint16(__global uint* plane, uint base, uint count, uint16 value) {
+    if (count == PIXELS_PER_ITEM) {
+        vstore16(value, 0, plane + base);
+        return;
+    }
+    uint lanes[PIXELS_PER_ITEM];
+    vstore16(value, 0, lanes);
+    for (uint k = 0; k < count; ++k) plane[base + k] = lanes[k];
+}
+
+/* The host's quantize_unorm8 (host/shading/shaded_image.h): c*255 rounded, plus 0.5 rounded,
+ * truncated. Contraction into one fma would round once and differ on rare values, so it is
+ * off here. */
+inline uint16 quantize_unorm8(float16 c) {
+#pragma OPENCL FP_CONTRACT OFF
+    const float16 scaled = c * 255.0f;
+    return convert_uint16(scaled + 0.5f);
+}
+
+__kernel void shade_phong(__global const float* pos_x, __global const float* pos_y, __global const float* pos_z,
+                          __global const float* normal_x, __global const float* normal_y,
+                          __global const float* normal_z, __global const uint* material_index, uint pixel_count,
+                          LIGHT_SPACE const PhongclLight* lights, uint directional_count, uint point_count,
+                          uint spot_count, MATERIAL_SPACE const PhongclMaterial* materials, uint material_count,
+                          float4 global_ambient, float4 folded_ambient, float4 background,
+                          float4 depth_cue, float4 depth_cue_color, float far_distance,
+                          __global float* out_r, __global float* out_g, __global float* out_b,
+                          __global float* unclamped_r, __global float* unclamped_g, __global float* unclamped_b,
+                          __global uint* out_rgba8) {
+    const uint base = (uint)get_global_id(0) * PIXELS_PER_ITEM;
+    if (base >= pixel_count) return;
+    const uint count = min((uint)PIXELS_PER_ITEM, pixel_count - base);
+
+    /* Lanes past the end are padded as background pixels and never stored. */
+    float16 px = load_float16(pos_x, base, count, 0.0f);
+    float16 py = load_float16(pos_y, base, count, 0.0f);
+    float16 pz = load_float16(pos_z, base, count, 0.0f);
+    float16 nx = load_float16(normal_x, base, count, 0.0f);
+    float16 ny = load_float16(normal_y, base, count, 0.0f);
+    float16 nz = load_float16(normal_z, base, count, 1.0f);
+    const uint16 index = load_uint16(material_index, base, count, PHONGCL_BACKGROUND);
+
+    /* The usable-pixel rule of kernels/phongcl_shared.h, on the raw values. Unusable lanes
+     * are replaced by a harmless surface at the far plane, so no NaN enters the light loop. */
+    const int16 is_background = index == PHONGCL_BACKGROUND;
+    const int16 normal_usable = (fabs(nx) <= PHONGCL_NORMAL_MAX) & (fabs(ny) <= PHONGCL_NORMAL_MAX) &
+                                (fabs(nz) <= PHONGCL_NORMAL_MAX) &
+                                (fmax(fabs(nx), fmax(fabs(ny), fabs(nz))) >= PHONGCL_NORMAL_MIN);
+    const int16 position_usable = (fabs(px) <= PHONGCL_POSITION_MAX) & (fabs(py) <= PHONGCL_POSITION_MAX) &
+                                  (fabs(pz) <= PHONGCL_POSITION_MAX);
+    const int16 lit = normal_usable & position_usable & ~is_background;
+    nx = select((float16)0.0f, nx, lit);
+    ny = select((float16)0.0f, ny, lit);
+    nz = select((float16)1.0f, nz, lit);
+    px = select((float16)0.0f, px, lit);
+    py = select((float16)0.0f, py, lit);
+    pz = select((float16)(-far_distance), pz, lit);
+
+    Surface s;
+    const float16 inv_n = rsqrt(fma(nx, nx, fma(ny, ny, nz * nz)));
+    s.nx = nx * inv_n;
+    s.ny = ny * inv_n;
+    s.nz = nz * inv_n;
+    s.px = px;
+    s.py = py;
+    s.pz = pz;
+#ifdef PHONGCL_LOCAL_VIEWER
+    {
+        const int16 at_eye = (fabs(px) <= PHONGCL_AT_EYE) & (fabs(py) <= PHONGCL_AT_EYE) & (fabs(pz) <= PHONGCL_AT_EYE);
+        const float16 inv_p = rsqrt(fmax(fma(px, px, fma(py, py, pz * pz)), FLT_MIN));
+        s.vx = select(-px * inv_p, (float16)0.0f, at_eye);
+        s.vy = select(-py * inv_p, (float16)0.0f, at_eye);
+        s.vz = select(-pz * inv_p, (float16)1.0f, at_eye);
+    }
+#else
+    s.vx = 0.0f;
+    s.vy = 0.0f;
+    s.vz = 1.0f;
+#endif
+    s.n_dot_v = fma(s.nx, s.vx, fma(s.ny, s.vy, s.nz * s.vz));
+    /* M = 2(N.V)N - V */
+    s.mx = fma(2.0f * s.n_dot_v, s.nx, -s.vx);
+    s.my = fma(2.0f * s.n_dot_v, s.ny, -s.vy);
+    s.mz = fma(2.0f * s.n_dot_v, s.nz, -s.vz);
+
+    /* The material of each lane; neighbouring pixels usually share one, and then it is one
+     * scalar load per coefficient instead of a 16-lane gather. */
+    const uint16 table_index = min(index, material_count - 1u);
+    float16 ka_r, ka_g, ka_b, kd_r, kd_g, kd_b, ks_r, ks_g, ks_b, e_r, e_g, e_b;
+    Shininess q;
+    q.same = all(table_index == table_index.s0);
+    if (q.same) {
+        MATERIAL_SPACE const PhongclMaterial* m = materials + table_index.s0;
+        ka_r = m->ambient.x; ka_g = m->ambient.y; ka_b = m->ambient.z;
+        kd_r = m->diffuse.x; kd_g = m->diffuse.y; kd_b = m->diffuse.z;
+        ks_r = m->specular.x; ks_g = m->specular.y; ks_b = m->specular.z;
+        e_r = m->emission.x; e_g = m->emission.y; e_b = m->emission.z;
+        q.real = m->specular.w;
+    } else {
+        uint lane_index[PIXELS_PER_ITEM];
+        float c[13][PIXELS_PER_ITEM];
+        vstore16(table_index, 0, lane_index);
+        for (uint k = 0; k < PIXELS_PER_ITEM; ++k) {
+            MATERIAL_SPACE const PhongclMaterial* m = materials + lane_index[k];
+            c[0][k] = m->ambient.x; c[1][k] = m->ambient.y; c[2][k] = m->ambient.z;
+            c[3][k] = m->diffuse.x; c[4][k] = m->diffuse.y; c[5][k] = m->diffuse.z;
+            c[6][k] = m->specular.x; c[7][k] = m->specular.y; c[8][k] = m->specular.z;
+            c[9][k] = m->emission.x; c[10][k] = m->emission.y; c[11][k] = m->emission.z;
+            c[12][k] = m->specular.w;
+        }
+        ka_r = vload16(0, c[0]); ka_g = vload16(0, c[1]); ka_b = vload16(0, c[2]);
+        kd_r = vload16(0, c[3]); kd_g = vload16(0, c[4]); kd_b = vload16(0, c[5]);
+        ks_r = vload16(0, c[6]); ks_g = vload16(0, c[7]); ks_b = vload16(0, c[8]);
+        e_r = vload16(0, c[9]); e_g = vload16(0, c[10]); e_b = vload16(0, c[11]);
+        q.real = vload16(0, c[12]);
+    }
+    q.uniform = (uint)q.real.s0;
+    q.lanes = convert_uint16(q.real);
+
+    Sums sum;
+    sum.a_r = sum.a_g = sum.a_b = 0.0f;
+    sum.d_r = sum.d_g = sum.d_b = 0.0f;
+    sum.s_r = sum.s_g = sum.s_b = 0.0f;
+#ifdef PHONGCL_DIRECTIONAL
+    SUM_LIGHTS(directional_term, lights, directional_count, 0)
+#endif
+#ifdef PHONGCL_POINT
+#ifdef PHONGCL_ATTENUATION
+    SUM_LIGHTS(point_term, lights + directional_count, point_count, 1)
+#else
+    SUM_LIGHTS(point_term, lights + directional_count, point_count, 0)  /* ambient folded by the host */
+#endif
+#endif
+#ifdef PHONGCL_SPOT
+    SUM_LIGHTS(spot_term, lights + directional_count + point_count, spot_count, 1)
+#endif
+
+    /* Unusable lanes keep emission and global ambient only. */
+    const float16 ambient_r = select((float16)global_ambient.x, folded_ambient.x + sum.a_r, lit);
+    const float16 ambient_g = select((float16)global_ambient.y, folded_ambient.y + sum.a_g, lit);
+    const float16 ambient_b = select((float16)global_ambient.z, folded_ambient.z + sum.a_b, lit);
+    const float16 intensity_r = select((float16)0.0f, fma(kd_r, sum.d_r, ks_r * sum.s_r), lit) + fma(ka_r, ambient_r, e_r);
+    const float16 intensity_g = select((float16)0.0f, fma(kd_g, sum.d_g, ks_g * sum.s_g), lit) + fma(ka_g, ambient_g, e_g);
+    const float16 intensity_b = select((float16)0.0f, fma(kd_b, sum.d_b, ks_b * sum.s_b), lit) + fma(ka_b, ambient_b, e_b);
+
+#ifdef PHONGCL_WRITE_UNCLAMPED
+    store_float16(unclamped_r, base, count, select(intensity_r, (float16)background.x, is_background));
+    store_float16(unclamped_g, base, count, select(intensity_g, (float16)background.y, is_background));
+    store_float16(unclamped_b, base, count, select(intensity_b, (float16)background.z, is_background));
+#endif
+
+    float16 color_r = clamp01(intensity_r), color_g = clamp01(intensity_g), color_b = clamp01(intensity_b);
+#ifdef PHONGCL_DEPTH_CUE
+    /* s0 = clamp(sb + (z0 - zb)(sf - sb)/(zf - zb)) is affine in pos_z: the host folded it
+     * into depth_cue.x + depth_cue.y*pos_z, held to [depth_cue.z, depth_cue.w].
+     * C' = s0*C + (1 - s0)*C_atm = C_atm + s0*(C - C_atm). */
+    const float16 s0 = fmin(fmax(fma(pz, depth_cue.y, depth_cue.x), depth_cue.z), depth_cue.w);
+    color_r = fma(s0, color_r - depth_cue_color.x, depth_cue_color.x);
+    color_g = fma(s0, color_g - depth_cue_color.y, depth_cue_color.y);
+    color_b = fma(s0, color_b - depth_cue_color.z, depth_cue_color.z);
+#endif
+    color_r = select(color_r, (float16)background.x, is_background);
+    color_g = select(color_g, (float16)background.y, is_background);
+    color_b = select(color_b, (float16)background.z, is_background);
+
+#ifdef PHONGCL_WRITE_COLOR
+    store_float16(out_r, base, count, color_r);
+    store_float16(out_g, base, count, color_g);
+    store_float16(out_b, base, count, color_b);
+#endif
+#ifdef PHONGCL_WRITE_RGBA8
+    const uint16 rgba = quantize_unorm8(color_r) | quantize_unorm8(color_g) << 8 | quantize_unorm8(color_b) << 16 |
+                        0xFF000000u;
+    store_uint16(out_rgba8, base, count, rgba);
+#endif
+}
