@@ -40,6 +40,9 @@ target_compile_options(phongcl_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/phongcl_shared.h
     ${CMAKE_SOURCE_DIR}/kernels/bench_ceilings.cl
+    ${CMAKE_SOURCE_DIR}/kernels/shade_phong.cl
+    ${CMAKE_SOURCE_DIR}/kernels/shade_per_pixel.cl
+    ${CMAKE_SOURCE_DIR}/kernels/copy_gbuffer.cl
 )
 set(PHONGCL_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
 # A command argument would split the list at its semicolons; $<SEMICOLON> keeps it whole.
@@ -72,6 +75,10 @@ add_library(phongcl_core STATIC
     host/gbuffer/shading_points.cpp
     host/gbuffer/gbuffer_exr.cpp
     # shading
+    host/shading/shading_inputs.cpp
+    host/shading/reference_shader.cpp
+    host/shading/kernel_plan.cpp
+    host/shading/cl_shader.cpp
     # OpenCL runtime
     host/cl/runtime.cpp
     host/cl/kernel_sources.cpp
@@ -86,6 +93,7 @@ add_library(phongcl_core STATIC
 target_include_directories(phongcl_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
 target_compile_definitions(phongcl_core PUBLIC
     CL_HPP_ENABLE_EXCEPTIONS
+    CL_TARGET_OPENCL_VERSION=300        # kernels/phongcl_shared.h includes CL/cl_platform.h directly
     CL_HPP_TARGET_OPENCL_VERSION=300
     CL_HPP_MINIMUM_OPENCL_VERSION=200   # Debian's opencl.hpp fails with target 300 and minimum 120
     PHONGCL_KERNEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}/kernels")
@@ -120,6 +128,15 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_depth_test.cpp
         tests/test_shading_points.cpp
         tests/test_gbuffer_exr.cpp
+        tests/shading_test_support.cpp
+        tests/shading_conditioning.cpp
+        tests/test_shading_conditioning.cpp
+        tests/test_shading_inputs.cpp
+        tests/test_reference_shader.cpp
+        tests/test_shading_hand_values.cpp
+        tests/test_kernel_vs_reference.cpp
+        tests/test_kernel_robustness.cpp
+        tests/test_kernel_specialization.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)
