@@ -61,6 +61,7 @@ add_library(phongcl_core STATIC
     host/geometry/view_geometry.cpp
     host/geometry/clipping.cpp
     host/geometry/rasterizer.cpp
+    host/geometry/worker_pool.cpp
     # gbuffer
     host/gbuffer/shading_points.cpp
     host/gbuffer/gbuffer_exr.cpp
@@ -103,6 +104,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_raster_coverage.cpp
         tests/test_raster_interpolation.cpp
         tests/test_depth_test.cpp
+        tests/test_worker_pool.cpp
         tests/test_shading_points.cpp
         tests/test_gbuffer_exr.cpp
     )

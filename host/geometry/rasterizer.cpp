@@ -2,17 +2,15 @@
 #include "geometry/rasterizer.h"
 
 #include "geometry/clipping.h"
+#include "geometry/worker_pool.h"
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cstring>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <thread>
 
 #if defined(__SSE2__)
@@ -112,40 +110,6 @@ int attribute_count(Mode mode) {
     }
 }
 
-template <class F>
-void run_on_threads(int threads, const F& work) {
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-    auto guarded = [&](int t) {
-        try {
-            work(t);
-        } catch (...) {
-            errors[std::size_t(t)] = std::current_exception();
-        }
-    };
-    std::vector<std::thread> helpers;
-    int started = 1;
-    try {
-        for (; started < threads; ++started) helpers.emplace_back(guarded, started);
-    } catch (const std::system_error&) {
-        // No thread to be had: the caller's thread does the rest of the shares itself.
-    }
-    guarded(0);
-    for (int t = started; t < threads; ++t) guarded(t);
-    for (std::thread& h : helpers) h.join();
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
-}
-
-// Runs work(chunk) for chunks 0..count−1, handed out one at a time to whichever thread is free,
-// so a thread the system schedules late (the machine may be busy) never holds a stage up.
-template <class F>
-void for_each_chunk(int threads, std::size_t count, const F& work) {
-    std::atomic<std::size_t> next{0};
-    run_on_threads(std::min<int>(threads, int(std::max<std::size_t>(count, 1))), [&](int) {
-        for (std::size_t chunk = next++; chunk < count; chunk = next++) work(chunk);
-    });
-}
-
 constexpr std::size_t kVerticesPerChunk = 4096;
 constexpr std::size_t kMinTrianglesPerChunk = 2048;
 constexpr std::size_t kChunksPerThread = 8;
@@ -167,6 +131,7 @@ struct Rasterizer::Scratch {
     // submission order: tile i draws bin_entries[bin_start[i] .. bin_start[i + 1]).
     std::vector<std::size_t> bin_start;
     std::vector<const Triangle*> bin_entries;
+    std::unique_ptr<WorkerPool> pool;  // threads − 1 helpers, kept from frame to frame
 };
 
 namespace {
@@ -340,12 +305,13 @@ void rasterize_in_tile(const Triangle& t, const Tile& tile, TileBuffers& buffers
     const int y0 = std::max(t.py0, tile.y0), y1 = std::min(t.py1, tile.y1);
     if (x0 > x1 || y0 > y1) return;
     const std::int64_t px = x0 * kOne + kHalf, py = y0 * kOne + kHalf;
-    std::int64_t row[3], step_x[3], step_y[3];
+    std::int64_t row[3], step_x[3], step_y[3], bias[3];
     for (int k = 0; k < 3; ++k) {
         const Edge e = edge(t, k);
         // Integer edge values: E ≥ 1 on the inside, E = 0 on the edge; subtracting 1 on edges
         // that are not top-left makes "E ≥ 0" the whole fill rule.
-        row[k] = edge_value(e, px, py) - (e.top_left ? 0 : 1);
+        bias[k] = e.top_left ? 0 : 1;
+        row[k] = edge_value(e, px, py) - bias[k];
         step_x[k] = e.a_x * kOne;
         step_y[k] = e.a_y * kOne;
     }
@@ -354,12 +320,12 @@ void rasterize_in_tile(const Triangle& t, const Tile& tile, TileBuffers& buffers
     // pixel's offset in the row: one rounding per pixel, nothing accumulates along the row.
     const std::int64_t area = (std::int64_t(t.x[1]) - t.x[0]) * (std::int64_t(t.y[2]) - t.y[0]) -
                               (std::int64_t(t.y[1]) - t.y[0]) * (std::int64_t(t.x[2]) - t.x[0]);
-    const double dz1 = (double(t.z[1]) - t.z[0]) / double(area), dz2 = (double(t.z[2]) - t.z[0]) / double(area);
+    const double inv_area = 1.0 / double(area);
+    const double dz1 = (double(t.z[1]) - t.z[0]) * inv_area, dz2 = (double(t.z[2]) - t.z[0]) * inv_area;
     const float z_step = float(double(step_x[1]) * dz1 + double(step_x[2]) * dz2);
-    const std::int64_t unbias1 = row[1] - (edge_value(edge(t, 1), px, py)), unbias2 = row[2] - edge_value(edge(t, 2), px, py);
     for (int y = y0; y <= y1; ++y) {
         std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
-        const float z_row = float(t.z[0] + double(e1 - unbias1) * dz1 + double(e2 - unbias2) * dz2);
+        const float z_row = float(t.z[0] + double(e1 + bias[1]) * dz1 + double(e2 + bias[2]) * dz2);
         float* depth = buffers.depth.data() + (y - tile.y0) * kTileSize - tile.x0;
         const Triangle** owner = buffers.owner.data() + (y - tile.y0) * kTileSize - tile.x0;
         bool entered = false;
@@ -538,6 +504,18 @@ void check_frame(const ViewGeometry& view) {
                                     std::to_string(view.height) + " outside [1, " + std::to_string(kMaxImageSide) + "]");
 }
 
+// Runs work(chunk, worker) for chunks 0..count−1 on `threads` workers (the caller is worker 0),
+// each chunk handed to whichever worker is free, so a core another process holds never stalls
+// a stage: the caller then simply does more of the chunks itself.
+void for_each_chunk(Rasterizer::Scratch& scratch, int threads, std::size_t count, const WorkerPool::Work& work) {
+    if (threads <= 1 || count <= 1) {
+        for (std::size_t chunk = 0; chunk < count; ++chunk) work(chunk, 0);
+        return;
+    }
+    if (!scratch.pool || scratch.pool->helpers() != threads - 1) scratch.pool = std::make_unique<WorkerPool>(threads - 1);
+    scratch.pool->run(count, work);
+}
+
 // The whole frame; `resolve(tile, buffers)` writes a finished tile's pixels.
 template <class Resolve>
 void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& options, const Resolve& resolve) {
@@ -575,7 +553,7 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
     auto start = Clock::now();
     const glm::mat4 clip_from_view = view.camera.clip_from_view;
     const std::size_t vertex_total = first_vertex[object_count];
-    for_each_chunk(threads, (vertex_total + kVerticesPerChunk - 1) / kVerticesPerChunk, [&](std::size_t chunk) {
+    for_each_chunk(scratch, threads, (vertex_total + kVerticesPerChunk - 1) / kVerticesPerChunk, [&](std::size_t chunk, int) {
         const std::size_t begin = chunk * kVerticesPerChunk;
         const std::size_t end = std::min(vertex_total, begin + kVerticesPerChunk);
         for (std::size_t o = 0; o < object_count; ++o) {
@@ -603,7 +581,7 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
         1, std::min(std::size_t(threads) * kChunksPerThread, triangle_total / kMinTrianglesPerChunk));
     scratch.chunks.resize(chunks);
     for (auto& chunk : scratch.chunks) chunk.triangles.clear();
-    for_each_chunk(threads, chunks, [&](std::size_t chunk) {
+    for_each_chunk(scratch, threads, chunks, [&](std::size_t chunk, int) {
         setup_triangles(f, chunk, triangle_total * chunk / chunks, triangle_total * (chunk + 1) / chunks, first_triangle);
     });
     auto for_each_binning = [&](auto&& add) {
@@ -630,10 +608,10 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
     }
 
     start = Clock::now();
-    std::atomic<std::size_t> next_tile{0};
-    run_on_threads(threads, [&](int) {
-        TileBuffers buffers;
-        for (std::size_t i = next_tile++; i < tile_count; i = next_tile++) {
+    std::vector<TileBuffers> worker_buffers(static_cast<std::size_t>(threads));
+    for_each_chunk(scratch, threads, tile_count, [&](std::size_t i, int worker) {
+        TileBuffers& buffers = worker_buffers[std::size_t(worker)];
+        {
             const int tx = int(i % std::size_t(f.tiles_x)), ty = int(i / std::size_t(f.tiles_x));
             const Tile tile{tx * kTileSize, ty * kTileSize, std::min(f.width, (tx + 1) * kTileSize) - 1,
                             std::min(f.height, (ty + 1) * kTileSize) - 1};
@@ -654,8 +632,8 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
                     rasterize_in_tile<false>(t, tile, buffers, nullptr, f.width);
             }
             resolve(tile, buffers);
+            finish_stores();
         }
-        finish_stores();
     });
     if (options.stats) options.stats->tile_seconds = seconds_since(start);
 }
