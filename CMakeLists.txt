@@ -54,7 +54,6 @@ add_library(phongcl_core STATIC
     # geometry
     host/geometry/transforms.cpp
     host/geometry/vertex_normals.cpp
-    host/geometry/mesh_order.cpp
     host/geometry/primitives.cpp
     host/geometry/sphere_tessellation.cpp
     host/geometry/scene_meshes.cpp
@@ -97,7 +96,6 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_main.cpp
         tests/test_transforms.cpp
         tests/test_vertex_normals.cpp
-        tests/test_mesh_order.cpp
         tests/test_primitives.cpp
         tests/test_scene_meshes.cpp
         tests/test_clipping.cpp

@@ -1,12 +1,10 @@
 // Benchmark for stage 3, rasterization: the Stanford bunny filling a 1920×1080 frame, into the G-buffer.
 //
-// Four variants run interleaved, one after another in every iteration, so all of them see the
-// same machine load (other processes may share the two cores): the mesh in its file's order or
-// reordered for locality (order_for_locality, as build_scene_meshes does), each on one thread
-// and on all threads. Prints medians and minima after warm-up, in milliseconds, and each
-// variant's median ratio to the file-order, one-thread baseline of the same iteration.
+// One thread and all threads run interleaved, one after the other in every iteration, so both
+// see the same machine load (other processes may share the two cores). Prints medians and
+// minima after warm-up, in milliseconds, and the median ratio of each to the one-thread run
+// of the same iteration.
 // Usage: phongcl_bench_raster [runs] [width height] [mesh.obj]
-#include "geometry/mesh_order.h"
 #include "geometry/rasterizer.h"
 #include "geometry/vertex_normals.h"
 #include "geometry/view_geometry.h"
@@ -37,7 +35,6 @@ double milliseconds_since(std::chrono::steady_clock::time_point start) {
 
 struct Variant {
     std::string name;
-    const std::vector<Mesh>* meshes;
     int threads;
     std::vector<double> transform, vertex, setup, tiles, total, ratio;
 };
@@ -71,21 +68,17 @@ int main(int argc, char** argv) {
     const int height = argc > 3 ? std::atoi(argv[3]) : 1080;
     const std::string path = argc > 4 ? argv[4] : std::string(PHONGCL_SCENE_DIR) + "/meshes/stanford-bunny.obj";
 
-    Mesh file_order = testing::read_obj_positions(path);
-    compute_vertex_normals(file_order);
-    Mesh local_order = file_order;
-    order_for_locality(local_order);
-    const std::vector<Mesh> file_meshes{file_order}, local_meshes{local_order};
-    const Scene scene = framing_scene(file_order, width, height);
+    Mesh mesh = testing::read_obj_positions(path);
+    compute_vertex_normals(mesh);
+    const std::vector<Mesh> meshes{mesh};
+    const Scene scene = framing_scene(mesh, width, height);
     const std::vector<std::vector<std::uint32_t>> materials{{0}};
 
     const int all_threads = std::max(1, int(std::thread::hardware_concurrency()));
     std::vector<Variant> variants;
-    for (const auto* meshes : {&file_meshes, &local_meshes})
-        for (int threads : {1, all_threads})
-            variants.push_back({std::string(meshes == &file_meshes ? "file order" : "locality order") + ", " +
-                                    std::to_string(threads) + (threads == 1 ? " thread" : " threads"),
-                                meshes, threads, {}, {}, {}, {}, {}, {}});
+    for (int threads : all_threads > 1 ? std::vector<int>{1, all_threads} : std::vector<int>{1})
+        variants.push_back({std::to_string(threads) + (threads == 1 ? " thread" : " threads"), threads,
+                            {}, {}, {}, {}, {}, {}});
 
     Rasterizer rasterizer;
     GBuffer gbuffer;
@@ -94,7 +87,7 @@ int main(int argc, char** argv) {
     for (int run = 0; run < warm_up + runs; ++run)
         for (Variant& v : variants) {
             const auto start = std::chrono::steady_clock::now();
-            const ViewGeometry view = transform_to_view(scene, *v.meshes, materials);
+            const ViewGeometry view = transform_to_view(scene, meshes, materials);
             const double transform_ms = milliseconds_since(start);
             RasterOptions options;
             options.threads = v.threads;
@@ -112,16 +105,15 @@ int main(int argc, char** argv) {
 
     std::size_t covered = 0;
     for (std::size_t i = 0; i < gbuffer.pixel_count(); ++i) covered += gbuffer.covered(i);
-    std::printf("mesh %s: %zu triangles, %zu vertices\n", path.c_str(), file_order.triangles.size(),
-                file_order.positions.size());
+    std::printf("mesh %s: %zu triangles, %zu vertices\n", path.c_str(), mesh.triangles.size(), mesh.positions.size());
     std::printf("frame %dx%d: %zu pixels covered (%.1f%%), %zu triangles drawn, %zu triangle-tile pairs\n", width,
                 height, covered, 100.0 * double(covered) / double(gbuffer.pixel_count()), stats.triangles,
                 stats.bin_entries);
     std::printf("medians of %d interleaved runs after %d warm-up runs, milliseconds:\n", runs, warm_up);
-    std::printf("%-26s %9s %7s %7s %7s %7s %9s %9s\n", "variant", "transform", "vertex", "setup", "tiles", "total",
+    std::printf("%-10s %9s %7s %7s %7s %7s %9s %9s\n", "variant", "transform", "vertex", "setup", "tiles", "total",
                 "min total", "vs first");
     for (const Variant& v : variants)
-        std::printf("%-26s %9.3f %7.3f %7.3f %7.3f %7.3f %9.3f %9.2f\n", v.name.c_str(), median(v.transform),
+        std::printf("%-10s %9.3f %7.3f %7.3f %7.3f %7.3f %9.3f %9.2f\n", v.name.c_str(), median(v.transform),
                     median(v.vertex), median(v.setup), median(v.tiles), median(v.total), minimum(v.total),
                     median(v.ratio));
 }

@@ -305,35 +305,31 @@ void rasterize_in_tile(const Triangle& t, const Tile& tile, TileBuffers& buffers
     const int y0 = std::max(t.py0, tile.y0), y1 = std::min(t.py1, tile.y1);
     if (x0 > x1 || y0 > y1) return;
     const std::int64_t px = x0 * kOne + kHalf, py = y0 * kOne + kHalf;
-    std::int64_t row[3], step_x[3], step_y[3], bias[3];
+    std::int64_t row[3], step_x[3], step_y[3];
     for (int k = 0; k < 3; ++k) {
         const Edge e = edge(t, k);
         // Integer edge values: E ≥ 1 on the inside, E = 0 on the edge; subtracting 1 on edges
         // that are not top-left makes "E ≥ 0" the whole fill rule.
-        bias[k] = e.top_left ? 0 : 1;
-        row[k] = edge_value(e, px, py) - bias[k];
+        row[k] = edge_value(e, px, py) - (e.top_left ? 0 : 1);
         step_x[k] = e.a_x * kOne;
         step_y[k] = e.a_y * kOne;
     }
     // Depth is affine in window space: z = z0 + λ1 (z1 − z0) + λ2 (z2 − z0), λk = E_k / area.
-    // Each row starts from an exact evaluation (double) and steps by the float slope times the
-    // pixel's offset in the row: one rounding per pixel, nothing accumulates along the row.
     const std::int64_t area = (std::int64_t(t.x[1]) - t.x[0]) * (std::int64_t(t.y[2]) - t.y[0]) -
                               (std::int64_t(t.y[1]) - t.y[0]) * (std::int64_t(t.x[2]) - t.x[0]);
     const double inv_area = 1.0 / double(area);
-    const double dz1 = (double(t.z[1]) - t.z[0]) * inv_area, dz2 = (double(t.z[2]) - t.z[0]) * inv_area;
-    const float z_step = float(double(step_x[1]) * dz1 + double(step_x[2]) * dz2);
+    const float dz1 = float((double(t.z[1]) - t.z[0]) * inv_area), dz2 = float((double(t.z[2]) - t.z[0]) * inv_area);
     for (int y = y0; y <= y1; ++y) {
         std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
-        const float z_row = float(t.z[0] + double(e1 + bias[1]) * dz1 + double(e2 + bias[2]) * dz2);
         float* depth = buffers.depth.data() + (y - tile.y0) * kTileSize - tile.x0;
         const Triangle** owner = buffers.owner.data() + (y - tile.y0) * kTileSize - tile.x0;
         bool entered = false;
-        float offset = 0.0f;  // x − x0, exact in float
-        for (int x = x0; x <= x1; ++x, offset += 1.0f) {
+        for (int x = x0; x <= x1; ++x) {
             if ((e0 | e1 | e2) >= 0) {
                 entered = true;
-                const float z = z_row + z_step * offset;
+                // The fill rule's bias (at most 1 in units of 2^-16 pixel²) is left in: it moves
+                // depth by a negligible, deterministic amount.
+                const float z = t.z[0] + float(e1) * dz1 + float(e2) * dz2;
                 if (kCount) {
                     auto& plane = t.front ? counts->front : counts->back;
                     ++plane[std::size_t(y) * std::size_t(width) + std::size_t(x)];
@@ -353,45 +349,18 @@ void rasterize_in_tile(const Triangle& t, const Tile& tile, TileBuffers& buffers
 
 // The perspective-correct weights of the three vertices at the center of pixel (x, y):
 // b_k = (λ_k / w_k) / Σ (λ_j / w_j), from exact integer edge values, so they never leave [0, 1].
-// Walks the pixels of a tile row in order and yields the perspective-correct weights at each.
-// Neighbouring pixels usually belong to the same triangle, so its edge values are stepped by
-// one pixel instead of evaluated afresh; both give the same exact integers.
-class WeightWalker {
-public:
-    void weights(const Triangle& t, int x, int y, float b[3]) {
-        if (&t != triangle_ || x != x_ + 1 || y != y_) {
-            const std::int64_t px = x * kOne + kHalf, py = y * kOne + kHalf;
-            for (int k = 0; k < 3; ++k) {
-                const Edge e = edge(t, k);
-                e_[k] = edge_value(e, px, py);
-                step_[k] = e.a_x * kOne;
-            }
-            triangle_ = &t;
-        } else {
-            for (int k = 0; k < 3; ++k) e_[k] += step_[k];
-        }
-        x_ = x;
-        y_ = y;
-        perspective_weights(t, e_, b);
+// Evaluated afresh at every pixel: stepping the edge values along runs of one triangle measured
+// slower (its branch and serial dependency cost more than the three products it saves).
+void perspective_weights(const Triangle& t, int x, int y, float b[3]) {
+    const std::int64_t px = x * kOne + kHalf, py = y * kOne + kHalf;
+    float sum = 0.0f;
+    for (int k = 0; k < 3; ++k) {
+        b[k] = float(edge_value(edge(t, k), px, py)) * t.inv_w[k];
+        sum += b[k];
     }
-
-    // b_k = (λ_k / w_k) / Σ (λ_j / w_j), from exact integer edge values, so they never leave [0, 1].
-    static void perspective_weights(const Triangle& t, const std::int64_t e[3], float b[3]) {
-        float sum = 0.0f;
-        for (int k = 0; k < 3; ++k) {
-            b[k] = float(e[k]) * t.inv_w[k];
-            sum += b[k];
-        }
-        const float inv_sum = 1.0f / sum;
-        for (int k = 0; k < 3; ++k) b[k] *= inv_sum;
-    }
-
-private:
-    const Triangle* triangle_ = nullptr;
-    int x_ = 0, y_ = 0;
-    std::int64_t e_[3] = {0, 0, 0};
-    std::int64_t step_[3] = {0, 0, 0};
-};
+    const float inv_sum = 1.0f / sum;
+    for (int k = 0; k < 3; ++k) b[k] *= inv_sum;
+}
 
 float interpolate(const Triangle& t, const float b[3], int j) {
     return b[0] * t.attributes[0][j] + b[1] * t.attributes[1][j] + b[2] * t.attributes[2][j];
@@ -437,7 +406,6 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
         return row;
     }();
     GBufferRow row;
-    WeightWalker walker;
     float* const destinations[6] = {out.pos_x.data(), out.pos_y.data(), out.pos_z.data(),
                                     out.normal_x.data(), out.normal_y.data(), out.normal_z.data()};
     const int count = tile.x1 - tile.x0 + 1;
@@ -461,7 +429,7 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
                 continue;
             }
             float b[3];
-            walker.weights(*t, tile.x0 + j, y, b);
+            perspective_weights(*t, tile.x0 + j, y, b);
             for (int k = 0; k < 6; ++k) row.planes[k][j] = interpolate(*t, b, k);
             row.material[j] = t->material;
         }
@@ -472,7 +440,6 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
 
 void resolve_colors(const Tile& tile, const TileBuffers& buffers, bool per_face, const glm::vec3& background,
                     ColorFrame& out) {
-    WeightWalker walker;
     for (int y = tile.y0; y <= tile.y1; ++y)
         for (int x = tile.x0; x <= tile.x1; ++x) {
             const Triangle* t =
@@ -483,7 +450,7 @@ void resolve_colors(const Tile& tile, const TileBuffers& buffers, bool per_face,
                 color = glm::vec3(t->attributes[0][0], t->attributes[0][1], t->attributes[0][2]);
             } else if (t) {
                 float b[3];
-                walker.weights(*t, x, y, b);
+                perspective_weights(*t, x, y, b);
                 color = glm::vec3(interpolate(*t, b, 0), interpolate(*t, b, 1), interpolate(*t, b, 2));
             }
             out.red[i] = color.r;

@@ -1,7 +1,6 @@
 // Stage 2, geometry: every object's mesh, in its own coordinates, ready to be transformed.
 #include "geometry/scene_meshes.h"
 
-#include "geometry/mesh_order.h"
 #include "geometry/primitives.h"
 #include "geometry/sphere_tessellation.h"
 #include "geometry/vertex_normals.h"
@@ -47,7 +46,6 @@ std::vector<Mesh> build_scene_meshes(const Scene& scene, const MeshFileLoader& l
                 Mesh mesh = load_mesh(object.mesh_path);
                 if (mesh.normals.size() != mesh.positions.size())
                     compute_vertex_normals(mesh, object.crease_angle_degrees);
-                order_for_locality(mesh);
                 found = loaded.emplace(key, std::move(mesh)).first;
             }
             meshes.push_back(found->second);

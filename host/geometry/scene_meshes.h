@@ -20,7 +20,7 @@ using MeshFileLoader = std::function<Mesh(const std::filesystem::path&)>;
 //   (1..1024, default 1: more only where per-vertex lighting needs vertices to light);
 // - anything else: `load_mesh(object.mesh_path)`, each file read once per crease angle, with
 //   vertex normals computed (compute_vertex_normals with Object::crease_angle_degrees) where
-//   the file has none, then reordered for memory locality (order_for_locality).
+//   the file has none.
 // Throws InputError naming the scene file and `objects[i].tessellation` for a level out of range.
 std::vector<Mesh> build_scene_meshes(const Scene& scene, const MeshFileLoader& load_mesh);
 
