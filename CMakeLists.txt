@@ -64,13 +64,13 @@ add_library(phongcl_core STATIC
     # geometry
     host/geometry/transforms.cpp
     host/geometry/vertex_normals.cpp
-    host/geometry/mesh_order.cpp
     host/geometry/primitives.cpp
     host/geometry/sphere_tessellation.cpp
     host/geometry/scene_meshes.cpp
     host/geometry/view_geometry.cpp
     host/geometry/clipping.cpp
     host/geometry/rasterizer.cpp
+    host/geometry/worker_pool.cpp
     # gbuffer
     host/gbuffer/shading_points.cpp
     host/gbuffer/gbuffer_exr.cpp
@@ -119,13 +119,13 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_obj_loader.cpp
         tests/test_transforms.cpp
         tests/test_vertex_normals.cpp
-        tests/test_mesh_order.cpp
         tests/test_primitives.cpp
         tests/test_scene_meshes.cpp
         tests/test_clipping.cpp
         tests/test_raster_coverage.cpp
         tests/test_raster_interpolation.cpp
         tests/test_depth_test.cpp
+        tests/test_worker_pool.cpp
         tests/test_shading_points.cpp
         tests/test_gbuffer_exr.cpp
         tests/shading_test_support.cpp
