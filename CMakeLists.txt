@@ -87,6 +87,7 @@ add_library(phongcl_core STATIC
     host/image/image_io.cpp
     host/image/image_compare.cpp
     # render (the pipeline end to end)
+    host/render/renderer.cpp
     # command line
     host/cli/cli.cpp
 )
@@ -115,6 +116,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_main.cpp
         tests/test_cli.cpp
         tests/test_image_io.cpp
+        tests/test_render.cpp
         tests/test_scene.cpp
         tests/test_obj_loader.cpp
         tests/test_transforms.cpp

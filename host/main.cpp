@@ -2,7 +2,11 @@
 #include "cl/runtime.h"
 #include "cli/cli.h"
 #include "errors.h"
+#include "gbuffer/gbuffer_exr.h"
 #include "image/image_compare.h"
+#include "image/image_io.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
 
 #include <cstdio>
 #include <exception>
@@ -18,6 +22,50 @@ using namespace phongcl;
 constexpr int kExitDifferent = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitDevice = 3;
+
+RenderOptions render_options(const CliOptions& options) {
+    const std::optional<ShadingMethod> method = shading_method_from_name(options.method);
+    if (!method)
+        throw UsageError("--method " + options.method + ": not one of phong, gouraud, flat, reference");
+    RenderOptions render;
+    render.method = *method;
+    if (!options.device.empty()) {
+        // One runtime for the process, on the device the user named.
+        static ClRuntime named_runtime(options.device);
+        render.runtime = &named_runtime;
+    }
+    return render;
+}
+
+int run_render(const CliOptions& options) {
+    Scene scene = load_scene(options.input);
+    if (options.width) scene.image.width = *options.width;
+    if (options.height) scene.image.height = *options.height;
+    // Refuses an unwritable format before any work is done.
+    const ShadeRequest request = request_for(options.output, options.hdr);
+    const RenderOptions render = render_options(options);
+    const Frame frame = render_scene(scene, render, request);
+    if (!options.gbuffer_output.empty()) {
+        if (render.method != ShadingMethod::phong && render.method != ShadingMethod::reference)
+            throw UsageError("--gbuffer needs a per-pixel method (phong or reference)");
+        save_gbuffer_exr(options.gbuffer_output, frame.gbuffer, frame.camera);
+    }
+    write_image(options.output, frame.image, options.hdr);
+    std::printf("wrote %s (%dx%d, %s)\n", options.output.c_str(), frame.image.width, frame.image.height,
+                options.method.c_str());
+    return 0;
+}
+
+int run_shade(const CliOptions& options) {
+    const Scene scene = load_scene(options.scene);
+    const GBufferFile file = load_gbuffer_exr(options.input);
+    const ShadeRequest request = request_for(options.output, options.hdr);
+    const ShadedImage image =
+        shade_saved_gbuffer(file.gbuffer, file.camera, scene, render_options(options), request, options.input);
+    write_image(options.output, image, options.hdr);
+    std::printf("wrote %s (%dx%d)\n", options.output.c_str(), image.width, image.height);
+    return 0;
+}
 
 int run_info(const CliOptions& options) {
     const std::vector<DeviceDescription> devices = list_devices();
@@ -57,7 +105,9 @@ int main(int argc, char** argv) {
         switch (options.subcommand) {
         case Subcommand::info: return run_info(options);
         case Subcommand::compare: return run_compare(options);
-        default: throw UsageError("not available in this build");
+        case Subcommand::render: return run_render(options);
+        case Subcommand::shade: return run_shade(options);
+        case Subcommand::help: break;
         }
     } catch (const UsageError& e) {
         std::fprintf(stderr, "phongcl: %s\n", e.what());
@@ -75,4 +125,5 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "phongcl: %s\n", e.what());
         return kExitBadInput;
     }
+    return 0;
 }

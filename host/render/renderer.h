@@ -1,0 +1,50 @@
+// The pipeline end to end: scene → geometry → G-buffer → shading → image.
+#pragma once
+
+#include "cl/runtime.h"
+#include "gbuffer/gbuffer.h"
+#include "geometry/transforms.h"
+#include "scene/scene.h"
+#include "shading/shaded_image.h"
+#include "shading/shading_inputs.h"
+
+#include <optional>
+#include <string>
+
+namespace phongcl {
+
+enum class ShadingMethod {
+    phong,      // per pixel, by the OpenCL kernels, from the G-buffer
+    gouraud,    // per vertex by the kernels, colors interpolated across each triangle
+    flat,       // once per face by the kernels, at its centroid with its geometric normal
+    reference,  // per pixel, by the scalar double-precision reference
+};
+
+// "phong", "gouraud", "flat", "reference"; std::nullopt for anything else.
+std::optional<ShadingMethod> shading_method_from_name(const std::string& name);
+
+struct RenderOptions {
+    ShadingMethod method = ShadingMethod::phong;
+    ClRuntime* runtime = nullptr;  // nullptr: default_runtime(), created on first use
+};
+
+// What one render produced, kept together so callers can save or inspect any stage.
+struct Frame {
+    CameraTransforms camera;
+    GBuffer gbuffer;  // filled for the per-pixel methods (phong, reference)
+    ShadingInputs inputs;
+    ShadedImage image;
+};
+
+// Renders `scene` at its image size. Throws InputError for a bad mesh or camera and
+// DeviceError when the OpenCL device fails.
+Frame render_scene(const Scene& scene, const RenderOptions& options, const ShadeRequest& request);
+
+// Shades a G-buffer (as saved by render --gbuffer, or written by another tool) with the
+// scene's lights and materials; the camera comes from the G-buffer's file. Only the
+// per-pixel methods apply. Throws InputError when a material index is not in the scene's table.
+ShadedImage shade_saved_gbuffer(const GBuffer& gbuffer, const CameraTransforms& camera, const Scene& scene,
+                                const RenderOptions& options, const ShadeRequest& request,
+                                const std::string& gbuffer_file);
+
+}  // namespace phongcl
