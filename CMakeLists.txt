@@ -40,6 +40,9 @@ target_compile_options(phongcl_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/phongcl_shared.h
     ${CMAKE_SOURCE_DIR}/kernels/bench_ceilings.cl
+    ${CMAKE_SOURCE_DIR}/kernels/shade_phong.cl
+    ${CMAKE_SOURCE_DIR}/kernels/shade_per_pixel.cl
+    ${CMAKE_SOURCE_DIR}/kernels/copy_gbuffer.cl
 )
 set(PHONGCL_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
 # A command argument would split the list at its semicolons; $<SEMICOLON> keeps it whole.
@@ -61,17 +64,21 @@ add_library(phongcl_core STATIC
     # geometry
     host/geometry/transforms.cpp
     host/geometry/vertex_normals.cpp
-    host/geometry/mesh_order.cpp
     host/geometry/primitives.cpp
     host/geometry/sphere_tessellation.cpp
     host/geometry/scene_meshes.cpp
     host/geometry/view_geometry.cpp
     host/geometry/clipping.cpp
     host/geometry/rasterizer.cpp
+    host/geometry/worker_pool.cpp
     # gbuffer
     host/gbuffer/shading_points.cpp
     host/gbuffer/gbuffer_exr.cpp
     # shading
+    host/shading/shading_inputs.cpp
+    host/shading/reference_shader.cpp
+    host/shading/kernel_plan.cpp
+    host/shading/cl_shader.cpp
     # OpenCL runtime
     host/cl/runtime.cpp
     host/cl/kernel_sources.cpp
@@ -80,12 +87,14 @@ add_library(phongcl_core STATIC
     host/image/image_io.cpp
     host/image/image_compare.cpp
     # render (the pipeline end to end)
+    host/render/renderer.cpp
     # command line
     host/cli/cli.cpp
 )
 target_include_directories(phongcl_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
 target_compile_definitions(phongcl_core PUBLIC
     CL_HPP_ENABLE_EXCEPTIONS
+    CL_TARGET_OPENCL_VERSION=300        # kernels/phongcl_shared.h includes CL/cl_platform.h directly
     CL_HPP_TARGET_OPENCL_VERSION=300
     CL_HPP_MINIMUM_OPENCL_VERSION=200   # Debian's opencl.hpp fails with target 300 and minimum 120
     PHONGCL_KERNEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}/kernels")
@@ -107,19 +116,29 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_main.cpp
         tests/test_cli.cpp
         tests/test_image_io.cpp
+        tests/test_render.cpp
         tests/test_scene.cpp
         tests/test_obj_loader.cpp
         tests/test_transforms.cpp
         tests/test_vertex_normals.cpp
-        tests/test_mesh_order.cpp
         tests/test_primitives.cpp
         tests/test_scene_meshes.cpp
         tests/test_clipping.cpp
         tests/test_raster_coverage.cpp
         tests/test_raster_interpolation.cpp
         tests/test_depth_test.cpp
+        tests/test_worker_pool.cpp
         tests/test_shading_points.cpp
         tests/test_gbuffer_exr.cpp
+        tests/shading_test_support.cpp
+        tests/shading_conditioning.cpp
+        tests/test_shading_conditioning.cpp
+        tests/test_shading_inputs.cpp
+        tests/test_reference_shader.cpp
+        tests/test_shading_hand_values.cpp
+        tests/test_kernel_vs_reference.cpp
+        tests/test_kernel_robustness.cpp
+        tests/test_kernel_specialization.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)

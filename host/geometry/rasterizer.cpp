@@ -2,17 +2,15 @@
 #include "geometry/rasterizer.h"
 
 #include "geometry/clipping.h"
+#include "geometry/worker_pool.h"
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cstring>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <thread>
 
 #if defined(__SSE2__)
@@ -112,40 +110,6 @@ int attribute_count(Mode mode) {
     }
 }
 
-template <class F>
-void run_on_threads(int threads, const F& work) {
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-    auto guarded = [&](int t) {
-        try {
-            work(t);
-        } catch (...) {
-            errors[std::size_t(t)] = std::current_exception();
-        }
-    };
-    std::vector<std::thread> helpers;
-    int started = 1;
-    try {
-        for (; started < threads; ++started) helpers.emplace_back(guarded, started);
-    } catch (const std::system_error&) {
-        // No thread to be had: the caller's thread does the rest of the shares itself.
-    }
-    guarded(0);
-    for (int t = started; t < threads; ++t) guarded(t);
-    for (std::thread& h : helpers) h.join();
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
-}
-
-// Runs work(chunk) for chunks 0..count−1, handed out one at a time to whichever thread is free,
-// so a thread the system schedules late (the machine may be busy) never holds a stage up.
-template <class F>
-void for_each_chunk(int threads, std::size_t count, const F& work) {
-    std::atomic<std::size_t> next{0};
-    run_on_threads(std::min<int>(threads, int(std::max<std::size_t>(count, 1))), [&](int) {
-        for (std::size_t chunk = next++; chunk < count; chunk = next++) work(chunk);
-    });
-}
-
 constexpr std::size_t kVerticesPerChunk = 4096;
 constexpr std::size_t kMinTrianglesPerChunk = 2048;
 constexpr std::size_t kChunksPerThread = 8;
@@ -167,6 +131,7 @@ struct Rasterizer::Scratch {
     // submission order: tile i draws bin_entries[bin_start[i] .. bin_start[i + 1]).
     std::vector<std::size_t> bin_start;
     std::vector<const Triangle*> bin_entries;
+    std::unique_ptr<WorkerPool> pool;  // threads − 1 helpers, kept from frame to frame
 };
 
 namespace {
@@ -350,24 +315,21 @@ void rasterize_in_tile(const Triangle& t, const Tile& tile, TileBuffers& buffers
         step_y[k] = e.a_y * kOne;
     }
     // Depth is affine in window space: z = z0 + λ1 (z1 − z0) + λ2 (z2 − z0), λk = E_k / area.
-    // Each row starts from an exact evaluation (double) and steps by the float slope times the
-    // pixel's offset in the row: one rounding per pixel, nothing accumulates along the row.
     const std::int64_t area = (std::int64_t(t.x[1]) - t.x[0]) * (std::int64_t(t.y[2]) - t.y[0]) -
                               (std::int64_t(t.y[1]) - t.y[0]) * (std::int64_t(t.x[2]) - t.x[0]);
-    const double dz1 = (double(t.z[1]) - t.z[0]) / double(area), dz2 = (double(t.z[2]) - t.z[0]) / double(area);
-    const float z_step = float(double(step_x[1]) * dz1 + double(step_x[2]) * dz2);
-    const std::int64_t unbias1 = row[1] - (edge_value(edge(t, 1), px, py)), unbias2 = row[2] - edge_value(edge(t, 2), px, py);
+    const double inv_area = 1.0 / double(area);
+    const float dz1 = float((double(t.z[1]) - t.z[0]) * inv_area), dz2 = float((double(t.z[2]) - t.z[0]) * inv_area);
     for (int y = y0; y <= y1; ++y) {
         std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
-        const float z_row = float(t.z[0] + double(e1 - unbias1) * dz1 + double(e2 - unbias2) * dz2);
         float* depth = buffers.depth.data() + (y - tile.y0) * kTileSize - tile.x0;
         const Triangle** owner = buffers.owner.data() + (y - tile.y0) * kTileSize - tile.x0;
         bool entered = false;
-        float offset = 0.0f;  // x − x0, exact in float
-        for (int x = x0; x <= x1; ++x, offset += 1.0f) {
+        for (int x = x0; x <= x1; ++x) {
             if ((e0 | e1 | e2) >= 0) {
                 entered = true;
-                const float z = z_row + z_step * offset;
+                // The fill rule's bias (at most 1 in units of 2^-16 pixel²) is left in: it moves
+                // depth by a negligible, deterministic amount.
+                const float z = t.z[0] + float(e1) * dz1 + float(e2) * dz2;
                 if (kCount) {
                     auto& plane = t.front ? counts->front : counts->back;
                     ++plane[std::size_t(y) * std::size_t(width) + std::size_t(x)];
@@ -387,45 +349,18 @@ void rasterize_in_tile(const Triangle& t, const Tile& tile, TileBuffers& buffers
 
 // The perspective-correct weights of the three vertices at the center of pixel (x, y):
 // b_k = (λ_k / w_k) / Σ (λ_j / w_j), from exact integer edge values, so they never leave [0, 1].
-// Walks the pixels of a tile row in order and yields the perspective-correct weights at each.
-// Neighbouring pixels usually belong to the same triangle, so its edge values are stepped by
-// one pixel instead of evaluated afresh; both give the same exact integers.
-class WeightWalker {
-public:
-    void weights(const Triangle& t, int x, int y, float b[3]) {
-        if (&t != triangle_ || x != x_ + 1 || y != y_) {
-            const std::int64_t px = x * kOne + kHalf, py = y * kOne + kHalf;
-            for (int k = 0; k < 3; ++k) {
-                const Edge e = edge(t, k);
-                e_[k] = edge_value(e, px, py);
-                step_[k] = e.a_x * kOne;
-            }
-            triangle_ = &t;
-        } else {
-            for (int k = 0; k < 3; ++k) e_[k] += step_[k];
-        }
-        x_ = x;
-        y_ = y;
-        perspective_weights(t, e_, b);
+// Evaluated afresh at every pixel: stepping the edge values along runs of one triangle measured
+// slower (its branch and serial dependency cost more than the three products it saves).
+void perspective_weights(const Triangle& t, int x, int y, float b[3]) {
+    const std::int64_t px = x * kOne + kHalf, py = y * kOne + kHalf;
+    float sum = 0.0f;
+    for (int k = 0; k < 3; ++k) {
+        b[k] = float(edge_value(edge(t, k), px, py)) * t.inv_w[k];
+        sum += b[k];
     }
-
-    // b_k = (λ_k / w_k) / Σ (λ_j / w_j), from exact integer edge values, so they never leave [0, 1].
-    static void perspective_weights(const Triangle& t, const std::int64_t e[3], float b[3]) {
-        float sum = 0.0f;
-        for (int k = 0; k < 3; ++k) {
-            b[k] = float(e[k]) * t.inv_w[k];
-            sum += b[k];
-        }
-        const float inv_sum = 1.0f / sum;
-        for (int k = 0; k < 3; ++k) b[k] *= inv_sum;
-    }
-
-private:
-    const Triangle* triangle_ = nullptr;
-    int x_ = 0, y_ = 0;
-    std::int64_t e_[3] = {0, 0, 0};
-    std::int64_t step_[3] = {0, 0, 0};
-};
+    const float inv_sum = 1.0f / sum;
+    for (int k = 0; k < 3; ++k) b[k] *= inv_sum;
+}
 
 float interpolate(const Triangle& t, const float b[3], int j) {
     return b[0] * t.attributes[0][j] + b[1] * t.attributes[1][j] + b[2] * t.attributes[2][j];
@@ -471,7 +406,6 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
         return row;
     }();
     GBufferRow row;
-    WeightWalker walker;
     float* const destinations[6] = {out.pos_x.data(), out.pos_y.data(), out.pos_z.data(),
                                     out.normal_x.data(), out.normal_y.data(), out.normal_z.data()};
     const int count = tile.x1 - tile.x0 + 1;
@@ -495,7 +429,7 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
                 continue;
             }
             float b[3];
-            walker.weights(*t, tile.x0 + j, y, b);
+            perspective_weights(*t, tile.x0 + j, y, b);
             for (int k = 0; k < 6; ++k) row.planes[k][j] = interpolate(*t, b, k);
             row.material[j] = t->material;
         }
@@ -506,7 +440,6 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
 
 void resolve_colors(const Tile& tile, const TileBuffers& buffers, bool per_face, const glm::vec3& background,
                     ColorFrame& out) {
-    WeightWalker walker;
     for (int y = tile.y0; y <= tile.y1; ++y)
         for (int x = tile.x0; x <= tile.x1; ++x) {
             const Triangle* t =
@@ -517,7 +450,7 @@ void resolve_colors(const Tile& tile, const TileBuffers& buffers, bool per_face,
                 color = glm::vec3(t->attributes[0][0], t->attributes[0][1], t->attributes[0][2]);
             } else if (t) {
                 float b[3];
-                walker.weights(*t, x, y, b);
+                perspective_weights(*t, x, y, b);
                 color = glm::vec3(interpolate(*t, b, 0), interpolate(*t, b, 1), interpolate(*t, b, 2));
             }
             out.red[i] = color.r;
@@ -536,6 +469,18 @@ void check_frame(const ViewGeometry& view) {
     if (view.width <= 0 || view.height <= 0 || view.width > kMaxImageSide || view.height > kMaxImageSide)
         throw std::invalid_argument("rasterizer: image size " + std::to_string(view.width) + "x" +
                                     std::to_string(view.height) + " outside [1, " + std::to_string(kMaxImageSide) + "]");
+}
+
+// Runs work(chunk, worker) for chunks 0..count−1 on `threads` workers (the caller is worker 0),
+// each chunk handed to whichever worker is free, so a core another process holds never stalls
+// a stage: the caller then simply does more of the chunks itself.
+void for_each_chunk(Rasterizer::Scratch& scratch, int threads, std::size_t count, const WorkerPool::Work& work) {
+    if (threads <= 1 || count <= 1) {
+        for (std::size_t chunk = 0; chunk < count; ++chunk) work(chunk, 0);
+        return;
+    }
+    if (!scratch.pool || scratch.pool->helpers() != threads - 1) scratch.pool = std::make_unique<WorkerPool>(threads - 1);
+    scratch.pool->run(count, work);
 }
 
 // The whole frame; `resolve(tile, buffers)` writes a finished tile's pixels.
@@ -575,7 +520,7 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
     auto start = Clock::now();
     const glm::mat4 clip_from_view = view.camera.clip_from_view;
     const std::size_t vertex_total = first_vertex[object_count];
-    for_each_chunk(threads, (vertex_total + kVerticesPerChunk - 1) / kVerticesPerChunk, [&](std::size_t chunk) {
+    for_each_chunk(scratch, threads, (vertex_total + kVerticesPerChunk - 1) / kVerticesPerChunk, [&](std::size_t chunk, int) {
         const std::size_t begin = chunk * kVerticesPerChunk;
         const std::size_t end = std::min(vertex_total, begin + kVerticesPerChunk);
         for (std::size_t o = 0; o < object_count; ++o) {
@@ -603,7 +548,7 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
         1, std::min(std::size_t(threads) * kChunksPerThread, triangle_total / kMinTrianglesPerChunk));
     scratch.chunks.resize(chunks);
     for (auto& chunk : scratch.chunks) chunk.triangles.clear();
-    for_each_chunk(threads, chunks, [&](std::size_t chunk) {
+    for_each_chunk(scratch, threads, chunks, [&](std::size_t chunk, int) {
         setup_triangles(f, chunk, triangle_total * chunk / chunks, triangle_total * (chunk + 1) / chunks, first_triangle);
     });
     auto for_each_binning = [&](auto&& add) {
@@ -630,10 +575,10 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
     }
 
     start = Clock::now();
-    std::atomic<std::size_t> next_tile{0};
-    run_on_threads(threads, [&](int) {
-        TileBuffers buffers;
-        for (std::size_t i = next_tile++; i < tile_count; i = next_tile++) {
+    std::vector<TileBuffers> worker_buffers(static_cast<std::size_t>(threads));
+    for_each_chunk(scratch, threads, tile_count, [&](std::size_t i, int worker) {
+        TileBuffers& buffers = worker_buffers[std::size_t(worker)];
+        {
             const int tx = int(i % std::size_t(f.tiles_x)), ty = int(i / std::size_t(f.tiles_x));
             const Tile tile{tx * kTileSize, ty * kTileSize, std::min(f.width, (tx + 1) * kTileSize) - 1,
                             std::min(f.height, (ty + 1) * kTileSize) - 1};
@@ -654,8 +599,8 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
                     rasterize_in_tile<false>(t, tile, buffers, nullptr, f.width);
             }
             resolve(tile, buffers);
+            finish_stores();
         }
-        finish_stores();
     });
     if (options.stats) options.stats->tile_seconds = seconds_since(start);
 }
