@@ -239,30 +239,31 @@ def write_lecture():
 
 
 def write_many_lights():
-    # Hundreds of small colored point lights over a field of spheres: 16 x 16 = 256 lights on a
-    # grid 0.5 above the spheres' tops, their hues going round the color wheel, each falling off
-    # as 1 / (0.3 + 12 d^2), so each one makes a small pool of its own color.
+    # Hundreds of small colored point lights over a field of spheres: lights on a 0.4 grid at
+    # about the spheres' mid-height, leaving out those that would sit inside a sphere, their hues
+    # going round the color wheel; each falls off as 1 / (0.4 + 10 d^2), so it makes a small pool
+    # of its own color on the floor and a colored highlight on the spheres beside it.
+    sphere_centers = [(-3.6 + 1.2 * i, -3.6 + 1.2 * j) for j in range(7) for i in range(7)]
     lights = []
-    n = 16
-    for j in range(n):
-        for i in range(n):
-            x = -4.5 + 9 * (i + 0.5) / n
-            z = -4.5 + 9 * (j + 0.5) / n
-            hue = ((i * 7 + j * 3) % n) / n
-            r, g, b = hue_to_rgb(hue)
-            lights.append({"position": [round(x, 6), 1.1, round(z, 6), 1], "diffuse": [r, g, b],
-                           "specular": [r, g, b], "constantAttenuation": 0.3, "quadraticAttenuation": 12})
+    steps = 23
+    for j in range(steps):
+        for i in range(steps):
+            x, z = -4.4 + 0.4 * i, -4.4 + 0.4 * j
+            if any(math.hypot(x - cx, z - cz) < 0.55 for cx, cz in sphere_centers):
+                continue
+            r, g, b = hue_to_rgb(((i * 5 + j * 3) % 12) / 12)
+            lights.append({"position": [round(x, 6), 0.45, round(z, 6), 1], "diffuse": [r, g, b],
+                           "specular": [r, g, b], "constantAttenuation": 0.4, "quadraticAttenuation": 10})
     objects = [{"mesh": "plane", "material": "floor", "transform": {"scale": [5, 1, 5]}}]
-    for j in range(7):
-        for i in range(7):
-            objects.append({"mesh": "sphere", "material": "pearl",
-                            "transform": {"translate": [-3.6 + 1.2 * i, 0.4, -3.6 + 1.2 * j], "scale": gray(0.4)}})
+    for cx, cz in sphere_centers:
+        objects.append({"mesh": "sphere", "material": "pearl",
+                        "transform": {"translate": [round(cx, 6), 0.4, round(cz, 6)], "scale": gray(0.4)}})
     dump(os.path.join(ROOT, "scenes", "many_lights.json"), {
         "image": {"width": 640, "height": 400, "background": [0.02, 0.02, 0.03]},
-        "camera": {"eye": [0, 6.5, 7.5], "target": [0, 0, 0.3], "up": [0, 1, 0], "fovy": 40, "near": 1, "far": 40},
-        "lightModel": {"ambient": gray(0.03), "localViewer": True},
-        "materials": {"floor": {"ambient": gray(0.3), "diffuse": gray(0.5), "specular": gray(0.3), "shininess": 16},
-                      "pearl": {"ambient": gray(0.3), "diffuse": gray(0.7), "specular": gray(0.8), "shininess": 64}},
+        "camera": {"eye": [0, 6.5, 8], "target": [0, 0, 0.4], "up": [0, 1, 0], "fovy": 40, "near": 1, "far": 40},
+        "lightModel": {"ambient": gray(0.05), "localViewer": True},
+        "materials": {"floor": {"ambient": gray(0.3), "diffuse": gray(0.45), "specular": gray(0.2), "shininess": 16},
+                      "pearl": {"ambient": gray(0.4), "diffuse": gray(0.6), "specular": gray(0.8), "shininess": 48}},
         "lights": lights, "objects": objects})
 
 
