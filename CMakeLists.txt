@@ -140,6 +140,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_kernel_robustness.cpp
         tests/test_kernel_specialization.cpp
         tests/test_lecture_scenes.cpp
+        tests/test_gallery_scenes.cpp
     )
     target_link_libraries(phongcl_tests PRIVATE phongcl_core phongcl_warnings Catch2::Catch2
         nlohmann_json::nlohmann_json)
