@@ -377,6 +377,6 @@ TEST_CASE("A sphere above a floor casts no shadow: the floor under it is lit lik
             REQUIRE(frame.image.blue[i] == Approx(expected).margin(1e-6));
             if (below) check_within_one_step(frame.image, x, y, expected);
         }
-    CHECK(floor_pixels > 20000);
-    CHECK(under_sphere > 500);
+    CHECK(floor_pixels > 50000);  // 57,500 at 400 x 260
+    CHECK(under_sphere > 3000);   // 3,800 where a shadow would fall
 }
