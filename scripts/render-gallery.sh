@@ -20,7 +20,7 @@ out=$root/gallery
 for arg in "$@"; do
     case $arg in
         --docs) docs=1 ;;
-        -h|--help) sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h|--help) sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
         -*) echo "render-gallery.sh: unknown option $arg (try --help)" >&2; exit 2 ;;
         *) out=$arg ;;
     esac
@@ -69,6 +69,7 @@ if (( docs )); then
     done
     oiiotool "$out/many_lights.png" --resize 75% -o "$dest/many_lights.png"
     oiiotool "$out/default.png" --resize 50% -o "$dest/default.png"
-    echo "docs/gallery: $(du -ch "$dest"/*.png | tail -1 | cut -f1) in $(ls "$dest"/*.png | wc -l) files"
+    pictures=("$dest"/*.png)
+    echo "docs/gallery: $(du -ch "${pictures[@]}" | tail -1 | cut -f1) in ${#pictures[@]} files"
 fi
 echo "gallery: $out"
