@@ -45,8 +45,13 @@ void colors_to_image(const ColorFrame& frame, const ShadeRequest& request, Shade
     }
 }
 
-// Per-point lighting wants the clamped float color of every point, whatever the image needs.
-constexpr ShadeRequest kPointColors{true, false, false};
+// Gouraud's vertices and flat shading's faces are lit by the kernels as a one-row G-buffer;
+// the rasterizer wants each point's clamped float color, whatever the image needs.
+ShadedImage light_points(const GBuffer& points, const ShadingInputs& inputs, const RenderOptions& options) {
+    ShadedImage colors;
+    ClShader(runtime_of(options)).shade(points, inputs, ShadeRequest{true, false, false}, colors);
+    return colors;
+}
 
 }  // namespace
 
@@ -77,8 +82,7 @@ Frame render_scene(const Scene& scene, const RenderOptions& options, const Shade
     }
     case ShadingMethod::gouraud: {
         const VertexShadingPoints vertices = pack_vertex_points(view);
-        ShadedImage vertex_colors;
-        ClShader(runtime_of(options)).shade(vertices.points, frame.inputs, kPointColors, vertex_colors);
+        const ShadedImage vertex_colors = light_points(vertices.points, frame.inputs, options);
         ColorFrame colors;
         rasterizer.draw_vertex_colors(view, vertices, vertex_colors, scene.image.background, colors);
         colors_to_image(colors, request, frame.image);
@@ -86,8 +90,7 @@ Frame render_scene(const Scene& scene, const RenderOptions& options, const Shade
     }
     case ShadingMethod::flat: {
         const FaceShadingPoints faces = pack_face_points(view);
-        ShadedImage face_colors;
-        ClShader(runtime_of(options)).shade(faces.points, frame.inputs, kPointColors, face_colors);
+        const ShadedImage face_colors = light_points(faces.points, frame.inputs, options);
         ColorFrame colors;
         rasterizer.draw_face_colors(view, faces, face_colors, scene.image.background, colors);
         colors_to_image(colors, request, frame.image);
