@@ -41,7 +41,7 @@ set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/phongcl_shared.h
     ${CMAKE_SOURCE_DIR}/kernels/shade_phong.cl
     ${CMAKE_SOURCE_DIR}/kernels/shade_per_pixel.cl
-    ${CMAKE_SOURCE_DIR}/kernels/copy_gbuffer.cl
+    ${CMAKE_SOURCE_DIR}/kernels/bench_ceilings.cl
 )
 set(PHONGCL_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
 # A command argument would split the list at its semicolons; $<SEMICOLON> keeps it whole.
@@ -115,4 +115,6 @@ endif()
 
 ######## Benchmarks
 if(PHONGCL_BUILD_BENCH)
+    add_executable(phongcl_bench_shade bench/bench_shade.cpp)
+    target_link_libraries(phongcl_bench_shade PRIVATE phongcl_core phongcl_warnings)
 endif()

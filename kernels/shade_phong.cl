@@ -34,6 +34,7 @@
  *   PHONGCL_LIGHTS_IN_CONSTANT, PHONGCL_MATERIALS_IN_CONSTANT
  *   PHONGCL_WRITE_COLOR, PHONGCL_WRITE_UNCLAMPED, PHONGCL_WRITE_RGBA8
  *   PHONGCL_LIBRARY_POW                                pow even for integers (benchmarks only)
+ *   PHONGCL_ONE_LIGHT_PER_ITERATION                    no interleaving of lights (benchmarks only)
  */
 
 #ifdef PHONGCL_LIGHTS_IN_CONSTANT
@@ -52,41 +53,49 @@
 
 /* ---- Powers x^q, directly ------------------------------------------------------------ */
 
-/* x^q for an integer q < 2^EXPONENT_BITS_MAX, the same in all lanes. The loop has a fixed
- * trip count, so with q a compile-time constant it unrolls into log2(q) squarings and
- * popcount(q) multiplications; with q known only at run time its branches depend on q
- * alone and are predicted once per work-item. */
+/* x^q for an integer q < 2^EXPONENT_BITS_MAX, the same in all lanes. The loop is unrolled
+ * (LLVM leaves it a loop unless told), so with q a compile-time constant it becomes
+ * log2(q) squarings and popcount(q) multiplications; with q known only at run time it
+ * costs all ten squarings, and its branches depend on q alone, predicted once per
+ * work-item. */
 inline float16 power_uniform(float16 x, uint q) {
     float16 result = 1.0f;
+#pragma unroll
     for (uint bit = 0; bit < EXPONENT_BITS_MAX; ++bit) {
         if ((q >> bit) & 1u) result *= x;
-        if ((q >> (bit + 1u)) == 0u) break;
-        x *= x;
+        x *= x;  /* dead, and removed, past q's top bit when q is a constant */
     }
     return result;
 }
 
-/* The same with a per-lane q < 2^bits (pixels of different materials): each bit multiplies
- * in or not through a select, so the lanes stay in step. */
-inline float16 power_lanes(float16 x, uint16 q, uint bits) {
+#ifdef PHONGCL_SHININESS_BITS
+/* The same with a per-lane q < 2^PHONGCL_SHININESS_BITS (pixels of different materials):
+ * each bit multiplies in or not through a select, so the lanes stay in step. */
+inline float16 power_lanes(float16 x, uint16 q) {
     float16 result = 1.0f;
-    for (uint bit = 0; bit < bits; ++bit) {
+#pragma unroll
+    for (uint bit = 0; bit < PHONGCL_SHININESS_BITS; ++bit) {
         result = select(result, result * x, ((q >> bit) & 1u) != 0u);
         x *= x;
     }
     return result;
 }
 
-/* The same with one exponent e < 2^bits for all lanes, branch-free: spot exponents change
- * from light to light, so branching on their bits would mispredict. */
-inline float16 power_bits(float16 x, uint e, uint bits) {
+#endif
+
+#ifdef PHONGCL_SPOT_EXPONENT_BITS
+/* The same with one exponent e < 2^PHONGCL_SPOT_EXPONENT_BITS for all lanes, branch-free:
+ * spot exponents change from light to light, so branching on their bits would mispredict. */
+inline float16 power_bits(float16 x, uint e) {
     float16 result = 1.0f;
-    for (uint bit = 0; bit < bits; ++bit) {
+#pragma unroll
+    for (uint bit = 0; bit < PHONGCL_SPOT_EXPONENT_BITS; ++bit) {
         result = ((e >> bit) & 1u) ? result * x : result;
         x *= x;
     }
     return result;
 }
+#endif
 
 /* ---- Powers on t = 1 - x ---------------------------------------------------------------
  * Near x = 1, x^q loses everything to rounding: a float x carries an absolute error of up
@@ -100,34 +109,40 @@ inline float16 t_multiply(float16 a, float16 b) { return fma(-a, b, a + b); }
 inline float16 t_power_uniform(float16 t, uint q) {
     float16 result = 0.0f;  /* 1 - x^0 */
     int empty = 1;
+#pragma unroll
     for (uint bit = 0; bit < EXPONENT_BITS_MAX; ++bit) {
         if ((q >> bit) & 1u) {
             result = empty ? t : t_multiply(result, t);
             empty = 0;
         }
-        if ((q >> (bit + 1u)) == 0u) break;
         t = t_square(t);
     }
     return result;
 }
 
-inline float16 t_power_lanes(float16 t, uint16 q, uint bits) {
+#ifdef PHONGCL_SHININESS_BITS
+inline float16 t_power_lanes(float16 t, uint16 q) {
     float16 result = 0.0f;
-    for (uint bit = 0; bit < bits; ++bit) {
+#pragma unroll
+    for (uint bit = 0; bit < PHONGCL_SHININESS_BITS; ++bit) {
         result = select(result, t_multiply(result, t), ((q >> bit) & 1u) != 0u);
         t = t_square(t);
     }
     return result;
 }
+#endif
 
-inline float16 t_power_bits(float16 t, uint e, uint bits) {
+#ifdef PHONGCL_SPOT_EXPONENT_BITS
+inline float16 t_power_bits(float16 t, uint e) {
     float16 result = 0.0f;
-    for (uint bit = 0; bit < bits; ++bit) {
+#pragma unroll
+    for (uint bit = 0; bit < PHONGCL_SPOT_EXPONENT_BITS; ++bit) {
         result = ((e >> bit) & 1u) ? t_multiply(result, t) : result;
         t = t_square(t);
     }
     return result;
 }
+#endif
 
 /* (1 - t)^q for a real q >= 0 through log1p, which keeps t's precision; 0^0 = 1 as pow. */
 inline float16 t_power_real(float16 t, float16 q) {
@@ -165,7 +180,7 @@ inline float16 specular_power(float16 b, const Shininess* q) {
 #elif defined(PHONGCL_SHININESS)
     return 1.0f - t_power_uniform(b, PHONGCL_SHININESS);
 #elif defined(PHONGCL_SHININESS_BITS)
-    return 1.0f - (q->same ? t_power_uniform(b, q->uniform) : t_power_lanes(b, q->lanes, PHONGCL_SHININESS_BITS));
+    return 1.0f - (q->same ? t_power_uniform(b, q->uniform) : t_power_lanes(b, q->lanes));
 #else
     return t_power_real(b, q->real);  /* some shininess is not an integer: correct, and slow */
 #endif
@@ -175,7 +190,7 @@ inline float16 specular_power(float16 b, const Shininess* q) {
 #elif defined(PHONGCL_SHININESS)
     return power_uniform(b, PHONGCL_SHININESS);
 #elif defined(PHONGCL_SHININESS_BITS)
-    return q->same ? power_uniform(b, q->uniform) : power_lanes(b, q->lanes, PHONGCL_SHININESS_BITS);
+    return q->same ? power_uniform(b, q->uniform) : power_lanes(b, q->lanes);
 #else
     return pow(b, q->real);  /* some shininess is not an integer: correct, and slow */
 #endif
@@ -235,7 +250,7 @@ inline float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const
 #elif defined(PHONGCL_SPOT_EXPONENT)
     const float16 power = 1.0f - t_power_uniform(t, PHONGCL_SPOT_EXPONENT);
 #elif defined(PHONGCL_SPOT_EXPONENT_BITS)
-    const float16 power = 1.0f - t_power_bits(t, (uint)exponent, PHONGCL_SPOT_EXPONENT_BITS);
+    const float16 power = 1.0f - t_power_bits(t, (uint)exponent);
 #else
     const float16 power = t_power_real(t, (float16)exponent);  /* some spot exponent is not an integer */
 #endif
@@ -246,7 +261,7 @@ inline float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const
 #elif defined(PHONGCL_SPOT_EXPONENT)
     const float16 power = power_uniform(x, PHONGCL_SPOT_EXPONENT);
 #elif defined(PHONGCL_SPOT_EXPONENT_BITS)
-    const float16 power = power_bits(x, (uint)exponent, PHONGCL_SPOT_EXPONENT_BITS);
+    const float16 power = power_bits(x, (uint)exponent);
 #else
     const float16 power = pow(x, (float16)exponent);  /* some spot exponent is not an integer */
 #endif
@@ -333,17 +348,23 @@ inline void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
 }
 
 /* Sums `count` lights of one kind starting at `first`, two per iteration so that their
- * independent chains overlap (see the top of this file). */
+ * independent chains overlap (see the top of this file). PHONGCL_ONE_LIGHT_PER_ITERATION
+ * turns that off, for benchmarks only. */
+#ifdef PHONGCL_ONE_LIGHT_PER_ITERATION
+#define LIGHTS_PER_ITERATION 1u
+#else
+#define LIGHTS_PER_ITERATION 2u
+#endif
 #define SUM_LIGHTS(term_of, first, count, ambient_varies)                                     \
     {                                                                                         \
         LIGHT_SPACE const PhongclLight* light = (first);                                      \
         uint m = 0;                                                                           \
-        for (; m + 2u <= (count); m += 2u, light += 2) {                                      \
+        for (; LIGHTS_PER_ITERATION == 2u && m + 2u <= (count); m += 2u, light += 2) {        \
             const LightTerm a = term_of(&s, light), b = term_of(&s, light + 1);               \
             add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
             add_light(&sum, &s, &q, light + 1, &b, (ambient_varies));                         \
         }                                                                                     \
-        if (m < (count)) {                                                                    \
+        for (; m < (count); ++m, ++light) {                                                   \
             const LightTerm a = term_of(&s, light);                                           \
             add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
         }                                                                                     \

@@ -1,0 +1,293 @@
+// Benchmarks, shading: kernel throughput on a fully covered frame, against the machine's floors.
+//
+// Every case runs in one process, round-robin (each repetition runs every case once), so a
+// compile elsewhere on the machine slows all cases alike and the ratios stay meaningful.
+// Times are the kernels' own, from OpenCL profiling events; the first two runs of each case
+// (which include building its program) are discarded, and the median of the rest reported.
+//
+// Usage: phongcl_bench_shade [--runs N] [--size WxH] [--quick]
+#include "cl/runtime.h"
+#include "shading/cl_shader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+using namespace phongcl;
+
+namespace {
+
+struct Settings {
+    int width = 1920;
+    int height = 1080;
+    int runs = 7;
+    bool quick = false;
+};
+
+Settings parse(int argc, char** argv) {
+    Settings s;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--quick") {
+            s.quick = true;
+            s.width = 480;
+            s.height = 272;
+            s.runs = 3;
+        } else if (arg == "--runs" && i + 1 < argc) {
+            s.runs = std::max(1, std::atoi(argv[++i]));
+        } else if (arg == "--size" && i + 1 < argc) {
+            if (std::sscanf(argv[++i], "%dx%d", &s.width, &s.height) != 2 || s.width <= 0 || s.height <= 0 ||
+                s.width * s.height % 16 != 0) {
+                std::fprintf(stderr, "phongcl_bench_shade: --size wants WxH with W*H a multiple of 16\n");
+                std::exit(2);
+            }
+        } else {
+            std::fprintf(stderr, "usage: phongcl_bench_shade [--runs N] [--size WxH] [--quick]\n");
+            std::exit(2);
+        }
+    }
+    return s;
+}
+
+// A gently curved surface filling the frame five units in front of the eye, facing it.
+GBuffer synthetic_gbuffer(int width, int height) {
+    GBuffer g(width, height);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
+            const float u = (float(x) + 0.5f) / float(width) * 2.0f - 1.0f;
+            const float v = (float(y) + 0.5f) / float(height) * 2.0f - 1.0f;
+            g.pos_x[i] = 2.0f * u;
+            g.pos_y[i] = 1.2f * v;
+            g.pos_z[i] = -5.0f + 0.5f * std::cos(3.0f * u) * std::cos(3.0f * v);
+            g.normal_x[i] = 0.3f * std::sin(5.0f * u);
+            g.normal_y[i] = 0.3f * std::sin(4.0f * v);
+            g.normal_z[i] = 1.0f;
+            g.material[i] = 0;
+        }
+    return g;
+}
+
+enum class Kind { point, directional, spot };
+
+// L lights of one kind spread on a spiral in front of the surface, dim enough that the sum
+// stays unsaturated; point and spot lights attenuate.
+ShadingInputs scene(int light_count, Kind kind, float shininess = 32.0f) {
+    ShadingInputs inputs;
+    Material m;
+    m.specular = glm::vec3(0.5f);
+    m.shininess = shininess;
+    inputs.materials = {m};
+    for (int k = 0; k < light_count; ++k) {
+        Light light;
+        const float a = float(k) * 2.399963f;  // the golden angle
+        const glm::vec3 p(3.0f * std::cos(a), 3.0f * std::sin(a), -2.0f + float(k % 5));
+        light.diffuse = light.specular = glm::vec3(1.0f / float(light_count));
+        if (kind == Kind::directional) {
+            light.position = glm::vec4(glm::normalize(p + glm::vec3(0, 0, 5)), 0.0f);
+        } else {
+            light.position = glm::vec4(p, 1.0f);
+            light.linear_attenuation = 0.05f;
+            light.quadratic_attenuation = 0.01f;
+        }
+        if (kind == Kind::spot) {
+            light.spot_cutoff = 40.0f;
+            light.spot_exponent = float(1 + k % 16);
+            light.spot_direction = glm::normalize(glm::vec3(0, 0, -5) - p);
+        }
+        inputs.lights.push_back(light);
+    }
+    return inputs;
+}
+
+// fma_peak in kernels/bench_ceilings.cl: FMA_PEAK_STEPS steps of 8 chains of float16 fma.
+constexpr double kFmaPeakFlopsPerItem = 4096.0 * 8 * 16 * 2;
+
+struct Case {
+    std::string name;
+    int lights = 0;                      // 0 for the floor kernels
+    std::function<double()> run;         // one run, returning the kernel's seconds
+    std::vector<double> seconds;
+    std::shared_ptr<ClShader> shader;    // null for the floor kernels
+};
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double event_seconds(const cl::Event& e) {
+    return double(e.getProfilingInfo<CL_PROFILING_COMMAND_END>() - e.getProfilingInfo<CL_PROFILING_COMMAND_START>()) *
+           1e-9;
+}
+
+template <class T>
+cl::Buffer wrap(ClRuntime& runtime, const AlignedVector<T>& plane, cl_mem_flags access) {
+    return cl::Buffer(runtime.context(), access | CL_MEM_USE_HOST_PTR, plane.size() * sizeof(T),
+                      const_cast<T*>(plane.data()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        const Settings settings = parse(argc, argv);
+        ClRuntime& runtime = default_runtime();
+        const GBuffer gbuffer = synthetic_gbuffer(settings.width, settings.height);
+        const double pixels = double(gbuffer.pixel_count());
+        ShadedImage image;
+        image.allocate(gbuffer.width, gbuffer.height, ShadeRequest{});
+
+        std::vector<Case> cases;
+        // Each shader case owns its ClShader and its inputs.
+        auto add_shader_case = [&](const std::string& name, int lights, ShadingInputs inputs,
+                                   ClShaderOptions options) {
+            auto shader = std::make_shared<ClShader>(runtime, options);
+            auto shared_inputs = std::make_shared<ShadingInputs>(std::move(inputs));
+            Case c;
+            c.name = name;
+            c.lights = lights;
+            c.run = [shader, shared_inputs, &gbuffer, &image]() {
+                shader->shade(gbuffer, *shared_inputs, ShadeRequest{}, image);
+                return shader->last_kernel_seconds();
+            };
+            c.shader = shader;
+            cases.push_back(std::move(c));
+        };
+        auto with_extra = [](const std::string& extra) {
+            ClShaderOptions o;
+            o.extra_build_options = extra;
+            return o;
+        };
+
+        // The floors: the copy kernel over the same bytes, and the FMA peak.
+        cl::Program& ceilings = runtime.program("bench_ceilings.cl", "-cl-std=CL1.2");
+        std::vector<cl::Buffer> planes = {
+            wrap(runtime, gbuffer.pos_x, CL_MEM_READ_ONLY),    wrap(runtime, gbuffer.pos_y, CL_MEM_READ_ONLY),
+            wrap(runtime, gbuffer.pos_z, CL_MEM_READ_ONLY),    wrap(runtime, gbuffer.normal_x, CL_MEM_READ_ONLY),
+            wrap(runtime, gbuffer.normal_y, CL_MEM_READ_ONLY), wrap(runtime, gbuffer.normal_z, CL_MEM_READ_ONLY),
+            wrap(runtime, gbuffer.material, CL_MEM_READ_ONLY), wrap(runtime, image.red, CL_MEM_WRITE_ONLY),
+            wrap(runtime, image.green, CL_MEM_WRITE_ONLY),     wrap(runtime, image.blue, CL_MEM_WRITE_ONLY),
+            wrap(runtime, image.rgba8, CL_MEM_WRITE_ONLY)};
+        cl::Kernel copy(ceilings, "copy_gbuffer");
+        for (cl_uint k = 0; k < planes.size(); ++k) copy.setArg(k, planes[k]);
+        cases.push_back({"copy kernel (read G-buffer, write image)", 0, [&]() {
+                             cl::Event e;
+                             runtime.queue().enqueueNDRangeKernel(copy, cl::NullRange,
+                                                                  cl::NDRange(gbuffer.pixel_count() / 16),
+                                                                  cl::NullRange, nullptr, &e);
+                             e.wait();
+                             return event_seconds(e);
+                         }, {}, nullptr});
+        const std::size_t peak_items = 2048;
+        cl::Buffer peak_out(runtime.context(), CL_MEM_WRITE_ONLY, peak_items * 16 * sizeof(float));
+        cl::Kernel peak(ceilings, "fma_peak");
+        peak.setArg(0, peak_out);
+        peak.setArg(1, 0.999f);
+        peak.setArg(2, 0.001f);
+        cases.push_back({"FMA peak kernel", 0, [&]() {
+                             cl::Event e;
+                             runtime.queue().enqueueNDRangeKernel(peak, cl::NullRange, cl::NDRange(peak_items),
+                                                                  cl::NDRange(64), nullptr, &e);
+                             e.wait();
+                             return event_seconds(e);
+                         }, {}, nullptr});
+
+        const std::vector<int> light_counts = settings.quick ? std::vector<int>{1, 16} : std::vector<int>{1, 64, 256};
+        for (int l : light_counts) add_shader_case("exact, point", l, scene(l, Kind::point), ClShaderOptions{});
+        const int study = settings.quick ? 16 : 64;  // the light count of the optimization study
+        add_shader_case("exact, directional", study, scene(study, Kind::directional), ClShaderOptions{});
+        add_shader_case("exact, spot", study, scene(study, Kind::spot), ClShaderOptions{});
+        {
+            ShadingInputs blinn = scene(study, Kind::point);
+            blinn.light_model.specular_model = SpecularModel::blinn;
+            add_shader_case("exact, point, Blinn", study, blinn, ClShaderOptions{});
+            ShadingInputs local = scene(study, Kind::point);
+            local.light_model.local_viewer = true;
+            add_shader_case("exact, point, local viewer", study, local, ClShaderOptions{});
+        }
+        add_shader_case("exact, point, q = 128 (powers on t)", study, scene(study, Kind::point, 128.0f),
+                        ClShaderOptions{});
+        add_shader_case("  ... q = 32 forced onto t", study, scene(study, Kind::point),
+                        with_extra("-DPHONGCL_SPECULAR_T"));
+        add_shader_case("  ... library pow", study, scene(study, Kind::point), with_extra("-DPHONGCL_LIBRARY_POW"));
+        add_shader_case("  ... one light per iteration", study, scene(study, Kind::point),
+                        with_extra("-DPHONGCL_ONE_LIGHT_PER_ITERATION"));
+        {
+            ClShaderOptions keep_denormals;
+            keep_denormals.flush_denormals = false;
+            add_shader_case("  ... denormals kept", study, scene(study, Kind::point), keep_denormals);
+            ClShaderOptions unspecialized;
+            unspecialized.specialize = false;
+            add_shader_case("  ... unspecialized", study, scene(study, Kind::point), unspecialized);
+            for (std::size_t group : {std::size_t(16), std::size_t(256)}) {
+                ClShaderOptions grouped;
+                grouped.work_group_size = group;
+                add_shader_case("  ... work-group " + std::to_string(group), study, scene(study, Kind::point), grouped);
+            }
+        }
+        const int baseline_lights = 4;
+        add_shader_case("exact, point", baseline_lights, scene(baseline_lights, Kind::point), ClShaderOptions{});
+        add_shader_case("per-pixel baseline, point", baseline_lights, scene(baseline_lights, Kind::point),
+                        options_for_variant(KernelVariant::per_pixel));
+
+        const DeviceDescription& device = runtime.description();
+        std::printf("device: %s (%s), %u compute units\n", device.device_name.c_str(), device.version.c_str(),
+                    device.compute_units);
+        std::printf("frame %dx%d, %d timed runs per case after 2 warm-up runs, round-robin\n", settings.width,
+                    settings.height, settings.runs);
+        for (int r = 0; r < settings.runs + 2; ++r) {
+            for (Case& c : cases) {
+                const double s = c.run();
+                if (r >= 2) c.seconds.push_back(s);
+            }
+            std::fprintf(stderr, "\rrun %d of %d", r + 1, settings.runs + 2);
+        }
+        std::fprintf(stderr, "\n");
+
+        const double copy_median = median(cases[0].seconds);
+        const double peak_median = median(cases[1].seconds);
+        const double peak_flops = double(peak_items) * kFmaPeakFlopsPerItem / peak_median;
+        const double image_bytes = pixels * (7 * 4 + 3 * 4 + 4);  // read 7 planes, write 3 floats + rgba8
+        std::printf("\nfloors: copy kernel %.3f ms = %.1f GB/s over %.0f bytes per pixel; FMA peak %.0f GFLOP/s\n\n",
+                    copy_median * 1e3, image_bytes / copy_median * 1e-9, image_bytes / pixels, peak_flops * 1e-9);
+        std::printf("%-40s %6s %10s %10s %10s %14s %10s\n", "case", "L", "median ms", "min ms", "max ms",
+                    "pixel-lights/s", "vs copy");
+        for (std::size_t k = 2; k < cases.size(); ++k) {
+            const Case& c = cases[k];
+            const double m = median(c.seconds);
+            std::printf("%-40s %6d %10.3f %10.3f %10.3f %14.3g %10.2f\n", c.name.c_str(), c.lights, m * 1e3,
+                        *std::min_element(c.seconds.begin(), c.seconds.end()) * 1e3,
+                        *std::max_element(c.seconds.begin(), c.seconds.end()) * 1e3, pixels * c.lights / m,
+                        m / copy_median);
+        }
+        // Ratios of the optimization study, each against the exact kernel at the same light count.
+        auto find = [&](const std::string& name, int lights) -> const Case& {
+            for (const Case& c : cases)
+                if (c.name == name && c.lights == lights) return c;
+            throw std::runtime_error("no case " + name);
+        };
+        const double exact_study = median(find("exact, point", study).seconds);
+        std::printf("\ntime ratios against \"exact, point\" at L = %d (above 1: slower than exact):\n", study);
+        for (const Case& c : cases)
+            if (c.lights == study && c.name != "exact, point")
+                std::printf("  %-40s %6.2f\n", c.name.c_str(), median(c.seconds) / exact_study);
+        std::printf("  %-40s %6.1f  (at L = %d)\n", "per-pixel baseline, point",
+                    median(find("per-pixel baseline, point", baseline_lights).seconds) /
+                        median(find("exact, point", baseline_lights).seconds),
+                    baseline_lights);
+        std::printf("\nbuild options of \"exact, point\": %s\n",
+                    find("exact, point", study).shader->last_build_options().c_str());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "phongcl_bench_shade: %s\n", e.what());
+        return 1;
+    }
+}
