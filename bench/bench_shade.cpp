@@ -75,7 +75,9 @@ GBuffer synthetic_gbuffer(int width, int height) {
     return g;
 }
 
-enum class Kind { point, directional, spot };
+// grazing: directional lights 87° off the view axis, so most highlight bases s lie below
+// 0.064, where s^32 is a denormal float.
+enum class Kind { point, directional, spot, grazing };
 
 // L lights of one kind spread on a spiral in front of the surface, dim enough that the sum
 // stays unsaturated; point and spot lights attenuate.
@@ -92,6 +94,8 @@ ShadingInputs scene(int light_count, Kind kind, float shininess = 32.0f) {
         light.diffuse = light.specular = glm::vec3(1.0f / float(light_count));
         if (kind == Kind::directional) {
             light.position = glm::vec4(glm::normalize(p + glm::vec3(0, 0, 5)), 0.0f);
+        } else if (kind == Kind::grazing) {
+            light.position = glm::vec4(glm::normalize(glm::vec3(std::cos(a), std::sin(a), 0.05f)), 0.0f);
         } else {
             light.position = glm::vec4(p, 1.0f);
             light.linear_attenuation = 0.05f;
@@ -221,10 +225,14 @@ int main(int argc, char** argv) {
         add_shader_case("  ... library pow", study, scene(study, Kind::point), with_extra("-DPHONGCL_LIBRARY_POW"));
         add_shader_case("  ... one light per iteration", study, scene(study, Kind::point),
                         with_extra("-DPHONGCL_ONE_LIGHT_PER_ITERATION"));
+        add_shader_case("  ... unrolling left to LLVM", study, scene(study, Kind::point),
+                        with_extra("-DPHONGCL_NO_UNROLL_HINT"));
         {
             ClShaderOptions keep_denormals;
             keep_denormals.flush_denormals = false;
             add_shader_case("  ... denormals kept", study, scene(study, Kind::point), keep_denormals);
+            add_shader_case("exact, grazing directional", study, scene(study, Kind::grazing), ClShaderOptions{});
+            add_shader_case("  ... grazing, denormals kept", study, scene(study, Kind::grazing), keep_denormals);
             ClShaderOptions unspecialized;
             unspecialized.specialize = false;
             add_shader_case("  ... unspecialized", study, scene(study, Kind::point), unspecialized);

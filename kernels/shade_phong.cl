@@ -35,6 +35,7 @@
  *   PHONGCL_WRITE_COLOR, PHONGCL_WRITE_UNCLAMPED, PHONGCL_WRITE_RGBA8
  *   PHONGCL_LIBRARY_POW                                pow even for integers (benchmarks only)
  *   PHONGCL_ONE_LIGHT_PER_ITERATION                    no interleaving of lights (benchmarks only)
+ *   PHONGCL_NO_UNROLL_HINT                             unrolling left to LLVM (benchmarks only)
  */
 
 #ifdef PHONGCL_LIGHTS_IN_CONSTANT
@@ -49,6 +50,14 @@
 #endif
 
 #define PIXELS_PER_ITEM 16
+
+/* LLVM leaves the power loops counted loops with branches unless told to unroll them.
+ * PHONGCL_NO_UNROLL_HINT leaves it to LLVM, for benchmarks only. */
+#ifdef PHONGCL_NO_UNROLL_HINT
+#define UNROLL
+#else
+#define UNROLL _Pragma("unroll")
+#endif
 #define EXPONENT_BITS_MAX 10  /* kMaxShininess = 1000 < 2^10; spot exponents are at most 128 */
 
 /* ---- Powers x^q, directly ------------------------------------------------------------ */
@@ -60,7 +69,7 @@
  * work-item. */
 inline float16 power_uniform(float16 x, uint q) {
     float16 result = 1.0f;
-#pragma unroll
+    UNROLL
     for (uint bit = 0; bit < EXPONENT_BITS_MAX; ++bit) {
         if ((q >> bit) & 1u) result *= x;
         x *= x;  /* dead, and removed, past q's top bit when q is a constant */
@@ -73,7 +82,7 @@ inline float16 power_uniform(float16 x, uint q) {
  * each bit multiplies in or not through a select, so the lanes stay in step. */
 inline float16 power_lanes(float16 x, uint16 q) {
     float16 result = 1.0f;
-#pragma unroll
+    UNROLL
     for (uint bit = 0; bit < PHONGCL_SHININESS_BITS; ++bit) {
         result = select(result, result * x, ((q >> bit) & 1u) != 0u);
         x *= x;
@@ -88,7 +97,7 @@ inline float16 power_lanes(float16 x, uint16 q) {
  * spot exponents change from light to light, so branching on their bits would mispredict. */
 inline float16 power_bits(float16 x, uint e) {
     float16 result = 1.0f;
-#pragma unroll
+    UNROLL
     for (uint bit = 0; bit < PHONGCL_SPOT_EXPONENT_BITS; ++bit) {
         result = ((e >> bit) & 1u) ? result * x : result;
         x *= x;
@@ -109,7 +118,7 @@ inline float16 t_multiply(float16 a, float16 b) { return fma(-a, b, a + b); }
 inline float16 t_power_uniform(float16 t, uint q) {
     float16 result = 0.0f;  /* 1 - x^0 */
     int empty = 1;
-#pragma unroll
+    UNROLL
     for (uint bit = 0; bit < EXPONENT_BITS_MAX; ++bit) {
         if ((q >> bit) & 1u) {
             result = empty ? t : t_multiply(result, t);
@@ -123,7 +132,7 @@ inline float16 t_power_uniform(float16 t, uint q) {
 #ifdef PHONGCL_SHININESS_BITS
 inline float16 t_power_lanes(float16 t, uint16 q) {
     float16 result = 0.0f;
-#pragma unroll
+    UNROLL
     for (uint bit = 0; bit < PHONGCL_SHININESS_BITS; ++bit) {
         result = select(result, t_multiply(result, t), ((q >> bit) & 1u) != 0u);
         t = t_square(t);
@@ -135,7 +144,7 @@ inline float16 t_power_lanes(float16 t, uint16 q) {
 #ifdef PHONGCL_SPOT_EXPONENT_BITS
 inline float16 t_power_bits(float16 t, uint e) {
     float16 result = 0.0f;
-#pragma unroll
+    UNROLL
     for (uint bit = 0; bit < PHONGCL_SPOT_EXPONENT_BITS; ++bit) {
         result = ((e >> bit) & 1u) ? t_multiply(result, t) : result;
         t = t_square(t);

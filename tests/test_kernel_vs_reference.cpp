@@ -99,13 +99,12 @@ TEST_CASE("The exact kernel stays within 2^-12 of the reference with 10,000 ligh
             spec.depth_cue = local_viewer;
             total += check_random_case(kernel, spec, case_seed++, 32, 32, kTolerance10000Lights);
         }
-    // Summing 10,000 terms in float moves a few more pixels across an 8-bit rounding boundary
-    // than 0.01% (about 0.03% here), and a light within 2^-20 of N.L = 0 or of a cone edge at
-    // one pixel in twenty; both stay far below these bounds unless something is wrong.
+    // 0.01% of 4096 pixels is no pixel: the bound here is 0.1%. Summing 10,000 terms in float
+    // moves about one pixel in 8,000 across an 8-bit rounding boundary (measured over 16 seeds).
     INFO("pixels compared " << total.pixels << ", off by one LSB " << total.rgba8_off_by_one << ", skipped "
                             << total.skipped);
-    CHECK(double(total.rgba8_off_by_one) <= 0.01 * double(total.pixels));
-    CHECK(double(total.skipped) <= 0.2 * double(total.pixels + total.skipped));
+    CHECK(double(total.rgba8_off_by_one) <= 1e-3 * double(total.pixels));
+    CHECK(double(total.skipped) <= 0.01 * double(total.pixels + total.skipped));
 }
 
 TEST_CASE("The exact kernel matches the reference for shininess 0, 1, 32, 128 and 300 each on its own",

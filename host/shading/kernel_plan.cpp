@@ -17,7 +17,9 @@ float largest(const std::vector<float>& values) {
     return values.empty() ? 0.0f : *std::max_element(values.begin(), values.end());
 }
 
-bool is_integer(float x) { return x >= 0.0f && std::floor(x) == x && x < 65536.0f; }
+// The kernel's repeated squaring covers integer exponents below 2^10 (kMaxShininess is 1000);
+// anything else takes the pow path.
+bool squarable(float x) { return x >= 0.0f && std::floor(x) == x && x < 1024.0f; }
 
 unsigned bits_for(unsigned value) {
     unsigned bits = 0;
@@ -29,7 +31,7 @@ unsigned bits_for(unsigned value) {
 // one or two idle steps cost little, and a handful of programs serve every scene.
 unsigned bucketed_bits(unsigned largest_exponent) {
     const unsigned bits = bits_for(largest_exponent);
-    return bits <= 4 ? 4 : bits <= 8 ? 8 : std::max(bits, 10u);
+    return bits <= 4 ? 4 : bits <= 8 ? 8 : 10;
 }
 
 phongcl_float4 to_cl(const glm::vec3& v, float w = 0.0f) { return phongcl_float4{{v.x, v.y, v.z, w}}; }
@@ -90,7 +92,7 @@ void define(std::string& options, const std::string& name, unsigned value) {
 // would build a program per exponent as lights are edited).
 void define_power(std::string& options, const std::vector<float>& exponents, const std::string& constant_name,
                   const std::string& bits_name, bool specialize, unsigned generic_bits, bool only_zero_constant) {
-    const bool integers = std::all_of(exponents.begin(), exponents.end(), is_integer);
+    const bool integers = std::all_of(exponents.begin(), exponents.end(), squarable);
     if (!integers) return;  // pow
     const float top = largest(exponents);
     const bool all_equal = std::all_of(exponents.begin(), exponents.end(), [&](float e) { return e == top; });
