@@ -1,9 +1,10 @@
 // Benchmarks, shading: kernel throughput on a fully covered frame, against the machine's floors.
 //
-// Every case runs in one process, round-robin (each repetition runs every case once), so a
-// compile elsewhere on the machine slows all cases alike and the ratios stay meaningful.
-// Times are the kernels' own, from OpenCL profiling events; the first two runs of each case
-// (which include building its program) are discarded, and the median of the rest reported.
+// Every case runs in one process, round-robin (each repetition runs every case once). Other
+// work on the machine comes and goes faster than that, so each ratio is measured in pairs:
+// a case runs right after its baseline, every repetition, and the reported ratio is the
+// median of those paired ratios. Times are the kernels' own, from OpenCL profiling events;
+// the first two repetitions (which include building the programs) are discarded.
 //
 // Usage: phongcl_bench_shade [--runs N] [--size WxH] [--quick]
 #include "cl/runtime.h"
@@ -75,8 +76,9 @@ GBuffer synthetic_gbuffer(int width, int height) {
     return g;
 }
 
-// grazing: directional lights 87° off the view axis, so most highlight bases s lie below
-// 0.064, where s^32 is a denormal float.
+// grazing: directional lights at N.L = 0.05 from a flat surface facing the eye, so every
+// highlight base is s = 0.05 and every s^32 a denormal float (4e-42), the worst case for
+// keeping denormals.
 enum class Kind { point, directional, spot, grazing };
 
 // L lights of one kind spread on a spiral in front of the surface, dim enough that the sum
@@ -95,7 +97,8 @@ ShadingInputs scene(int light_count, Kind kind, float shininess = 32.0f) {
         if (kind == Kind::directional) {
             light.position = glm::vec4(glm::normalize(p + glm::vec3(0, 0, 5)), 0.0f);
         } else if (kind == Kind::grazing) {
-            light.position = glm::vec4(glm::normalize(glm::vec3(std::cos(a), std::sin(a), 0.05f)), 0.0f);
+            const float z = 0.05f, r = std::sqrt(1.0f - z * z);
+            light.position = glm::vec4(r * std::cos(a), r * std::sin(a), z, 0.0f);
         } else {
             light.position = glm::vec4(p, 1.0f);
             light.linear_attenuation = 0.05f;
@@ -120,6 +123,8 @@ struct Case {
     std::function<double()> run;         // one run, returning the kernel's seconds
     std::vector<double> seconds;
     std::shared_ptr<ClShader> shader;    // null for the floor kernels
+    int baseline = -1;                   // the case each ratio is paired with, if any
+    std::vector<double> ratios;          // this run's time over the baseline's just before
 };
 
 double median(std::vector<double> v) {
@@ -152,15 +157,22 @@ int main(int argc, char** argv) {
 
         std::vector<Case> cases;
         // Each shader case owns its ClShader and its inputs.
+        GBuffer flat(settings.width, settings.height);  // facing the eye, five units away
+        for (std::size_t i = 0; i < flat.pixel_count(); ++i) {
+            flat.pos_z[i] = -5.0f;
+            flat.normal_z[i] = 1.0f;
+            flat.material[i] = 0;
+        }
         auto add_shader_case = [&](const std::string& name, int lights, ShadingInputs inputs,
-                                   ClShaderOptions options) {
+                                   ClShaderOptions options, const GBuffer* target = nullptr) {
             auto shader = std::make_shared<ClShader>(runtime, options);
             auto shared_inputs = std::make_shared<ShadingInputs>(std::move(inputs));
             Case c;
             c.name = name;
             c.lights = lights;
-            c.run = [shader, shared_inputs, &gbuffer, &image]() {
-                shader->shade(gbuffer, *shared_inputs, ShadeRequest{}, image);
+            const GBuffer& shaded = target ? *target : gbuffer;
+            c.run = [shader, shared_inputs, &shaded, &image]() {
+                shader->shade(shaded, *shared_inputs, ShadeRequest{}, image);
                 return shader->last_kernel_seconds();
             };
             c.shader = shader;
@@ -183,27 +195,32 @@ int main(int argc, char** argv) {
             wrap(runtime, image.rgba8, CL_MEM_WRITE_ONLY)};
         cl::Kernel copy(ceilings, "copy_gbuffer");
         for (cl_uint k = 0; k < planes.size(); ++k) copy.setArg(k, planes[k]);
-        cases.push_back({"copy kernel (read G-buffer, write image)", 0, [&]() {
-                             cl::Event e;
-                             runtime.queue().enqueueNDRangeKernel(copy, cl::NullRange,
-                                                                  cl::NDRange(gbuffer.pixel_count() / 16),
-                                                                  cl::NullRange, nullptr, &e);
-                             e.wait();
-                             return event_seconds(e);
-                         }, {}, nullptr});
+        Case copy_case;
+        copy_case.name = "copy kernel";
+        copy_case.run = [&]() {
+            cl::Event e;
+            runtime.queue().enqueueNDRangeKernel(copy, cl::NullRange, cl::NDRange(gbuffer.pixel_count() / 16),
+                                                 cl::NullRange, nullptr, &e);
+            e.wait();
+            return event_seconds(e);
+        };
+        cases.push_back(std::move(copy_case));
         const std::size_t peak_items = 2048;
         cl::Buffer peak_out(runtime.context(), CL_MEM_WRITE_ONLY, peak_items * 16 * sizeof(float));
         cl::Kernel peak(ceilings, "fma_peak");
         peak.setArg(0, peak_out);
         peak.setArg(1, 0.999f);
         peak.setArg(2, 0.001f);
-        cases.push_back({"FMA peak kernel", 0, [&]() {
-                             cl::Event e;
-                             runtime.queue().enqueueNDRangeKernel(peak, cl::NullRange, cl::NDRange(peak_items),
-                                                                  cl::NDRange(64), nullptr, &e);
-                             e.wait();
-                             return event_seconds(e);
-                         }, {}, nullptr});
+        Case peak_case;
+        peak_case.name = "FMA peak kernel";
+        peak_case.run = [&]() {
+            cl::Event e;
+            runtime.queue().enqueueNDRangeKernel(peak, cl::NullRange, cl::NDRange(peak_items), cl::NDRange(64), nullptr,
+                                                 &e);
+            e.wait();
+            return event_seconds(e);
+        };
+        cases.push_back(std::move(peak_case));
 
         const std::vector<int> light_counts = settings.quick ? std::vector<int>{1, 16} : std::vector<int>{1, 64, 256};
         for (int l : light_counts) add_shader_case("exact, point", l, scene(l, Kind::point), ClShaderOptions{});
@@ -231,8 +248,10 @@ int main(int argc, char** argv) {
             ClShaderOptions keep_denormals;
             keep_denormals.flush_denormals = false;
             add_shader_case("  ... denormals kept", study, scene(study, Kind::point), keep_denormals);
-            add_shader_case("exact, grazing directional", study, scene(study, Kind::grazing), ClShaderOptions{});
-            add_shader_case("  ... grazing, denormals kept", study, scene(study, Kind::grazing), keep_denormals);
+            add_shader_case("exact, directional, s^32 denormal", study, scene(study, Kind::grazing), ClShaderOptions{},
+                            &flat);
+            add_shader_case("  ... s^32 denormal, denormals kept", study, scene(study, Kind::grazing), keep_denormals,
+                            &flat);
             ClShaderOptions unspecialized;
             unspecialized.specialize = false;
             add_shader_case("  ... unspecialized", study, scene(study, Kind::point), unspecialized);
@@ -247,6 +266,23 @@ int main(int argc, char** argv) {
         add_shader_case("per-pixel baseline, point", baseline_lights, scene(baseline_lights, Kind::point),
                         options_for_variant(KernelVariant::per_pixel));
 
+        auto index_of = [&](const std::string& name, int lights) {
+            for (std::size_t k = 0; k < cases.size(); ++k)
+                if (cases[k].name == name && cases[k].lights == lights) return int(k);
+            throw std::runtime_error("no case " + name);
+        };
+        const int copy_index = 0;
+        const int exact_study = index_of("exact, point", study);
+        const int exact_baseline = index_of("exact, point", baseline_lights);
+        for (std::size_t k = 2; k < cases.size(); ++k) {
+            Case& c = cases[k];
+            if (c.lights == study && int(k) != exact_study) c.baseline = exact_study;
+            else if (c.name == "per-pixel baseline, point") c.baseline = exact_baseline;
+            else c.baseline = copy_index;
+        }
+        cases[index_of("  ... s^32 denormal, denormals kept", study)].baseline =
+            index_of("exact, directional, s^32 denormal", study);
+
         const DeviceDescription& device = runtime.description();
         std::printf("device: %s (%s), %u compute units\n", device.device_name.c_str(), device.version.c_str(),
                     device.compute_units);
@@ -254,8 +290,11 @@ int main(int argc, char** argv) {
                     settings.height, settings.runs);
         for (int r = 0; r < settings.runs + 2; ++r) {
             for (Case& c : cases) {
-                const double s = c.run();
-                if (r >= 2) c.seconds.push_back(s);
+                const double before = c.baseline >= 0 ? cases[std::size_t(c.baseline)].run() : 0.0;
+                const double seconds = c.run();
+                if (r < 2) continue;
+                c.seconds.push_back(seconds);
+                if (c.baseline >= 0) c.ratios.push_back(seconds / before);
             }
             std::fprintf(stderr, "\rrun %d of %d", r + 1, settings.runs + 2);
         }
@@ -267,33 +306,20 @@ int main(int argc, char** argv) {
         const double image_bytes = pixels * (7 * 4 + 3 * 4 + 4);  // read 7 planes, write 3 floats + rgba8
         std::printf("\nfloors: copy kernel %.3f ms = %.1f GB/s over %.0f bytes per pixel; FMA peak %.0f GFLOP/s\n\n",
                     copy_median * 1e3, image_bytes / copy_median * 1e-9, image_bytes / pixels, peak_flops * 1e-9);
-        std::printf("%-40s %6s %10s %10s %10s %14s %10s\n", "case", "L", "median ms", "min ms", "max ms",
-                    "pixel-lights/s", "vs copy");
+        std::printf("%-40s %6s %10s %10s %10s %14s  %s\n", "case", "L", "median ms", "min ms", "max ms",
+                    "pixel-lights/s", "paired time ratio (median, min-max)");
         for (std::size_t k = 2; k < cases.size(); ++k) {
             const Case& c = cases[k];
             const double m = median(c.seconds);
-            std::printf("%-40s %6d %10.3f %10.3f %10.3f %14.3g %10.2f\n", c.name.c_str(), c.lights, m * 1e3,
-                        *std::min_element(c.seconds.begin(), c.seconds.end()) * 1e3,
+            std::printf("%-40s %6d %10.3f %10.3f %10.3f %14.3g  %6.2f (%.2f-%.2f) vs %s, L = %d\n", c.name.c_str(),
+                        c.lights, m * 1e3, *std::min_element(c.seconds.begin(), c.seconds.end()) * 1e3,
                         *std::max_element(c.seconds.begin(), c.seconds.end()) * 1e3, pixels * c.lights / m,
-                        m / copy_median);
+                        median(c.ratios), *std::min_element(c.ratios.begin(), c.ratios.end()),
+                        *std::max_element(c.ratios.begin(), c.ratios.end()),
+                        cases[std::size_t(c.baseline)].name.c_str(), cases[std::size_t(c.baseline)].lights);
         }
-        // Ratios of the optimization study, each against the exact kernel at the same light count.
-        auto find = [&](const std::string& name, int lights) -> const Case& {
-            for (const Case& c : cases)
-                if (c.name == name && c.lights == lights) return c;
-            throw std::runtime_error("no case " + name);
-        };
-        const double exact_study = median(find("exact, point", study).seconds);
-        std::printf("\ntime ratios against \"exact, point\" at L = %d (above 1: slower than exact):\n", study);
-        for (const Case& c : cases)
-            if (c.lights == study && c.name != "exact, point")
-                std::printf("  %-40s %6.2f\n", c.name.c_str(), median(c.seconds) / exact_study);
-        std::printf("  %-40s %6.1f  (at L = %d)\n", "per-pixel baseline, point",
-                    median(find("per-pixel baseline, point", baseline_lights).seconds) /
-                        median(find("exact, point", baseline_lights).seconds),
-                    baseline_lights);
         std::printf("\nbuild options of \"exact, point\": %s\n",
-                    find("exact, point", study).shader->last_build_options().c_str());
+                    cases[std::size_t(exact_study)].shader->last_build_options().c_str());
     } catch (const std::exception& e) {
         std::fprintf(stderr, "phongcl_bench_shade: %s\n", e.what());
         return 1;
