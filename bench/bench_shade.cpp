@@ -304,8 +304,14 @@ int main(int argc, char** argv) {
         const double peak_median = median(cases[1].seconds);
         const double peak_flops = double(peak_items) * kFmaPeakFlopsPerItem / peak_median;
         const double image_bytes = pixels * (7 * 4 + 3 * 4 + 4);  // read 7 planes, write 3 floats + rgba8
-        std::printf("\nfloors: copy kernel %.3f ms = %.1f GB/s over %.0f bytes per pixel; FMA peak %.0f GFLOP/s\n\n",
-                    copy_median * 1e3, image_bytes / copy_median * 1e-9, image_bytes / pixels, peak_flops * 1e-9);
+        const double copy_best = *std::min_element(cases[0].seconds.begin(), cases[0].seconds.end());
+        const double peak_best = *std::min_element(cases[1].seconds.begin(), cases[1].seconds.end());
+        std::printf("\nfloors (median, and best run): copy kernel %.3f ms = %.1f GB/s (%.3f ms = %.1f GB/s) over %.0f "
+                    "bytes per pixel; FMA peak %.0f GFLOP/s (%.0f GFLOP/s)\n",
+                    copy_median * 1e3, image_bytes / copy_median * 1e-9, copy_best * 1e3, image_bytes / copy_best * 1e-9,
+                    image_bytes / pixels, peak_flops * 1e-9, double(peak_items) * kFmaPeakFlopsPerItem / peak_best * 1e-9);
+        std::printf("a peak well below ~430 GFLOP/s means other work shared the cores during this run; the paired "
+                    "ratios still hold\n\n");
         std::printf("%-40s %6s %10s %10s %10s %14s  %s\n", "case", "L", "median ms", "min ms", "max ms",
                     "pixel-lights/s", "paired time ratio (median, min-max)");
         for (std::size_t k = 2; k < cases.size(); ++k) {

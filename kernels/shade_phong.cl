@@ -51,6 +51,10 @@
 
 #define PIXELS_PER_ITEM 16
 
+/* Every helper is inlined: LLVM's own limit left add_light and the exponent loops as calls
+ * in the larger programs, passing float16 values through the stack (3x slower). */
+#define INLINE inline __attribute__((always_inline))
+
 /* LLVM leaves the power loops counted loops with branches unless told to unroll them.
  * PHONGCL_NO_UNROLL_HINT leaves it to LLVM, for benchmarks only. */
 #ifdef PHONGCL_NO_UNROLL_HINT
@@ -67,7 +71,7 @@
  * log2(q) squarings and popcount(q) multiplications; with q known only at run time it
  * costs all ten squarings, and its branches depend on q alone, predicted once per
  * work-item. */
-inline float16 power_uniform(float16 x, uint q) {
+INLINE float16 power_uniform(float16 x, uint q) {
     float16 result = 1.0f;
     UNROLL
     for (uint bit = 0; bit < EXPONENT_BITS_MAX; ++bit) {
@@ -80,7 +84,7 @@ inline float16 power_uniform(float16 x, uint q) {
 #ifdef PHONGCL_SHININESS_BITS
 /* The same with a per-lane q < 2^PHONGCL_SHININESS_BITS (pixels of different materials):
  * each bit multiplies in or not through a select, so the lanes stay in step. */
-inline float16 power_lanes(float16 x, uint16 q) {
+INLINE float16 power_lanes(float16 x, uint16 q) {
     float16 result = 1.0f;
     UNROLL
     for (uint bit = 0; bit < PHONGCL_SHININESS_BITS; ++bit) {
@@ -95,7 +99,7 @@ inline float16 power_lanes(float16 x, uint16 q) {
 #ifdef PHONGCL_SPOT_EXPONENT_BITS
 /* The same with one exponent e < 2^PHONGCL_SPOT_EXPONENT_BITS for all lanes, branch-free:
  * spot exponents change from light to light, so branching on their bits would mispredict. */
-inline float16 power_bits(float16 x, uint e) {
+INLINE float16 power_bits(float16 x, uint e) {
     float16 result = 1.0f;
     UNROLL
     for (uint bit = 0; bit < PHONGCL_SPOT_EXPONENT_BITS; ++bit) {
@@ -112,10 +116,10 @@ inline float16 power_bits(float16 x, uint e) {
  * the kernel to). t = 1 - x keeps its relative precision as x approaches 1, and squaring
  * becomes t -> 2t - t^2, multiplying a, b -> a + b - ab: one fma and one add each, twice
  * the cost, which the host only pays for exponents above 32. Each returns 1 - x^q. */
-inline float16 t_square(float16 t) { return fma(-t, t, t + t); }
-inline float16 t_multiply(float16 a, float16 b) { return fma(-a, b, a + b); }
+INLINE float16 t_square(float16 t) { return fma(-t, t, t + t); }
+INLINE float16 t_multiply(float16 a, float16 b) { return fma(-a, b, a + b); }
 
-inline float16 t_power_uniform(float16 t, uint q) {
+INLINE float16 t_power_uniform(float16 t, uint q) {
     float16 result = 0.0f;  /* 1 - x^0 */
     int empty = 1;
     UNROLL
@@ -130,7 +134,7 @@ inline float16 t_power_uniform(float16 t, uint q) {
 }
 
 #ifdef PHONGCL_SHININESS_BITS
-inline float16 t_power_lanes(float16 t, uint16 q) {
+INLINE float16 t_power_lanes(float16 t, uint16 q) {
     float16 result = 0.0f;
     UNROLL
     for (uint bit = 0; bit < PHONGCL_SHININESS_BITS; ++bit) {
@@ -142,7 +146,7 @@ inline float16 t_power_lanes(float16 t, uint16 q) {
 #endif
 
 #ifdef PHONGCL_SPOT_EXPONENT_BITS
-inline float16 t_power_bits(float16 t, uint e) {
+INLINE float16 t_power_bits(float16 t, uint e) {
     float16 result = 0.0f;
     UNROLL
     for (uint bit = 0; bit < PHONGCL_SPOT_EXPONENT_BITS; ++bit) {
@@ -154,7 +158,7 @@ inline float16 t_power_bits(float16 t, uint e) {
 #endif
 
 /* (1 - t)^q for a real q >= 0 through log1p, which keeps t's precision; 0^0 = 1 as pow. */
-inline float16 t_power_real(float16 t, float16 q) {
+INLINE float16 t_power_real(float16 t, float16 q) {
     return select(exp(q * log1p(-t)), (float16)1.0f, q == 0.0f);
 }
 
@@ -162,7 +166,7 @@ inline float16 t_power_real(float16 t, float16 q) {
  * unlike 1 - a.b it keeps its relative precision as the angle closes, and the norms'
  * rounding only scales it by 1 + O(2^-23). 1 where a.b <= 0, where only max(a.b, 0) = 0
  * matters. */
-inline float16 one_minus_cos(float16 ax, float16 ay, float16 az, float16 bx, float16 by, float16 bz,
+INLINE float16 one_minus_cos(float16 ax, float16 ay, float16 az, float16 bx, float16 by, float16 bz,
                              float16 a_dot_b) {
     const float16 cx = fma(ay, bz, -az * by);
     const float16 cy = fma(az, bx, -ax * bz);
@@ -182,7 +186,7 @@ typedef struct {
 } Shininess;
 
 /* max(s, 0)^q from b = max(s, 0) clamped to 1, or b = 1 - max(s, 0) under PHONGCL_SPECULAR_T. */
-inline float16 specular_power(float16 b, const Shininess* q) {
+INLINE float16 specular_power(float16 b, const Shininess* q) {
 #if defined(PHONGCL_SPECULAR_T)
 #if defined(PHONGCL_LIBRARY_POW)
     return pow(1.0f - b, q->real);
@@ -216,11 +220,11 @@ typedef struct {
     float16 n_dot_v;
 } Surface;
 
-inline float16 clamp01(float16 x) { return fmin(fmax(x, 0.0f), 1.0f); }
+INLINE float16 clamp01(float16 x) { return fmin(fmax(x, 0.0f), 1.0f); }
 
 /* The highlight's base for a unit L, as specular_power takes it: s = R.V = L.M (Phong) or
  * s = N.H (Blinn). */
-inline float16 highlight_base(const Surface* s, float16 n_dot_l, float16 lx, float16 ly, float16 lz) {
+INLINE float16 highlight_base(const Surface* s, float16 n_dot_l, float16 lx, float16 ly, float16 lz) {
 #ifdef PHONGCL_BLINN
     /* H = (L + V)/|L + V|; the floor keeps L = -V finite. */
     const float16 hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
@@ -248,7 +252,7 @@ inline float16 highlight_base(const Surface* s, float16 n_dot_l, float16 lx, flo
 }
 
 /* spot = max(-L.S, 0)^exponent inside the cone (-L.S >= cos cutoff), 0 outside. */
-inline float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const PhongclLight* light) {
+INLINE float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const PhongclLight* light) {
     const float sx = -light->spot.x, sy = -light->spot.y, sz = -light->spot.z;
     const float16 c = fma(lx, sx, fma(ly, sy, lz * sz));
     const float exponent = light->attenuation.w;
@@ -287,7 +291,7 @@ typedef struct {
     float16 w;
 } LightTerm;
 
-inline LightTerm directional_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
+INLINE LightTerm directional_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
     LightTerm term;
     term.lx = light->position.x;
     term.ly = light->position.y;
@@ -297,7 +301,7 @@ inline LightTerm directional_term(const Surface* s, LIGHT_SPACE const PhongclLig
     return term;
 }
 
-inline LightTerm point_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
+INLINE LightTerm point_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
     LightTerm term;
     const float16 x = light->position.x - s->px, y = light->position.y - s->py, z = light->position.z - s->pz;
     /* The floor keeps a light exactly at the surface point finite: L = 0, no diffuse. */
@@ -320,7 +324,7 @@ inline LightTerm point_term(const Surface* s, LIGHT_SPACE const PhongclLight* li
     return term;
 }
 
-inline LightTerm spot_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
+INLINE LightTerm spot_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
     LightTerm term = point_term(s, light);
     term.w *= spot_factor(term.lx, term.ly, term.lz, light);
     return term;
@@ -333,7 +337,7 @@ typedef struct {
     float16 s_r, s_g, s_b;  /* sum of att*spot*f*Is*s^q */
 } Sums;
 
-inline void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPACE const PhongclLight* light,
+INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPACE const PhongclLight* light,
                       const LightTerm* term, int ambient_varies) {
     if (ambient_varies) {
         sum->a_r = fma(term->w, light->ambient.x, sum->a_r);
@@ -379,21 +383,21 @@ inline void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
         }                                                                                     \
     }
 
-inline float16 load_float16(__global const float* plane, uint base, uint count, float pad) {
+INLINE float16 load_float16(__global const float* plane, uint base, uint count, float pad) {
     if (count == PIXELS_PER_ITEM) return vload16(0, plane + base);
     float lanes[PIXELS_PER_ITEM];
     for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? plane[base + k] : pad;
     return vload16(0, lanes);
 }
 
-inline uint16 load_uint16(__global const uint* plane, uint base, uint count, uint pad) {
+INLINE uint16 load_uint16(__global const uint* plane, uint base, uint count, uint pad) {
     if (count == PIXELS_PER_ITEM) return vload16(0, plane + base);
     uint lanes[PIXELS_PER_ITEM];
     for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? plane[base + k] : pad;
     return vload16(0, lanes);
 }
 
-inline void store_float16(__global float* plane, uint base, uint count, float16 value) {
+INLINE void store_float16(__global float* plane, uint base, uint count, float16 value) {
     if (count == PIXELS_PER_ITEM) {
         vstore16(value, 0, plane + base);
         return;
@@ -403,7 +407,7 @@ inline void store_float16(__global float* plane, uint base, uint count, float16 
     for (uint k = 0; k < count; ++k) plane[base + k] = lanes[k];
 }
 
-inline void store_uint16(__global uint* plane, uint base, uint count, uint16 value) {
+INLINE void store_uint16(__global uint* plane, uint base, uint count, uint16 value) {
     if (count == PIXELS_PER_ITEM) {
         vstore16(value, 0, plane + base);
         return;
@@ -416,7 +420,7 @@ inline void store_uint16(__global uint* plane, uint base, uint count, uint16 val
 /* The host's quantize_unorm8 (host/shading/shaded_image.h): c*255 rounded, plus 0.5 rounded,
  * truncated. Contraction into one fma would round once and differ on rare values, so it is
  * off here. */
-inline uint16 quantize_unorm8(float16 c) {
+INLINE uint16 quantize_unorm8(float16 c) {
 #pragma OPENCL FP_CONTRACT OFF
     const float16 scaled = c * 255.0f;
     return convert_uint16(scaled + 0.5f);
