@@ -42,7 +42,6 @@ set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/bench_ceilings.cl
     ${CMAKE_SOURCE_DIR}/kernels/shade_phong.cl
     ${CMAKE_SOURCE_DIR}/kernels/shade_per_pixel.cl
-    ${CMAKE_SOURCE_DIR}/kernels/copy_gbuffer.cl
 )
 set(PHONGCL_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
 # A command argument would split the list at its semicolons; $<SEMICOLON> keeps it whole.
@@ -191,4 +190,6 @@ if(PHONGCL_BUILD_BENCH)
     target_include_directories(phongcl_bench_raster PRIVATE ${CMAKE_SOURCE_DIR}/tests)
     target_link_libraries(phongcl_bench_raster PRIVATE phongcl_core phongcl_warnings)
     target_compile_definitions(phongcl_bench_raster PRIVATE PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes")
+    add_executable(phongcl_bench_shade bench/bench_shade.cpp)
+    target_link_libraries(phongcl_bench_shade PRIVATE phongcl_core phongcl_warnings)
 endif()

@@ -54,3 +54,20 @@ kernel void copy_bandwidth(global float16* restrict destination, global const fl
     const size_t i = get_global_id(0);
     destination[i] = source[i];
 }
+
+/* The memory floor of shading itself: copy_gbuffer reads every G-buffer plane and writes the
+ * float colour planes and the RGBA8 plane, the same bytes as shade_phong.cl with colour and
+ * rgba8 requested, with almost no arithmetic, 16 pixels per work-item: what shading at one
+ * light cannot beat. The pixel count must be a multiple of 16. bench/bench_shade.cpp times it.
+ */
+kernel void copy_gbuffer(global const float* pos_x, global const float* pos_y, global const float* pos_z,
+                         global const float* normal_x, global const float* normal_y,
+                         global const float* normal_z, global const uint* material_index,
+                         global float* out_r, global float* out_g, global float* out_b,
+                         global uint* out_rgba8) {
+    const size_t item = get_global_id(0);
+    vstore16(vload16(item, pos_x) + vload16(item, normal_x), item, out_r);
+    vstore16(vload16(item, pos_y) + vload16(item, normal_y), item, out_g);
+    vstore16(vload16(item, pos_z) + vload16(item, normal_z), item, out_b);
+    vstore16(vload16(item, material_index) | 0xFF000000u, item, out_rgba8);
+}

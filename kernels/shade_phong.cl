@@ -34,6 +34,8 @@
  *   PHONGCL_LIGHTS_IN_CONSTANT, PHONGCL_MATERIALS_IN_CONSTANT
  *   PHONGCL_WRITE_COLOR, PHONGCL_WRITE_UNCLAMPED, PHONGCL_WRITE_RGBA8
  *   PHONGCL_LIBRARY_POW                                pow even for integers (benchmarks only)
+ *   PHONGCL_ONE_LIGHT_PER_ITERATION                    no interleaving of lights (benchmarks only)
+ *   PHONGCL_NO_UNROLL_HINT                             unrolling left to LLVM (benchmarks only)
  */
 
 #ifdef PHONGCL_LIGHTS_IN_CONSTANT
@@ -48,45 +50,65 @@
 #endif
 
 #define PIXELS_PER_ITEM 16
+
+/* Every helper is inlined: LLVM's own limit left add_light and the exponent loops as calls
+ * in the larger programs, passing float16 values through the stack (3x slower). */
+#define INLINE inline __attribute__((always_inline))
+
+/* LLVM leaves the power loops counted loops with branches unless told to unroll them.
+ * PHONGCL_NO_UNROLL_HINT leaves it to LLVM, for benchmarks only. */
+#ifdef PHONGCL_NO_UNROLL_HINT
+#define UNROLL
+#else
+#define UNROLL _Pragma("unroll")
+#endif
 #define EXPONENT_BITS_MAX 10  /* kMaxShininess = 1000 < 2^10; spot exponents are at most 128 */
 
 /* ---- Powers x^q, directly ------------------------------------------------------------ */
 
-/* x^q for an integer q < 2^EXPONENT_BITS_MAX, the same in all lanes. The loop has a fixed
- * trip count, so with q a compile-time constant it unrolls into log2(q) squarings and
- * popcount(q) multiplications; with q known only at run time its branches depend on q
- * alone and are predicted once per work-item. */
-inline float16 power_uniform(float16 x, uint q) {
+/* x^q for an integer q < 2^EXPONENT_BITS_MAX, the same in all lanes. The loop is unrolled
+ * (LLVM leaves it a loop unless told), so with q a compile-time constant it becomes
+ * log2(q) squarings and popcount(q) multiplications; with q known only at run time it
+ * costs all ten squarings, and its branches depend on q alone, predicted once per
+ * work-item. */
+INLINE float16 power_uniform(float16 x, uint q) {
     float16 result = 1.0f;
+    UNROLL
     for (uint bit = 0; bit < EXPONENT_BITS_MAX; ++bit) {
         if ((q >> bit) & 1u) result *= x;
-        if ((q >> (bit + 1u)) == 0u) break;
-        x *= x;
+        x *= x;  /* dead, and removed, past q's top bit when q is a constant */
     }
     return result;
 }
 
-/* The same with a per-lane q < 2^bits (pixels of different materials): each bit multiplies
- * in or not through a select, so the lanes stay in step. */
-inline float16 power_lanes(float16 x, uint16 q, uint bits) {
+#ifdef PHONGCL_SHININESS_BITS
+/* The same with a per-lane q < 2^PHONGCL_SHININESS_BITS (pixels of different materials):
+ * each bit multiplies in or not through a select, so the lanes stay in step. */
+INLINE float16 power_lanes(float16 x, uint16 q) {
     float16 result = 1.0f;
-    for (uint bit = 0; bit < bits; ++bit) {
+    UNROLL
+    for (uint bit = 0; bit < PHONGCL_SHININESS_BITS; ++bit) {
         result = select(result, result * x, ((q >> bit) & 1u) != 0u);
         x *= x;
     }
     return result;
 }
 
-/* The same with one exponent e < 2^bits for all lanes, branch-free: spot exponents change
- * from light to light, so branching on their bits would mispredict. */
-inline float16 power_bits(float16 x, uint e, uint bits) {
+#endif
+
+#ifdef PHONGCL_SPOT_EXPONENT_BITS
+/* The same with one exponent e < 2^PHONGCL_SPOT_EXPONENT_BITS for all lanes, branch-free:
+ * spot exponents change from light to light, so branching on their bits would mispredict. */
+INLINE float16 power_bits(float16 x, uint e) {
     float16 result = 1.0f;
-    for (uint bit = 0; bit < bits; ++bit) {
+    UNROLL
+    for (uint bit = 0; bit < PHONGCL_SPOT_EXPONENT_BITS; ++bit) {
         result = ((e >> bit) & 1u) ? result * x : result;
         x *= x;
     }
     return result;
 }
+#endif
 
 /* ---- Powers on t = 1 - x ---------------------------------------------------------------
  * Near x = 1, x^q loses everything to rounding: a float x carries an absolute error of up
@@ -94,43 +116,49 @@ inline float16 power_bits(float16 x, uint e, uint bits) {
  * the kernel to). t = 1 - x keeps its relative precision as x approaches 1, and squaring
  * becomes t -> 2t - t^2, multiplying a, b -> a + b - ab: one fma and one add each, twice
  * the cost, which the host only pays for exponents above 32. Each returns 1 - x^q. */
-inline float16 t_square(float16 t) { return fma(-t, t, t + t); }
-inline float16 t_multiply(float16 a, float16 b) { return fma(-a, b, a + b); }
+INLINE float16 t_square(float16 t) { return fma(-t, t, t + t); }
+INLINE float16 t_multiply(float16 a, float16 b) { return fma(-a, b, a + b); }
 
-inline float16 t_power_uniform(float16 t, uint q) {
+INLINE float16 t_power_uniform(float16 t, uint q) {
     float16 result = 0.0f;  /* 1 - x^0 */
     int empty = 1;
+    UNROLL
     for (uint bit = 0; bit < EXPONENT_BITS_MAX; ++bit) {
         if ((q >> bit) & 1u) {
             result = empty ? t : t_multiply(result, t);
             empty = 0;
         }
-        if ((q >> (bit + 1u)) == 0u) break;
         t = t_square(t);
     }
     return result;
 }
 
-inline float16 t_power_lanes(float16 t, uint16 q, uint bits) {
+#ifdef PHONGCL_SHININESS_BITS
+INLINE float16 t_power_lanes(float16 t, uint16 q) {
     float16 result = 0.0f;
-    for (uint bit = 0; bit < bits; ++bit) {
+    UNROLL
+    for (uint bit = 0; bit < PHONGCL_SHININESS_BITS; ++bit) {
         result = select(result, t_multiply(result, t), ((q >> bit) & 1u) != 0u);
         t = t_square(t);
     }
     return result;
 }
+#endif
 
-inline float16 t_power_bits(float16 t, uint e, uint bits) {
+#ifdef PHONGCL_SPOT_EXPONENT_BITS
+INLINE float16 t_power_bits(float16 t, uint e) {
     float16 result = 0.0f;
-    for (uint bit = 0; bit < bits; ++bit) {
+    UNROLL
+    for (uint bit = 0; bit < PHONGCL_SPOT_EXPONENT_BITS; ++bit) {
         result = ((e >> bit) & 1u) ? t_multiply(result, t) : result;
         t = t_square(t);
     }
     return result;
 }
+#endif
 
 /* (1 - t)^q for a real q >= 0 through log1p, which keeps t's precision; 0^0 = 1 as pow. */
-inline float16 t_power_real(float16 t, float16 q) {
+INLINE float16 t_power_real(float16 t, float16 q) {
     return select(exp(q * log1p(-t)), (float16)1.0f, q == 0.0f);
 }
 
@@ -138,7 +166,7 @@ inline float16 t_power_real(float16 t, float16 q) {
  * unlike 1 - a.b it keeps its relative precision as the angle closes, and the norms'
  * rounding only scales it by 1 + O(2^-23). 1 where a.b <= 0, where only max(a.b, 0) = 0
  * matters. */
-inline float16 one_minus_cos(float16 ax, float16 ay, float16 az, float16 bx, float16 by, float16 bz,
+INLINE float16 one_minus_cos(float16 ax, float16 ay, float16 az, float16 bx, float16 by, float16 bz,
                              float16 a_dot_b) {
     const float16 cx = fma(ay, bz, -az * by);
     const float16 cy = fma(az, bx, -ax * bz);
@@ -158,14 +186,14 @@ typedef struct {
 } Shininess;
 
 /* max(s, 0)^q from b = max(s, 0) clamped to 1, or b = 1 - max(s, 0) under PHONGCL_SPECULAR_T. */
-inline float16 specular_power(float16 b, const Shininess* q) {
+INLINE float16 specular_power(float16 b, const Shininess* q) {
 #if defined(PHONGCL_SPECULAR_T)
 #if defined(PHONGCL_LIBRARY_POW)
     return pow(1.0f - b, q->real);
 #elif defined(PHONGCL_SHININESS)
     return 1.0f - t_power_uniform(b, PHONGCL_SHININESS);
 #elif defined(PHONGCL_SHININESS_BITS)
-    return 1.0f - (q->same ? t_power_uniform(b, q->uniform) : t_power_lanes(b, q->lanes, PHONGCL_SHININESS_BITS));
+    return 1.0f - (q->same ? t_power_uniform(b, q->uniform) : t_power_lanes(b, q->lanes));
 #else
     return t_power_real(b, q->real);  /* some shininess is not an integer: correct, and slow */
 #endif
@@ -175,7 +203,7 @@ inline float16 specular_power(float16 b, const Shininess* q) {
 #elif defined(PHONGCL_SHININESS)
     return power_uniform(b, PHONGCL_SHININESS);
 #elif defined(PHONGCL_SHININESS_BITS)
-    return q->same ? power_uniform(b, q->uniform) : power_lanes(b, q->lanes, PHONGCL_SHININESS_BITS);
+    return q->same ? power_uniform(b, q->uniform) : power_lanes(b, q->lanes);
 #else
     return pow(b, q->real);  /* some shininess is not an integer: correct, and slow */
 #endif
@@ -192,11 +220,11 @@ typedef struct {
     float16 n_dot_v;
 } Surface;
 
-inline float16 clamp01(float16 x) { return fmin(fmax(x, 0.0f), 1.0f); }
+INLINE float16 clamp01(float16 x) { return fmin(fmax(x, 0.0f), 1.0f); }
 
 /* The highlight's base for a unit L, as specular_power takes it: s = R.V = L.M (Phong) or
  * s = N.H (Blinn). */
-inline float16 highlight_base(const Surface* s, float16 n_dot_l, float16 lx, float16 ly, float16 lz) {
+INLINE float16 highlight_base(const Surface* s, float16 n_dot_l, float16 lx, float16 ly, float16 lz) {
 #ifdef PHONGCL_BLINN
     /* H = (L + V)/|L + V|; the floor keeps L = -V finite. */
     const float16 hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
@@ -224,7 +252,7 @@ inline float16 highlight_base(const Surface* s, float16 n_dot_l, float16 lx, flo
 }
 
 /* spot = max(-L.S, 0)^exponent inside the cone (-L.S >= cos cutoff), 0 outside. */
-inline float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const PhongclLight* light) {
+INLINE float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const PhongclLight* light) {
     const float sx = -light->spot.x, sy = -light->spot.y, sz = -light->spot.z;
     const float16 c = fma(lx, sx, fma(ly, sy, lz * sz));
     const float exponent = light->attenuation.w;
@@ -235,7 +263,7 @@ inline float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const
 #elif defined(PHONGCL_SPOT_EXPONENT)
     const float16 power = 1.0f - t_power_uniform(t, PHONGCL_SPOT_EXPONENT);
 #elif defined(PHONGCL_SPOT_EXPONENT_BITS)
-    const float16 power = 1.0f - t_power_bits(t, (uint)exponent, PHONGCL_SPOT_EXPONENT_BITS);
+    const float16 power = 1.0f - t_power_bits(t, (uint)exponent);
 #else
     const float16 power = t_power_real(t, (float16)exponent);  /* some spot exponent is not an integer */
 #endif
@@ -246,7 +274,7 @@ inline float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const
 #elif defined(PHONGCL_SPOT_EXPONENT)
     const float16 power = power_uniform(x, PHONGCL_SPOT_EXPONENT);
 #elif defined(PHONGCL_SPOT_EXPONENT_BITS)
-    const float16 power = power_bits(x, (uint)exponent, PHONGCL_SPOT_EXPONENT_BITS);
+    const float16 power = power_bits(x, (uint)exponent);
 #else
     const float16 power = pow(x, (float16)exponent);  /* some spot exponent is not an integer */
 #endif
@@ -263,7 +291,7 @@ typedef struct {
     float16 w;
 } LightTerm;
 
-inline LightTerm directional_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
+INLINE LightTerm directional_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
     LightTerm term;
     term.lx = light->position.x;
     term.ly = light->position.y;
@@ -273,7 +301,7 @@ inline LightTerm directional_term(const Surface* s, LIGHT_SPACE const PhongclLig
     return term;
 }
 
-inline LightTerm point_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
+INLINE LightTerm point_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
     LightTerm term;
     const float16 x = light->position.x - s->px, y = light->position.y - s->py, z = light->position.z - s->pz;
     /* The floor keeps a light exactly at the surface point finite: L = 0, no diffuse. */
@@ -296,7 +324,7 @@ inline LightTerm point_term(const Surface* s, LIGHT_SPACE const PhongclLight* li
     return term;
 }
 
-inline LightTerm spot_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
+INLINE LightTerm spot_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
     LightTerm term = point_term(s, light);
     term.w *= spot_factor(term.lx, term.ly, term.lz, light);
     return term;
@@ -309,7 +337,7 @@ typedef struct {
     float16 s_r, s_g, s_b;  /* sum of att*spot*f*Is*s^q */
 } Sums;
 
-inline void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPACE const PhongclLight* light,
+INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPACE const PhongclLight* light,
                       const LightTerm* term, int ambient_varies) {
     if (ambient_varies) {
         sum->a_r = fma(term->w, light->ambient.x, sum->a_r);
@@ -333,37 +361,43 @@ inline void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
 }
 
 /* Sums `count` lights of one kind starting at `first`, two per iteration so that their
- * independent chains overlap (see the top of this file). */
+ * independent chains overlap (see the top of this file). PHONGCL_ONE_LIGHT_PER_ITERATION
+ * turns that off, for benchmarks only. */
+#ifdef PHONGCL_ONE_LIGHT_PER_ITERATION
+#define LIGHTS_PER_ITERATION 1u
+#else
+#define LIGHTS_PER_ITERATION 2u
+#endif
 #define SUM_LIGHTS(term_of, first, count, ambient_varies)                                     \
     {                                                                                         \
         LIGHT_SPACE const PhongclLight* light = (first);                                      \
         uint m = 0;                                                                           \
-        for (; m + 2u <= (count); m += 2u, light += 2) {                                      \
+        for (; LIGHTS_PER_ITERATION == 2u && m + 2u <= (count); m += 2u, light += 2) {        \
             const LightTerm a = term_of(&s, light), b = term_of(&s, light + 1);               \
             add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
             add_light(&sum, &s, &q, light + 1, &b, (ambient_varies));                         \
         }                                                                                     \
-        if (m < (count)) {                                                                    \
+        for (; m < (count); ++m, ++light) {                                                   \
             const LightTerm a = term_of(&s, light);                                           \
             add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
         }                                                                                     \
     }
 
-inline float16 load_float16(__global const float* plane, uint base, uint count, float pad) {
+INLINE float16 load_float16(__global const float* plane, uint base, uint count, float pad) {
     if (count == PIXELS_PER_ITEM) return vload16(0, plane + base);
     float lanes[PIXELS_PER_ITEM];
     for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? plane[base + k] : pad;
     return vload16(0, lanes);
 }
 
-inline uint16 load_uint16(__global const uint* plane, uint base, uint count, uint pad) {
+INLINE uint16 load_uint16(__global const uint* plane, uint base, uint count, uint pad) {
     if (count == PIXELS_PER_ITEM) return vload16(0, plane + base);
     uint lanes[PIXELS_PER_ITEM];
     for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? plane[base + k] : pad;
     return vload16(0, lanes);
 }
 
-inline void store_float16(__global float* plane, uint base, uint count, float16 value) {
+INLINE void store_float16(__global float* plane, uint base, uint count, float16 value) {
     if (count == PIXELS_PER_ITEM) {
         vstore16(value, 0, plane + base);
         return;
@@ -373,7 +407,7 @@ inline void store_float16(__global float* plane, uint base, uint count, float16 
     for (uint k = 0; k < count; ++k) plane[base + k] = lanes[k];
 }
 
-inline void store_uint16(__global uint* plane, uint base, uint count, uint16 value) {
+INLINE void store_uint16(__global uint* plane, uint base, uint count, uint16 value) {
     if (count == PIXELS_PER_ITEM) {
         vstore16(value, 0, plane + base);
         return;
@@ -386,7 +420,7 @@ inline void store_uint16(__global uint* plane, uint base, uint count, uint16 val
 /* The host's quantize_unorm8 (host/shading/shaded_image.h): c*255 rounded, plus 0.5 rounded,
  * truncated. Contraction into one fma would round once and differ on rare values, so it is
  * off here. */
-inline uint16 quantize_unorm8(float16 c) {
+INLINE uint16 quantize_unorm8(float16 c) {
 #pragma OPENCL FP_CONTRACT OFF
     const float16 scaled = c * 255.0f;
     return convert_uint16(scaled + 0.5f);

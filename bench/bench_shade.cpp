@@ -1,0 +1,335 @@
+// Benchmarks, shading: kernel throughput on a fully covered frame, against the machine's floors.
+//
+// Every case runs in one process, round-robin (each repetition runs every case once). Other
+// work on the machine comes and goes faster than that, so each ratio is measured in pairs:
+// a case runs right after its baseline, every repetition, and the reported ratio is the
+// median of those paired ratios. Times are the kernels' own, from OpenCL profiling events;
+// the first two repetitions (which include building the programs) are discarded.
+//
+// Usage: phongcl_bench_shade [--runs N] [--size WxH] [--quick]
+#include "cl/runtime.h"
+#include "shading/cl_shader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+using namespace phongcl;
+
+namespace {
+
+struct Settings {
+    int width = 1920;
+    int height = 1080;
+    int runs = 7;
+    bool quick = false;
+};
+
+Settings parse(int argc, char** argv) {
+    Settings s;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--quick") {
+            s.quick = true;
+            s.width = 480;
+            s.height = 272;
+            s.runs = 3;
+        } else if (arg == "--runs" && i + 1 < argc) {
+            s.runs = std::max(1, std::atoi(argv[++i]));
+        } else if (arg == "--size" && i + 1 < argc) {
+            if (std::sscanf(argv[++i], "%dx%d", &s.width, &s.height) != 2 || s.width <= 0 || s.height <= 0 ||
+                s.width * s.height % 16 != 0) {
+                std::fprintf(stderr, "phongcl_bench_shade: --size wants WxH with W*H a multiple of 16\n");
+                std::exit(2);
+            }
+        } else {
+            std::fprintf(stderr, "usage: phongcl_bench_shade [--runs N] [--size WxH] [--quick]\n");
+            std::exit(2);
+        }
+    }
+    return s;
+}
+
+// A gently curved surface filling the frame five units in front of the eye, facing it.
+GBuffer synthetic_gbuffer(int width, int height) {
+    GBuffer g(width, height);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
+            const float u = (float(x) + 0.5f) / float(width) * 2.0f - 1.0f;
+            const float v = (float(y) + 0.5f) / float(height) * 2.0f - 1.0f;
+            g.pos_x[i] = 2.0f * u;
+            g.pos_y[i] = 1.2f * v;
+            g.pos_z[i] = -5.0f + 0.5f * std::cos(3.0f * u) * std::cos(3.0f * v);
+            g.normal_x[i] = 0.3f * std::sin(5.0f * u);
+            g.normal_y[i] = 0.3f * std::sin(4.0f * v);
+            g.normal_z[i] = 1.0f;
+            g.material[i] = 0;
+        }
+    return g;
+}
+
+// grazing: directional lights at N.L = 0.05 from a flat surface facing the eye, so every
+// highlight base is s = 0.05 and every s^32 a denormal float (4e-42), the worst case for
+// keeping denormals.
+enum class Kind { point, directional, spot, grazing };
+
+// L lights of one kind spread on a spiral in front of the surface, dim enough that the sum
+// stays unsaturated; point and spot lights attenuate.
+ShadingInputs scene(int light_count, Kind kind, float shininess = 32.0f) {
+    ShadingInputs inputs;
+    Material m;
+    m.specular = glm::vec3(0.5f);
+    m.shininess = shininess;
+    inputs.materials = {m};
+    for (int k = 0; k < light_count; ++k) {
+        Light light;
+        const float a = float(k) * 2.399963f;  // the golden angle
+        const glm::vec3 p(3.0f * std::cos(a), 3.0f * std::sin(a), -2.0f + float(k % 5));
+        light.diffuse = light.specular = glm::vec3(1.0f / float(light_count));
+        if (kind == Kind::directional) {
+            light.position = glm::vec4(glm::normalize(p + glm::vec3(0, 0, 5)), 0.0f);
+        } else if (kind == Kind::grazing) {
+            const float z = 0.05f, r = std::sqrt(1.0f - z * z);
+            light.position = glm::vec4(r * std::cos(a), r * std::sin(a), z, 0.0f);
+        } else {
+            light.position = glm::vec4(p, 1.0f);
+            light.linear_attenuation = 0.05f;
+            light.quadratic_attenuation = 0.01f;
+        }
+        if (kind == Kind::spot) {
+            light.spot_cutoff = 40.0f;
+            light.spot_exponent = float(1 + k % 16);
+            light.spot_direction = glm::normalize(glm::vec3(0, 0, -5) - p);
+        }
+        inputs.lights.push_back(light);
+    }
+    return inputs;
+}
+
+// fma_peak in kernels/bench_ceilings.cl: kFmaPeakSteps trips of 16 chains of float16 fma.
+constexpr int kFmaPeakSteps = 4096;
+constexpr double kFmaPeakFlopsPerItem = kFmaPeakSteps * 16.0 * 16 * 2;
+
+struct Case {
+    std::string name;
+    int lights = 0;                      // 0 for the floor kernels
+    std::function<double()> run;         // one run, returning the kernel's seconds
+    std::vector<double> seconds;
+    std::shared_ptr<ClShader> shader;    // null for the floor kernels
+    int baseline = -1;                   // the case each ratio is paired with, if any
+    std::vector<double> ratios;          // this run's time over the baseline's just before
+};
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double event_seconds(const cl::Event& e) {
+    return double(e.getProfilingInfo<CL_PROFILING_COMMAND_END>() - e.getProfilingInfo<CL_PROFILING_COMMAND_START>()) *
+           1e-9;
+}
+
+template <class T>
+cl::Buffer wrap(ClRuntime& runtime, const AlignedVector<T>& plane, cl_mem_flags access) {
+    return cl::Buffer(runtime.context(), access | CL_MEM_USE_HOST_PTR, plane.size() * sizeof(T),
+                      const_cast<T*>(plane.data()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        const Settings settings = parse(argc, argv);
+        ClRuntime& runtime = default_runtime();
+        const GBuffer gbuffer = synthetic_gbuffer(settings.width, settings.height);
+        const double pixels = double(gbuffer.pixel_count());
+        ShadedImage image;
+        image.allocate(gbuffer.width, gbuffer.height, ShadeRequest{});
+
+        std::vector<Case> cases;
+        // Each shader case owns its ClShader and its inputs.
+        GBuffer flat(settings.width, settings.height);  // facing the eye, five units away
+        for (std::size_t i = 0; i < flat.pixel_count(); ++i) {
+            flat.pos_z[i] = -5.0f;
+            flat.normal_z[i] = 1.0f;
+            flat.material[i] = 0;
+        }
+        auto add_shader_case = [&](const std::string& name, int lights, ShadingInputs inputs,
+                                   ClShaderOptions options, const GBuffer* target = nullptr) {
+            auto shader = std::make_shared<ClShader>(runtime, options);
+            auto shared_inputs = std::make_shared<ShadingInputs>(std::move(inputs));
+            Case c;
+            c.name = name;
+            c.lights = lights;
+            const GBuffer& shaded = target ? *target : gbuffer;
+            c.run = [shader, shared_inputs, &shaded, &image]() {
+                shader->shade(shaded, *shared_inputs, ShadeRequest{}, image);
+                return shader->last_kernel_seconds();
+            };
+            c.shader = shader;
+            cases.push_back(std::move(c));
+        };
+        auto with_extra = [](const std::string& extra) {
+            ClShaderOptions o;
+            o.extra_build_options = extra;
+            return o;
+        };
+
+        // The floors: the copy kernel over the same bytes, and the FMA peak.
+        cl::Program& ceilings = runtime.program("bench_ceilings.cl", "-cl-std=CL1.2");
+        std::vector<cl::Buffer> planes = {
+            wrap(runtime, gbuffer.pos_x, CL_MEM_READ_ONLY),    wrap(runtime, gbuffer.pos_y, CL_MEM_READ_ONLY),
+            wrap(runtime, gbuffer.pos_z, CL_MEM_READ_ONLY),    wrap(runtime, gbuffer.normal_x, CL_MEM_READ_ONLY),
+            wrap(runtime, gbuffer.normal_y, CL_MEM_READ_ONLY), wrap(runtime, gbuffer.normal_z, CL_MEM_READ_ONLY),
+            wrap(runtime, gbuffer.material, CL_MEM_READ_ONLY), wrap(runtime, image.red, CL_MEM_WRITE_ONLY),
+            wrap(runtime, image.green, CL_MEM_WRITE_ONLY),     wrap(runtime, image.blue, CL_MEM_WRITE_ONLY),
+            wrap(runtime, image.rgba8, CL_MEM_WRITE_ONLY)};
+        cl::Kernel copy(ceilings, "copy_gbuffer");
+        for (cl_uint k = 0; k < planes.size(); ++k) copy.setArg(k, planes[k]);
+        Case copy_case;
+        copy_case.name = "copy kernel";
+        copy_case.run = [&]() {
+            cl::Event e;
+            runtime.queue().enqueueNDRangeKernel(copy, cl::NullRange, cl::NDRange(gbuffer.pixel_count() / 16),
+                                                 cl::NullRange, nullptr, &e);
+            e.wait();
+            return event_seconds(e);
+        };
+        cases.push_back(std::move(copy_case));
+        const std::size_t peak_items = 2048;
+        cl::Buffer peak_out(runtime.context(), CL_MEM_WRITE_ONLY, peak_items * 16 * sizeof(float));
+        cl::Kernel peak(ceilings, "fma_peak");
+        peak.setArg(0, peak_out);
+        peak.setArg(1, kFmaPeakSteps);
+        peak.setArg(2, 0.999f);
+        peak.setArg(3, 0.001f);
+        Case peak_case;
+        peak_case.name = "FMA peak kernel";
+        peak_case.run = [&]() {
+            cl::Event e;
+            runtime.queue().enqueueNDRangeKernel(peak, cl::NullRange, cl::NDRange(peak_items), cl::NDRange(64), nullptr,
+                                                 &e);
+            e.wait();
+            return event_seconds(e);
+        };
+        cases.push_back(std::move(peak_case));
+
+        const std::vector<int> light_counts = settings.quick ? std::vector<int>{1, 16} : std::vector<int>{1, 64, 256};
+        for (int l : light_counts) add_shader_case("exact, point", l, scene(l, Kind::point), ClShaderOptions{});
+        const int study = settings.quick ? 16 : 64;  // the light count of the optimization study
+        add_shader_case("exact, directional", study, scene(study, Kind::directional), ClShaderOptions{});
+        add_shader_case("exact, spot", study, scene(study, Kind::spot), ClShaderOptions{});
+        {
+            ShadingInputs blinn = scene(study, Kind::point);
+            blinn.light_model.specular_model = SpecularModel::blinn;
+            add_shader_case("exact, point, Blinn", study, blinn, ClShaderOptions{});
+            ShadingInputs local = scene(study, Kind::point);
+            local.light_model.local_viewer = true;
+            add_shader_case("exact, point, local viewer", study, local, ClShaderOptions{});
+        }
+        add_shader_case("exact, point, q = 128 (powers on t)", study, scene(study, Kind::point, 128.0f),
+                        ClShaderOptions{});
+        add_shader_case("  ... q = 32 forced onto t", study, scene(study, Kind::point),
+                        with_extra("-DPHONGCL_SPECULAR_T"));
+        add_shader_case("  ... library pow", study, scene(study, Kind::point), with_extra("-DPHONGCL_LIBRARY_POW"));
+        add_shader_case("  ... one light per iteration", study, scene(study, Kind::point),
+                        with_extra("-DPHONGCL_ONE_LIGHT_PER_ITERATION"));
+        add_shader_case("  ... unrolling left to LLVM", study, scene(study, Kind::point),
+                        with_extra("-DPHONGCL_NO_UNROLL_HINT"));
+        {
+            ClShaderOptions keep_denormals;
+            keep_denormals.flush_denormals = false;
+            add_shader_case("  ... denormals kept", study, scene(study, Kind::point), keep_denormals);
+            add_shader_case("exact, directional, s^32 denormal", study, scene(study, Kind::grazing), ClShaderOptions{},
+                            &flat);
+            add_shader_case("  ... s^32 denormal, denormals kept", study, scene(study, Kind::grazing), keep_denormals,
+                            &flat);
+            ClShaderOptions unspecialized;
+            unspecialized.specialize = false;
+            add_shader_case("  ... unspecialized", study, scene(study, Kind::point), unspecialized);
+            for (std::size_t group : {std::size_t(16), std::size_t(256)}) {
+                ClShaderOptions grouped;
+                grouped.work_group_size = group;
+                add_shader_case("  ... work-group " + std::to_string(group), study, scene(study, Kind::point), grouped);
+            }
+        }
+        const int baseline_lights = 4;
+        add_shader_case("exact, point", baseline_lights, scene(baseline_lights, Kind::point), ClShaderOptions{});
+        add_shader_case("per-pixel baseline, point", baseline_lights, scene(baseline_lights, Kind::point),
+                        options_for_variant(KernelVariant::per_pixel));
+
+        auto index_of = [&](const std::string& name, int lights) {
+            for (std::size_t k = 0; k < cases.size(); ++k)
+                if (cases[k].name == name && cases[k].lights == lights) return int(k);
+            throw std::runtime_error("no case " + name);
+        };
+        const int copy_index = 0;
+        const int exact_study = index_of("exact, point", study);
+        const int exact_baseline = index_of("exact, point", baseline_lights);
+        for (std::size_t k = 2; k < cases.size(); ++k) {
+            Case& c = cases[k];
+            if (c.lights == study && int(k) != exact_study) c.baseline = exact_study;
+            else if (c.name == "per-pixel baseline, point") c.baseline = exact_baseline;
+            else c.baseline = copy_index;
+        }
+        cases[index_of("  ... s^32 denormal, denormals kept", study)].baseline =
+            index_of("exact, directional, s^32 denormal", study);
+
+        const DeviceDescription& device = runtime.description();
+        std::printf("device: %s (%s), %u compute units\n", device.device_name.c_str(), device.version.c_str(),
+                    device.compute_units);
+        std::printf("frame %dx%d, %d timed runs per case after 2 warm-up runs, round-robin\n", settings.width,
+                    settings.height, settings.runs);
+        for (int r = 0; r < settings.runs + 2; ++r) {
+            for (Case& c : cases) {
+                const double before = c.baseline >= 0 ? cases[std::size_t(c.baseline)].run() : 0.0;
+                const double seconds = c.run();
+                if (r < 2) continue;
+                c.seconds.push_back(seconds);
+                if (c.baseline >= 0) c.ratios.push_back(seconds / before);
+            }
+            std::fprintf(stderr, "\rrun %d of %d", r + 1, settings.runs + 2);
+        }
+        std::fprintf(stderr, "\n");
+
+        const double copy_median = median(cases[0].seconds);
+        const double peak_median = median(cases[1].seconds);
+        const double peak_flops = double(peak_items) * kFmaPeakFlopsPerItem / peak_median;
+        const double image_bytes = pixels * (7 * 4 + 3 * 4 + 4);  // read 7 planes, write 3 floats + rgba8
+        const double copy_best = *std::min_element(cases[0].seconds.begin(), cases[0].seconds.end());
+        const double peak_best = *std::min_element(cases[1].seconds.begin(), cases[1].seconds.end());
+        std::printf("\nfloors (median, and best run): copy kernel %.3f ms = %.1f GB/s (%.3f ms = %.1f GB/s) over %.0f "
+                    "bytes per pixel; FMA peak %.0f GFLOP/s (%.0f GFLOP/s)\n",
+                    copy_median * 1e3, image_bytes / copy_median * 1e-9, copy_best * 1e3, image_bytes / copy_best * 1e-9,
+                    image_bytes / pixels, peak_flops * 1e-9, double(peak_items) * kFmaPeakFlopsPerItem / peak_best * 1e-9);
+        std::printf("a peak well below ~430 GFLOP/s means other work shared the cores during this run; the paired "
+                    "ratios still hold\n\n");
+        std::printf("%-40s %6s %10s %10s %10s %14s  %s\n", "case", "L", "median ms", "min ms", "max ms",
+                    "pixel-lights/s", "paired time ratio (median, min-max)");
+        for (std::size_t k = 2; k < cases.size(); ++k) {
+            const Case& c = cases[k];
+            const double m = median(c.seconds);
+            std::printf("%-40s %6d %10.3f %10.3f %10.3f %14.3g  %6.2f (%.2f-%.2f) vs %s, L = %d\n", c.name.c_str(),
+                        c.lights, m * 1e3, *std::min_element(c.seconds.begin(), c.seconds.end()) * 1e3,
+                        *std::max_element(c.seconds.begin(), c.seconds.end()) * 1e3, pixels * c.lights / m,
+                        median(c.ratios), *std::min_element(c.ratios.begin(), c.ratios.end()),
+                        *std::max_element(c.ratios.begin(), c.ratios.end()),
+                        cases[std::size_t(c.baseline)].name.c_str(), cases[std::size_t(c.baseline)].lights);
+        }
+        std::printf("\nbuild options of \"exact, point\": %s\n",
+                    cases[std::size_t(exact_study)].shader->last_build_options().c_str());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "phongcl_bench_shade: %s\n", e.what());
+        return 1;
+    }
+}
