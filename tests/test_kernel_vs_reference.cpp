@@ -131,7 +131,7 @@ TEST_CASE("The exact kernel matches the reference for shininess 0, 1, 32, 128 an
         spec.shininess = {c.q};
         spec.specular_model = c.model;
         spec.local_viewer = c.local_viewer;
-        total += check_random_case(kernel, spec, case_seed++, 131, 93, kTolerance);
+        total += check_random_case(kernel, spec, case_seed++, 161, 93, kTolerance);  // 7 cases, > 100,000 pixels
         INFO(kernel.last_build_options());
         CHECK(kernel.last_build_options().find("-DPHONGCL_SHININESS=" + std::to_string(int(c.q))) !=
               std::string::npos);
@@ -156,7 +156,7 @@ TEST_CASE("The exact kernel matches the reference with fractional shininess and 
                 spec.integer_spot_exponents = false;
                 spec.specular_model = model;
                 spec.local_viewer = max_spot_exponent == 32;
-                total += check_random_case(kernel, spec, case_seed++, 131, 93, kTolerance);
+                total += check_random_case(kernel, spec, case_seed++, 161, 93, kTolerance);
             }
     check_pooled(total, 0.01);
 }
