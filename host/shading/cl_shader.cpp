@@ -86,11 +86,10 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(global), cl::NDRange(group), nullptr, &done);
     // Mapping is what makes the kernel's writes visible to the host under the OpenCL memory
     // model; with USE_HOST_PTR on PoCL it returns the host pointer and copies nothing.
-    for (std::size_t k = 0; k < outputs.size(); ++k) {
-        if (outputs[k]() == nullptr) continue;
-        const std::size_t bytes = k == 6 ? out.rgba8.size() * sizeof(std::uint32_t) : pixels * sizeof(float);
-        void* mapped = queue.enqueueMapBuffer(outputs[k], CL_TRUE, CL_MAP_READ, 0, bytes);
-        queue.enqueueUnmapMemObject(outputs[k], mapped);
+    for (cl::Buffer& b : outputs) {
+        if (b() == nullptr) continue;
+        void* mapped = queue.enqueueMapBuffer(b, CL_TRUE, CL_MAP_READ, 0, b.getInfo<CL_MEM_SIZE>());
+        queue.enqueueUnmapMemObject(b, mapped);
     }
     queue.finish();
     const cl_ulong start = done.getProfilingInfo<CL_PROFILING_COMMAND_START>();
