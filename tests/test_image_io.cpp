@@ -3,6 +3,8 @@
 #include "image/image_compare.h"
 #include "image/image_io.h"
 
+#include "temp_folder.h"
+
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -11,13 +13,6 @@ namespace fs = std::filesystem;
 using namespace phongcl;
 
 namespace {
-
-fs::path fresh_directory(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("phongcl_test_" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
 
 // A 3x2 image whose pixel i has red i/5, green 1 − i/5, blue 0.5, in every output.
 ShadedImage gradient_image() {
@@ -38,7 +33,8 @@ ShadedImage gradient_image() {
 }  // namespace
 
 TEST_CASE("an 8-bit PNG holds round(255·c) of the clamped color", "[image]") {
-    const fs::path dir = fresh_directory("png");
+    const phongcl::testing::TempFolder folder;
+    const fs::path& dir = folder.path;
     write_image(dir / "g.png", gradient_image());
     const RgbImage back = read_rgb_image(dir / "g.png");
     REQUIRE(back.width == 3);
@@ -50,7 +46,8 @@ TEST_CASE("an 8-bit PNG holds round(255·c) of the clamped color", "[image]") {
 }
 
 TEST_CASE("an EXR holds the float color, or the unclamped sum with hdr", "[image]") {
-    const fs::path dir = fresh_directory("exr");
+    const phongcl::testing::TempFolder folder;
+    const fs::path& dir = folder.path;
     write_image(dir / "g.exr", gradient_image());
     write_image(dir / "h.exr", gradient_image(), true);
     const RgbImage color = read_rgb_image(dir / "g.exr");
@@ -61,7 +58,8 @@ TEST_CASE("an EXR holds the float color, or the unclamped sum with hdr", "[image
 }
 
 TEST_CASE("a write to an unwritable path fails with the file's name and leaves nothing", "[image]") {
-    const fs::path dir = fresh_directory("unwritable");
+    const phongcl::testing::TempFolder folder;
+    const fs::path& dir = folder.path;
     const fs::path target = dir / "missing_folder" / "out.png";
     try {
         write_image(target, gradient_image());
@@ -74,7 +72,8 @@ TEST_CASE("a write to an unwritable path fails with the file's name and leaves n
 }
 
 TEST_CASE("a failed write leaves neither the target nor a temporary file", "[image]") {
-    const fs::path dir = fresh_directory("failed");
+    const phongcl::testing::TempFolder folder;
+    const fs::path& dir = folder.path;
     // A folder where the image should go: the final rename cannot replace it.
     fs::create_directories(dir / "out.png" / "occupied");
     CHECK_THROWS_AS(write_image(dir / "out.png", gradient_image()), InputError);
@@ -94,7 +93,8 @@ TEST_CASE("an extension no format writes is refused before any shading", "[image
 }
 
 TEST_CASE("compare measures the largest difference and counts pixels past the threshold", "[image]") {
-    const fs::path dir = fresh_directory("compare");
+    const phongcl::testing::TempFolder folder;
+    const fs::path& dir = folder.path;
     ShadedImage a = gradient_image();
     ShadedImage b = gradient_image();
     b.red[4] += 0.25f;

@@ -6,6 +6,8 @@
 #include "render/renderer.h"
 #include "scene/scene.h"
 
+#include "temp_folder.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -19,13 +21,6 @@ using phongcl::test::run_cli;
 namespace {
 
 const fs::path kDefaultScene = fs::path(PHONGCL_SCENE_DIR) / "default.json";
-
-fs::path fresh_directory(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("phongcl_render_" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
 
 // The default scene at a size small enough for the reference to shade quickly.
 Scene small_default_scene() {
@@ -107,7 +102,8 @@ TEST_CASE("Gouraud lights the vertices: where a vertex lands on a pixel, Phong a
 }
 
 TEST_CASE("render writes the image and the G-buffer, and shade of that G-buffer gives the same image", "[render][cli]") {
-    const fs::path dir = fresh_directory("shade");
+    const phongcl::testing::TempFolder folder;
+    const fs::path& dir = folder.path;
     const std::string scene = kDefaultScene.string();
     const auto render = run_cli("render '" + scene + "' -o '" + (dir / "r.exr").string() + "' --width 200 --height 120 --gbuffer '" +
                                 (dir / "g.exr").string() + "'");
@@ -126,7 +122,8 @@ TEST_CASE("render writes the image and the G-buffer, and shade of that G-buffer 
 }
 
 TEST_CASE("a bad scene exits 2 naming the file and key, and writes nothing", "[render][cli]") {
-    const fs::path dir = fresh_directory("bad");
+    const phongcl::testing::TempFolder folder;
+    const fs::path& dir = folder.path;
     {
         std::ofstream bad(dir / "bad.json");
         bad << R"({"lights": [{"spotCutoff": 120}]})";
@@ -139,7 +136,8 @@ TEST_CASE("a bad scene exits 2 naming the file and key, and writes nothing", "[r
 }
 
 TEST_CASE("a render to a folder that does not exist fails cleanly and leaves nothing", "[render][cli]") {
-    const fs::path dir = fresh_directory("nowhere");
+    const phongcl::testing::TempFolder folder;
+    const fs::path& dir = folder.path;
     const fs::path target = dir / "no" / "such" / "folder" / "out.png";
     const auto result = run_cli("render '" + kDefaultScene.string() + "' -o '" + target.string() + "' --width 32 --height 32");
     CHECK(result.exit_code == 2);

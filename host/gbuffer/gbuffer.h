@@ -7,6 +7,8 @@
 
 #include "kernels/phongcl_shared.h"
 
+#include <glm/glm.hpp>
+
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
@@ -69,6 +71,17 @@ struct GBuffer {
     }
 
     bool covered(std::size_t i) const { return material[i] != PHONGCL_BACKGROUND; }
+
+    // Writes one pixel's surface: eye-space position, normal (any length), material index.
+    void set(std::size_t i, const glm::vec3& pos_view, const glm::vec3& normal_view, std::uint32_t material_index) {
+        pos_x[i] = pos_view.x;
+        pos_y[i] = pos_view.y;
+        pos_z[i] = pos_view.z;
+        normal_x[i] = normal_view.x;
+        normal_y[i] = normal_view.y;
+        normal_z[i] = normal_view.z;
+        material[i] = material_index;
+    }
 };
 
 }  // namespace phongcl

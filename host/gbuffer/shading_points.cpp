@@ -7,16 +7,6 @@
 namespace phongcl {
 namespace {
 
-void set_point(GBuffer& g, std::size_t i, const glm::vec3& p, const glm::vec3& n, std::uint32_t material) {
-    g.pos_x[i] = p.x;
-    g.pos_y[i] = p.y;
-    g.pos_z[i] = p.z;
-    g.normal_x[i] = n.x;
-    g.normal_y[i] = n.y;
-    g.normal_z[i] = n.z;
-    g.material[i] = material;
-}
-
 bool lights_back_faces(const ViewGeometry& view, const ViewObject& object) {
     return view.two_side && object.cull != CullFace::back;
 }
@@ -80,10 +70,10 @@ VertexShadingPoints pack_vertex_points(const ViewGeometry& view) {
         const Point& p = points[i];
         const ViewObject& object = view.objects[p.object];
         const glm::vec3 pos = object.pos_view[p.vertex], n = object.normal_view[p.vertex];
-        set_point(out.points, i, pos, n, p.material);
+        out.points.set(i, pos, n, p.material);
         if (lights_back_faces(view, object)) {
             back_of[i] = next_back[p.object]++;
-            set_point(out.points, back_of[i], pos, -n, p.material);
+            out.points.set(back_of[i], pos, -n, p.material);
         }
     }
     for (std::size_t o = 0; o < view.objects.size(); ++o) {
@@ -125,7 +115,7 @@ FaceShadingPoints pack_face_points(const ViewGeometry& view) {
                 const glm::vec3 toward_viewer = view.camera.orthographic ? glm::vec3(0, 0, 1) : -centroid;
                 if (glm::dot(n, toward_viewer) < 0.0f) n = -n;
             }
-            set_point(out.points, out.first_face[o] + t, centroid, n, object.triangle_material(t));
+            out.points.set(out.first_face[o] + t, centroid, n, object.triangle_material(t));
         }
     }
     return out;
