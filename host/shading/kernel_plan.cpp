@@ -203,12 +203,15 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
     if (inputs.light_model.local_viewer) define(o, "PHONGCL_LOCAL_VIEWER");
     if (inputs.depth_cue || !specialize) define(o, "PHONGCL_DEPTH_CUE");
     if (vector16) {
-        if (!directional.empty()) define(o, "PHONGCL_DIRECTIONAL");
+        // Unspecialized, both loops exist whatever the scene holds: one program per model,
+        // viewer and request.
+        if (!directional.empty() || !specialize) define(o, "PHONGCL_DIRECTIONAL");
         if (!point.empty()) define(o, "PHONGCL_POINT");
-        if (!spot.empty()) define(o, "PHONGCL_SPOT");
-        if (any_attenuation && (!point.empty() || !spot.empty())) define(o, "PHONGCL_ATTENUATION");
-        if (any_linear && (!point.empty() || !spot.empty())) define(o, "PHONGCL_LINEAR_ATTENUATION");
-        if (!spot.empty()) {
+        if (!spot.empty() || !specialize) define(o, "PHONGCL_SPOT");
+        const bool positional = !point.empty() || !spot.empty() || !specialize;
+        if (any_attenuation && positional) define(o, "PHONGCL_ATTENUATION");
+        if (any_linear && positional) define(o, "PHONGCL_LINEAR_ATTENUATION");
+        if (!spot.empty() || !specialize) {
             define_power(o, spot_exponents, "PHONGCL_SPOT_EXPONENT", "PHONGCL_SPOT_EXPONENT_BITS", specialize, 8, true);
             if (!specialize || largest(spot_exponents) > kDirectPowerMaxExponent) define(o, "PHONGCL_SPOT_T");
         }
