@@ -177,11 +177,10 @@ if(PHONGCL_BUILD_BENCH)
     if(PHONGCL_BUILD_TESTS)
         target_sources(phongcl_tests PRIVATE
             tests/test_bench_support.cpp
+            tests/test_cpp_loop_shader.cpp
             tests/test_cpp_loop_shader_values.cpp
             tests/test_plot_script.cpp
         )
-        # tests/test_cpp_loop_shader.cpp checks the C++ loop against ReferenceShader; it joins
-        # this list when the shading stage brings the reference into phongcl_core.
         target_link_libraries(phongcl_tests PRIVATE phongcl_bench_support)
         target_compile_definitions(phongcl_tests PRIVATE PHONGCL_PLOT_SCRIPT="${CMAKE_SOURCE_DIR}/bench/plot.py")
     endif()
