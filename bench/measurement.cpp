@@ -14,7 +14,7 @@ const std::vector<std::string>& measurement_columns() {
         "scene", "method", "light_kind", "lights", "width", "height", "threads", "repetitions",
         "shade_s_median", "shade_s_min", "shade_s_max", "shade_s_q1", "shade_s_q3",
         "frame_s_median", "frame_s_min", "frame_s_max", "pixel_lights_per_s",
-        "max_abs_error", "rmse", "psnr_db", "differing_8bit_share",
+        "max_abs_error", "rmse", "psnr_db", "differing_8bit_share", "accuracy_pixels", "part", "note",
     };
     return columns;
 }
@@ -22,10 +22,18 @@ const std::vector<std::string>& measurement_columns() {
 std::vector<std::string> measurement_row(const Measurement& m) {
     std::vector<std::string> row = {
         m.scene, m.method, m.light_kind, std::to_string(m.lights), std::to_string(m.width),
-        std::to_string(m.height), std::to_string(m.threads), std::to_string(m.shade_seconds.count),
-        format_number(m.shade_seconds.median), format_number(m.shade_seconds.min),
-        format_number(m.shade_seconds.max), format_number(m.shade_seconds.q1), format_number(m.shade_seconds.q3),
+        std::to_string(m.height), std::to_string(m.threads),
     };
+    if (!m.measured()) {
+        row.resize(measurement_columns().size() - 2);
+        row.push_back(m.part);
+        row.push_back(m.note);
+        return row;
+    }
+    row.push_back(std::to_string(m.shade_seconds.count));
+    for (double seconds : {m.shade_seconds.median, m.shade_seconds.min, m.shade_seconds.max, m.shade_seconds.q1,
+                           m.shade_seconds.q3})
+        row.push_back(format_number(seconds));
     if (m.frame_seconds) {
         row.push_back(format_number(m.frame_seconds->median));
         row.push_back(format_number(m.frame_seconds->min));
@@ -39,9 +47,12 @@ std::vector<std::string> measurement_row(const Measurement& m) {
         row.push_back(format_number(m.accuracy->rmse));
         row.push_back(format_number(m.accuracy->psnr_db));
         row.push_back(format_number(m.accuracy->differing_8bit_share));
+        row.push_back(std::to_string(m.accuracy->covered_pixels));
     } else {
-        row.insert(row.end(), 4, "");
+        row.insert(row.end(), 5, "");
     }
+    row.push_back(m.part);
+    row.push_back(m.note);
     return row;
 }
 

@@ -23,7 +23,12 @@ struct Measurement {
     Summary shade_seconds;    // kernel time from profiling events; a host method's shade() call
     std::optional<Summary> frame_seconds;     // rasterize + shade + read back, where measured
     std::optional<AccuracyMetrics> accuracy;  // against the double reference on the same input
+    std::string part;         // which part of the run measured it: threads, sweep, resolution
+    // How to read the row: how a time was estimated, what the accuracy was measured on, or,
+    // for a point not measured, why (then shade_seconds is empty and so is every number).
+    std::string note;
 
+    bool measured() const { return shade_seconds.count > 0; }
     // pixels × L over the median shading time: the rate the charts plot.
     double pixel_lights_per_second() const;
 };
@@ -31,7 +36,8 @@ struct Measurement {
 // The columns, in order: scene, method, light_kind, lights, width, height, threads,
 // repetitions, shade_s_median, shade_s_min, shade_s_max, shade_s_q1, shade_s_q3,
 // frame_s_median, frame_s_min, frame_s_max, pixel_lights_per_s, max_abs_error, rmse,
-// psnr_db, differing_8bit_share. A value not measured is an empty field.
+// psnr_db, differing_8bit_share, accuracy_pixels, part, note. A value not measured is an
+// empty field; a point not measured at all has every number empty and a note saying why.
 const std::vector<std::string>& measurement_columns();
 
 std::vector<std::string> measurement_row(const Measurement& m);

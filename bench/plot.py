@@ -2,6 +2,7 @@
 """Benchmarks, charts: draws the PNG charts from a results CSV of the benchmark program.
 
 usage: bench/plot.py RESULTS.csv [--out DIR] [--scene S] [--kind K] [--error METRIC]
+                     [--error-lights L1,L2,...]
 
 The CSV starts with "# key = value" lines (the machine and its measured ceilings, see
 bench/machine.h) followed by one row per measurement (columns in bench/measurement.h).
@@ -12,7 +13,9 @@ Charts, each drawn only when the CSV holds what it needs, so a partial run still
                                    gives flops_per_pixel_light.<kind> and bytes_per_pixel
   error_vs_throughput_<scene>_<kind>_L<n>.png
                                    error (log) against throughput, one point per method,
-                                   one chart per light count, the Pareto front drawn
+                                   one chart per light count (or those --error-lights
+                                   names), the Pareto front drawn
+  frame_time_<scene>_<kind>.png    end-to-end frame time against L, where frames were timed
   scaling_resolution_<scene>_<kind>.png   throughput against pixels per frame
   scaling_threads_<scene>_<kind>.png      throughput at each thread count, per method
 
@@ -32,7 +35,7 @@ matplotlib.use("Agg")  # files only, no display needed
 import matplotlib.pyplot as plt  # noqa: E402  (must follow the backend choice)
 
 INTEGER_COLUMNS = {"lights", "width", "height", "threads", "repetitions"}
-TEXT_COLUMNS = {"scene", "method", "light_kind"}
+TEXT_COLUMNS = {"scene", "method", "light_kind", "part", "note"}
 REQUIRED_COLUMNS = {"scene", "method", "light_kind", "lights", "width", "height", "threads",
                     "shade_s_median", "pixel_lights_per_s"}
 ERROR_METRICS = {"max_abs_error": "max absolute error", "rmse": "RMSE",
@@ -204,9 +207,11 @@ def pareto_front(points):
     return front
 
 
-def plot_error_vs_throughput(rows, scene, kind, metric, colors, out_dir, written):
+def plot_error_vs_throughput(rows, scene, kind, metric, colors, out_dir, written, only_lights=None):
     rows = [r for r in sweep_rows(rows) if r.get(metric) is not None]
     for lights in sorted({r["lights"] for r in rows}):
+        if only_lights and lights not in only_lights:
+            continue
         at_l = [r for r in rows if r["lights"] == lights]
         points = [(r["pixel_lights_per_s"], max(r[metric], EXACT_FLOOR), r["method"]) for r in at_l]
         if not points:
@@ -228,6 +233,35 @@ def plot_error_vs_throughput(rows, scene, kind, metric, colors, out_dir, written
         ax.set_title(f"Speed against accuracy, L = {lights} {kind} lights, {scene}", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
         save(fig, out_dir, f"error_vs_throughput_{scene}_{kind}_L{lights}.png", written)
+
+
+def plot_frame_time(rows, scene, kind, colors, out_dir, written):
+    """Frame time (rasterize + shade + image) against L, for the methods whose frames were timed."""
+    rows = [r for r in sweep_rows(rows) if r.get("frame_s_median")]
+    by_method = collections.defaultdict(list)
+    for r in rows:
+        by_method[r["method"]].append(r)
+    if not by_method:
+        return
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    for method in sorted(by_method):
+        points = sorted(by_method[method], key=lambda r: r["lights"])
+        xs = [r["lights"] for r in points]
+        ys = [1e3 * r["frame_s_median"] for r in points]
+        low = [1e3 * (r.get("frame_s_min") or r["frame_s_median"]) for r in points]
+        high = [1e3 * (r.get("frame_s_max") or r["frame_s_median"]) for r in points]
+        yerr = [[y - lo for y, lo in zip(ys, low)], [hi - y for y, hi in zip(ys, high)]]
+        ax.errorbar(xs, ys, yerr=yerr, marker="o", markersize=4, capsize=2, color=colors[method], label=method)
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    width, height = rows[0]["width"], rows[0]["height"]
+    ax.set_xlabel("lights L")
+    ax.set_ylabel("frame time, ms (median; bars: min–max)")
+    ax.set_title(f"End-to-end frame (geometry, rasterization, shading, image), {kind} lights, "
+                 f"{scene} {width}×{height}", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out_dir, f"frame_time_{scene}_{kind}.png", written)
 
 
 def plot_resolution_scaling(rows, scene, kind, colors, out_dir, written):
@@ -320,7 +354,17 @@ def main(argv):
     parser.add_argument("--kind", help="only this light kind (default: every kind in the file)")
     parser.add_argument("--error", default="max_abs_error", choices=sorted(ERROR_METRICS),
                         help="the error metric of the speed-against-accuracy charts")
+    parser.add_argument("--error-lights", help="draw speed-against-accuracy charts only for these light "
+                        "counts, e.g. 1,64,1024 (default: every light count)")
     args = parser.parse_args(argv)
+    only_lights = None
+    if args.error_lights:
+        try:
+            only_lights = {int(x) for x in args.error_lights.split(",") if x}
+        except ValueError:
+            print(f"plot.py: --error-lights wants light counts separated by commas, not '{args.error_lights}'",
+                  file=sys.stderr)
+            return 2
 
     try:
         header, rows = read_results(args.results)
@@ -336,7 +380,8 @@ def main(argv):
             continue
         group = [r for r in rows if r["scene"] == scene and r["light_kind"] == kind]
         plot_throughput(header, group, scene, kind, colors, args.out, written)
-        plot_error_vs_throughput(group, scene, kind, args.error, colors, args.out, written)
+        plot_error_vs_throughput(group, scene, kind, args.error, colors, args.out, written, only_lights)
+        plot_frame_time(group, scene, kind, colors, args.out, written)
         plot_resolution_scaling(group, scene, kind, colors, args.out, written)
         plot_thread_scaling(group, scene, kind, colors, args.out, written)
     if not written:

@@ -280,6 +280,53 @@ TEST_CASE("a measurement row has one field per column, empty where nothing was m
     CHECK(field("max_abs_error").empty());
 }
 
+TEST_CASE("a results file reads back as written, quoted notes and trailing entries included", "[bench]") {
+    std::ostringstream out;
+    {
+        CsvWriter csv(out, {{"cpu_model", "Sample CPU"}, {"fma_peak_gflops", "430"}}, {"method", "note", "rate"});
+        csv.write_row({"exact", "plain", "1e9"});
+        csv.write_row({"cpp-loop", "a note, with a comma and \"quotes\"", ""});
+        csv.write_entry("run_seconds", "12.5");
+    }
+    std::istringstream in(out.str());
+    const CsvContents back = read_csv(in, "sample.csv");
+    CHECK(back.columns == std::vector<std::string>{"method", "note", "rate"});
+    REQUIRE(back.rows.size() == 2);
+    CHECK(back.rows[1][1] == "a note, with a comma and \"quotes\"");
+    CHECK(back.rows[1][2].empty());
+    REQUIRE(back.header.size() == 3);
+    CHECK(back.header[0] == std::make_pair(std::string("cpu_model"), std::string("Sample CPU")));
+    CHECK(back.header[2] == std::make_pair(std::string("run_seconds"), std::string("12.5")));
+
+    std::istringstream short_row("a,b\n1,2\n3\n");
+    CHECK_THROWS_WITH(read_csv(short_row, "short.csv"), Catch::Contains("short.csv: line 3"));
+    CHECK_THROWS_AS(split_csv_line("\"open"), std::invalid_argument);
+    CHECK(split_csv_line("a,,\"b\"\"c\"") == std::vector<std::string>{"a", "", "b\"c"});
+}
+
+TEST_CASE("a point not measured has a row with its reason and no numbers", "[bench]") {
+    Measurement m;
+    m.scene = "synthetic";
+    m.method = "opencl-per-pixel";
+    m.light_kind = "point";
+    m.lights = 512;
+    m.width = 1920;
+    m.height = 1080;
+    m.threads = 2;
+    m.part = "sweep";
+    m.note = "not measured: over the budget";
+    const std::vector<std::string> row = measurement_row(m);
+    const std::vector<std::string>& columns = measurement_columns();
+    REQUIRE(row.size() == columns.size());
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+        INFO(columns[i]);
+        if (columns[i] == "note") CHECK(row[i] == m.note);
+        else if (columns[i] == "part") CHECK(row[i] == "sweep");
+        else if (columns[i] == "lights") CHECK(row[i] == "512");
+        else if (i >= 7) CHECK(row[i].empty());
+    }
+}
+
 TEST_CASE("the progress line estimates the time left from the rate so far", "[bench]") {
     CHECK(format_duration(0.25) == "250ms");
     CHECK(format_duration(42.4) == "42s");

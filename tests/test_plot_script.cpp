@@ -113,3 +113,53 @@ TEST_CASE("plot.py draws what it can when methods are missing, and names a bad f
     CHECK(message.find("bad.csv") != std::string::npos);
     CHECK(message.find("missing columns") != std::string::npos);
 }
+
+TEST_CASE("plot.py charts frame times where frames were timed, and only the error charts asked for", "[bench]") {
+    testing::TempFolder folder;
+    std::ostringstream out;
+    CsvWriter csv(out, header_entries(MachineDescription{}), measurement_columns());
+    for (const std::string method : {"opencl-exact", "gouraud"}) {
+        for (int lights = 1; lights <= 64; lights *= 4) {
+            Measurement m;
+            m.scene = "bunny";
+            m.method = method;
+            m.light_kind = "point";
+            m.lights = lights;
+            m.width = 320;
+            m.height = 240;
+            m.threads = 2;
+            m.part = "sweep";
+            m.note = "made up, with a comma";
+            const double seconds = 1e-4 * lights * (method == "gouraud" ? 0.1 : 1.0);
+            m.shade_seconds = summarize({seconds, seconds * 1.2});
+            m.frame_seconds = summarize({seconds + 0.01, seconds + 0.012});
+            AccuracyMetrics a;
+            a.max_abs_error = method == "gouraud" ? 0.1 : 1e-6;
+            m.accuracy = a;
+            csv.write_row(measurement_row(m));
+        }
+        // A point the budget skipped: a row without numbers, which the charts leave out.
+        Measurement skipped;
+        skipped.scene = "bunny";
+        skipped.method = method;
+        skipped.light_kind = "point";
+        skipped.lights = 256;
+        skipped.note = "not measured: over the budget";
+        csv.write_row(measurement_row(skipped));
+    }
+    const fs::path file = folder.write("frames.csv", out.str());
+    const fs::path charts = folder.path / "charts";
+    fs::create_directories(charts);
+    const std::string command = std::string(PHONGCL_PLOT_SCRIPT) + " '" + file.string() + "' --out '" +
+                                charts.string() + "' --error-lights 4,64 > '" + (charts / "log.txt").string() +
+                                "' 2>&1";
+    const int status = std::system(command.c_str());
+    REQUIRE(WIFEXITED(status));
+    REQUIRE(WEXITSTATUS(status) == 0);
+    CHECK(nonempty_png(charts / "frame_time_bunny_point.png"));
+    CHECK(nonempty_png(charts / "throughput_bunny_point.png"));
+    CHECK(nonempty_png(charts / "error_vs_throughput_bunny_point_L4.png"));
+    CHECK(nonempty_png(charts / "error_vs_throughput_bunny_point_L64.png"));
+    CHECK_FALSE(fs::exists(charts / "error_vs_throughput_bunny_point_L1.png"));
+    CHECK_FALSE(fs::exists(charts / "error_vs_throughput_bunny_point_L256.png"));
+}
