@@ -170,6 +170,26 @@ if(PHONGCL_BUILD_BENCH)
     # result (only whether sqrt/pow set errno) but lets GCC vectorize loops holding a sqrt.
     target_compile_options(phongcl_bench_support PRIVATE -O3 -march=native -fno-math-errno)
 
+    # The benchmark program's own parts: options, methods, scenes, the runner. Not -march=native:
+    # only the C++ peer is compiled as its user would compile it.
+    add_library(phongcl_bench_harness STATIC
+        bench/bench_methods.cpp
+        bench/bench_options.cpp
+        bench/bench_runner.cpp
+        bench/bench_scenes.cpp
+        bench/pixel_sample.cpp
+        bench/thread_child.cpp
+    )
+    target_link_libraries(phongcl_bench_harness PUBLIC phongcl_bench_support PRIVATE phongcl_warnings)
+
+    # phongcl_bench: the one benchmark program (issue 5); see bench/NOTES.md and the README.
+    add_executable(phongcl_bench bench/bench_main.cpp)
+    target_link_libraries(phongcl_bench PRIVATE phongcl_bench_harness phongcl_warnings)
+    target_compile_definitions(phongcl_bench PRIVATE
+        PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes"
+        PHONGCL_PLOT_SCRIPT="${CMAKE_SOURCE_DIR}/bench/plot.py"
+        PHONGCL_BENCH_RESULTS_DIR="${CMAKE_SOURCE_DIR}/bench/results")
+
     add_executable(phongcl_bench_ceilings bench/ceilings_main.cpp)
     target_link_libraries(phongcl_bench_ceilings PRIVATE phongcl_bench_support phongcl_warnings)
 
@@ -183,6 +203,13 @@ if(PHONGCL_BUILD_BENCH)
         )
         target_link_libraries(phongcl_tests PRIVATE phongcl_bench_support)
         target_compile_definitions(phongcl_tests PRIVATE PHONGCL_PLOT_SCRIPT="${CMAKE_SOURCE_DIR}/bench/plot.py")
+    endif()
+    # The benchmark program's tests, including a --quick run of it, so it never rots.
+    if(PHONGCL_BUILD_TESTS)
+        target_sources(phongcl_tests PRIVATE tests/test_bench_program.cpp)
+        target_link_libraries(phongcl_tests PRIVATE phongcl_bench_harness)
+        target_compile_definitions(phongcl_tests PRIVATE PHONGCL_BENCH="$<TARGET_FILE:phongcl_bench>")
+        add_dependencies(phongcl_tests phongcl_bench)
     endif()
     add_executable(phongcl_bench_raster bench/bench_raster.cpp)
     target_include_directories(phongcl_bench_raster PRIVATE ${CMAKE_SOURCE_DIR}/tests)

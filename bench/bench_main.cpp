@@ -1,0 +1,342 @@
+// Benchmarks, the benchmark program: ceilings, then every method against L, frame size and threads.
+//
+// usage: phongcl_bench [--quick] [--methods A,B] [--lights K] [--size WxH] ... (see --help)
+// Writes OUT/results.csv (every measurement, the machine and its ceilings in the header) and
+// runs bench/plot.py to draw the charts into OUT. The only place of the benchmark that prints,
+// catches and picks exit codes: 0 done, 1 a measurement or the charts failed, 2 bad usage or
+// input, 3 the OpenCL device failed.
+#include "bench/bench_methods.h"
+#include "bench/bench_options.h"
+#include "bench/bench_runner.h"
+#include "bench/bench_scenes.h"
+#include "bench/ceilings.h"
+#include "bench/csv_writer.h"
+#include "bench/kernel_costs.h"
+#include "bench/machine.h"
+#include "bench/measurement.h"
+#include "bench/progress.h"
+#include "bench/thread_child.h"
+#include "cli/cli.h"
+#include "errors.h"
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using namespace phongcl;
+using namespace phongcl::bench;
+namespace fs = std::filesystem;
+
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitDevice = 3;
+
+std::string size_text(FrameSize size) { return std::to_string(size.width) + "x" + std::to_string(size.height); }
+
+// The 1-, 5- and 15-minute load averages: how busy the machine was around the measurements.
+std::string load_average() {
+    std::ifstream in("/proc/loadavg");
+    double one = 0, five = 0, fifteen = 0;
+    if (!(in >> one >> five >> fifteen)) return "unknown";
+    char text[64];
+    std::snprintf(text, sizeof text, "%.2f %.2f %.2f", one, five, fifteen);
+    return text;
+}
+
+// One call of BenchRunner::run, planned ahead so the progress line knows the whole run.
+struct Job {
+    std::string scene;
+    FrameSize size;
+    LightKind kind;
+    std::vector<const Method*> methods;
+    std::vector<int> lights;
+    BenchPart part;
+};
+
+std::vector<const Method*> selected_methods(const BenchOptions& o) {
+    std::vector<const Method*> methods;
+    for (const Method& m : all_methods())
+        if (o.methods.empty() || std::find(o.methods.begin(), o.methods.end(), m.name) != o.methods.end())
+            methods.push_back(&m);
+    return methods;
+}
+
+// The methods whose speed depends on the thread count: all but the one-thread reference and
+// those that need a mesh (the threads part shades the synthetic frame).
+std::vector<const Method*> parallel_methods(const std::vector<const Method*>& methods) {
+    std::vector<const Method*> parallel;
+    for (const Method* m : methods)
+        if (m->kind == MethodKind::per_pixel) parallel.push_back(m);
+    return parallel;
+}
+
+bool has_part(const BenchOptions& o, BenchPart part) {
+    return std::find(o.parts.begin(), o.parts.end(), part) != o.parts.end();
+}
+
+std::vector<Job> plan_jobs(const BenchOptions& o, bool run_threads_part) {
+    const std::vector<const Method*> methods = selected_methods(o);
+    const LightKind scaling_kind = o.light_kinds.front();
+    std::vector<Job> jobs;
+    if (run_threads_part && !parallel_methods(methods).empty())
+        jobs.push_back({"synthetic", o.size, scaling_kind, parallel_methods(methods), {o.scaling_lights},
+                        BenchPart::threads});
+    if (has_part(o, BenchPart::sweep))
+        for (const std::string& scene : o.scenes)
+            for (LightKind kind : o.light_kinds) jobs.push_back({scene, o.size, kind, methods, o.lights, BenchPart::sweep});
+    if (has_part(o, BenchPart::resolution)) {
+        // The reference's time is its sample's, scaled: it says nothing about frame sizes.
+        std::vector<const Method*> scaling;
+        for (const Method* m : methods)
+            if (m->kind != MethodKind::reference) scaling.push_back(m);
+        if (!scaling.empty())
+            for (const std::string& scene : o.scenes)
+                for (FrameSize size : o.resolutions)
+                    jobs.push_back({scene, size, scaling_kind, scaling, {o.scaling_lights}, BenchPart::resolution});
+    }
+    return jobs;
+}
+
+// The arguments that make the child measure the threads part as this run would, with fewer threads.
+std::vector<std::string> child_arguments(const BenchOptions& o, int threads, const fs::path& folder,
+                                         const std::string& csv_name) {
+    std::vector<std::string> args;
+    if (o.quick) args.push_back("--quick");
+    std::string methods;
+    for (const Method* m : parallel_methods(selected_methods(o))) methods += (methods.empty() ? "" : ",") + m->name;
+    char budget[32], reference_budget[32];
+    std::snprintf(budget, sizeof budget, "%g", o.point_budget_seconds);
+    std::snprintf(reference_budget, sizeof reference_budget, "%g", o.reference_budget_seconds);
+    const std::vector<std::string> rest = {
+        "--child-threads", std::to_string(threads), "--parts", "threads", "--scenes", "synthetic",
+        "--lights", to_string(o.light_kinds.front()), "--methods", methods, "--size", size_text(o.size),
+        "--scaling-lights", std::to_string(o.scaling_lights), "--point-budget", budget,
+        "--reference-budget", reference_budget, "--repetitions",
+        std::to_string(o.min_repetitions) + "-" + std::to_string(o.max_repetitions), "--out", folder.string(),
+        "--csv", csv_name, "--no-plot"};
+    args.insert(args.end(), rest.begin(), rest.end());
+    return args;
+}
+
+std::string header_value(const CsvContents& csv, const std::string& key) {
+    for (const auto& [k, v] : csv.header)
+        if (k == key) return v;
+    return "";
+}
+
+class SceneCache {
+public:
+    explicit SceneCache(fs::path bunny_mesh) : bunny_mesh_(std::move(bunny_mesh)) {}
+
+    const BenchScene& get(const std::string& name, FrameSize size) {
+        std::unique_ptr<BenchScene>& scene = scenes_[{name, {size.width, size.height}}];
+        if (!scene) scene = name == "bunny" ? BenchScene::bunny(size, bunny_mesh_) : BenchScene::synthetic(size);
+        return *scene;
+    }
+    // Frees the scenes of one size once no job needs them: a 3840×2160 G-buffer is 230 MB.
+    void drop(const std::string& name, FrameSize size) { scenes_.erase({name, {size.width, size.height}}); }
+
+private:
+    fs::path bunny_mesh_;
+    std::map<std::pair<std::string, std::pair<int, int>>, std::unique_ptr<BenchScene>> scenes_;
+};
+
+std::vector<std::pair<std::string, std::string>> run_header(const BenchOptions& o, ClRuntime& runtime,
+                                                            const Ceilings& ceilings, const CsvContents* child,
+                                                            const BenchScene* bunny, int opencl_threads,
+                                                            int host_threads, const std::string& load_start) {
+    auto header = header_entries(describe_machine(runtime, ceilings));
+    auto add = [&header](const std::string& key, const std::string& value) { header.emplace_back(key, value); };
+    for (LightKind kind : {LightKind::point, LightKind::directional, LightKind::spot})
+        add(std::string("flops_per_pixel_light.") + to_string(kind), format_number(flops_per_pixel_light(kind)));
+    add("bytes_per_pixel", format_number(kBytesPerPixel));
+    if (child) {
+        add("fma_peak_gflops_1_thread", header_value(*child, "fma_peak_gflops"));
+        add("bandwidth_gbs_1_thread", header_value(*child, "bandwidth_gbs"));
+    }
+    add("threads_opencl", std::to_string(opencl_threads));
+    add("threads_host", std::to_string(host_threads));
+    add("load_average_start", load_start);
+    add("seed", std::to_string(kBenchSeed));
+    char budget[160];
+    std::snprintf(budget, sizeof budget, "%g s per point; reference %g s per point; %d-%d repetitions%s",
+                  o.point_budget_seconds, o.reference_budget_seconds, o.min_repetitions, o.max_repetitions,
+                  o.quick ? " (--quick)" : "");
+    add("budget", budget);
+    add("scene.synthetic", "every pixel covered, surfaces 3 to 6 units away, normals toward the viewer; "
+                           "one material (shininess 32); Phong, infinite viewer, no depth cue");
+    if (bunny) {
+        char text[240];
+        std::snprintf(text, sizeof text,
+                      "Stanford bunny, %zu triangles, %zu vertices, back faces culled; covers %.1f%% of %dx%d; "
+                      "the synthetic scene's material, lights and light model",
+                      bunny->triangle_count(), bunny->vertex_count(),
+                      100.0 * double(bunny->covered_pixels()) / double(bunny->pixel_count()), bunny->width(),
+                      bunny->height());
+        add("scene.bunny", text);
+    }
+    add("note.shade_s", "OpenCL methods: kernel time from profiling events; cpp-loop and reference: "
+                        "wall time of the shade call");
+    add("note.frame_s", "scenes with a mesh: geometry + rasterization + shading + the image in host memory "
+                        "(zero-copy buffers), wall time");
+    add("note.pixel_lights_per_s", "frame pixels x L / median shade_s (Gouraud and flat light fewer points "
+                                   "but are credited with the frame's pixels)");
+    add("note.reference", "timed on a random sample of the frame's pixels and scaled to the frame; "
+                          "the sample shrinks as L grows to keep to its budget");
+    add("note.accuracy", "every method against the double reference on the sample's covered pixels "
+                         "(accuracy_pixels); Gouraud and flat against the per-pixel reference");
+    return header;
+}
+
+int run(const BenchOptions& o) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string load_start = load_average();
+    const bool child_mode = o.child_threads > 0;
+    ClRuntime runtime;
+    const int opencl_threads = child_mode ? o.child_threads : int(runtime.description().compute_units);
+    const int host_threads = child_mode ? o.child_threads : std::max(1, int(std::thread::hardware_concurrency()));
+    fs::create_directories(o.out_dir);
+
+    std::cerr << "phongcl_bench: measuring the ceilings (" << opencl_threads << " PoCL thread"
+              << (opencl_threads > 1 ? "s" : "") << ")\n";
+    CeilingOptions ceiling_options;
+    if (o.quick) {
+        ceiling_options.repetitions = 2;
+        ceiling_options.fma_iterations = 1024;
+        ceiling_options.copy_bytes = 16u << 20;
+    }
+    const Ceilings ceilings = measure_ceilings(runtime, ceiling_options);
+    std::fprintf(stderr, "phongcl_bench: FMA peak %.0f GFLOP/s, copy bandwidth %.0f GB/s\n", ceilings.fma.rate,
+                 ceilings.copy.rate);
+
+    // The threads part's fewer-thread half, first, in a child process of its own.
+    const bool threads_part = has_part(o, BenchPart::threads);
+    std::unique_ptr<CsvContents> child;
+    if (threads_part && !child_mode && opencl_threads > 1 && !parallel_methods(selected_methods(o)).empty()) {
+        std::cerr << "phongcl_bench: the threads part with 1 PoCL thread, in a child process\n";
+        const std::string child_csv = ".results-1-thread.csv";
+        child = std::make_unique<CsvContents>(
+            run_thread_child(1, child_arguments(o, 1, o.out_dir, child_csv), o.out_dir / child_csv));
+        fs::remove(o.out_dir / child_csv);
+        if (child->columns != measurement_columns())
+            throw std::runtime_error("the 1-thread run wrote other columns than this run");
+    }
+
+    SceneCache scenes(fs::path(PHONGCL_SCENE_DIR) / "meshes" / "stanford-bunny.obj");
+    const bool with_bunny = std::find(o.scenes.begin(), o.scenes.end(), "bunny") != o.scenes.end();
+    const BenchScene* bunny = with_bunny ? &scenes.get("bunny", o.size) : nullptr;
+
+    // Written under a temporary name and renamed when complete, so a results.csv is never a
+    // half run; an interrupted run leaves its finished rows in the .partial file.
+    const fs::path csv_path = o.out_dir / o.csv_name;
+    const fs::path partial_path = o.out_dir / (o.csv_name + ".partial");
+    std::ofstream file(partial_path);
+    if (!file) throw std::runtime_error("cannot write " + partial_path.string());
+    CsvWriter csv(file, run_header(o, runtime, ceilings, child.get(), bunny, opencl_threads, host_threads, load_start),
+                  measurement_columns());
+    std::size_t rows = 0;
+    if (child)
+        for (const auto& row : child->rows) csv.write_row(row), ++rows;
+
+    RunnerSettings settings;
+    settings.point_budget_seconds = o.point_budget_seconds;
+    settings.reference_budget_seconds = o.reference_budget_seconds;
+    settings.min_repetitions = o.min_repetitions;
+    settings.max_repetitions = o.max_repetitions;
+    settings.full_warm_up = !o.quick;
+    settings.opencl_threads = opencl_threads;
+    settings.host_threads = host_threads;
+    const std::vector<Job> jobs = plan_jobs(o, threads_part);
+    double planned = 0;
+    for (const Job& job : jobs)
+        for (int lights : job.lights)
+            for (const Method* m : job.methods)
+                if (!m->needs_mesh() || job.scene == "bunny")
+                    planned += BenchRunner::planned_seconds(settings, *m,
+                                                            std::size_t(job.size.width) * job.size.height, lights);
+    ProgressLine progress(planned);
+    BenchRunner runner(
+        runtime, settings, [&](const Measurement& m) { csv.write_row(measurement_row(m)), ++rows; }, &progress);
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+        const Job& job = jobs[j];
+        runner.run(scenes.get(job.scene, job.size), job.kind, job.methods, job.lights, to_string(job.part));
+        const bool needed_later = std::any_of(jobs.begin() + std::ptrdiff_t(j) + 1, jobs.end(), [&](const Job& k) {
+            return k.scene == job.scene && k.size.width == job.size.width && k.size.height == job.size.height;
+        });
+        if (!needed_later) scenes.drop(job.scene, job.size);
+    }
+    progress.finish();
+
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    csv.write_entry("load_average_end", load_average());
+    csv.write_entry("run_seconds", format_number(elapsed));
+    file.close();
+    if (!file) throw std::runtime_error("cannot finish writing " + partial_path.string());
+    fs::rename(partial_path, csv_path);
+    std::fprintf(stderr, "phongcl_bench: %zu rows in %s after %s (load average %s at the start, %s at the end)\n",
+                 rows, csv_path.c_str(), format_duration(elapsed).c_str(), load_start.c_str(), load_average().c_str());
+
+    if (o.plot && !child_mode) {
+        const std::string command = "'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv_path.string() + "' --out '" +
+                                    o.out_dir.string() + "' > /dev/null";
+        const int status = std::system(command.c_str());
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+            std::cerr << "phongcl_bench: bench/plot.py failed on " << csv_path << "\n";
+            return kExitFailed;
+        }
+        std::cerr << "phongcl_bench: charts in " << o.out_dir.string() << "\n";
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    BenchOptions options;
+    try {
+        options = parse_bench_options(std::vector<std::string>(argv + 1, argv + argc), PHONGCL_BENCH_RESULTS_DIR);
+    } catch (const UsageError& e) {
+        std::cerr << "phongcl_bench: " << e.what() << "\n";
+        return kExitBadInput;
+    }
+    if (options.help) {
+        std::cout << bench_usage();
+        return 0;
+    }
+    if (options.list_methods) {
+        for (const Method& m : all_methods()) std::cout << m.name << "\t" << m.description << "\n";
+        return 0;
+    }
+    try {
+        return run(options);
+    } catch (const UsageError& e) {
+        std::cerr << "\nphongcl_bench: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const InputError& e) {
+        std::cerr << "\nphongcl_bench: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const DeviceError& e) {
+        std::cerr << "\nphongcl_bench: OpenCL: " << e.what() << "\n";
+        return kExitDevice;
+    } catch (const cl::Error& e) {
+        std::cerr << "\nphongcl_bench: OpenCL: " << e.what() << " (error " << e.err() << ")\n";
+        return kExitDevice;
+    } catch (const std::exception& e) {
+        std::cerr << "\nphongcl_bench: " << e.what() << "\n";
+        return kExitFailed;
+    }
+}

@@ -1,0 +1,211 @@
+// Benchmarks, the benchmark program's command line: parsing, validation and the usage text.
+#include "bench/bench_options.h"
+
+#include "bench/bench_methods.h"
+#include "cli/cli.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+namespace phongcl::bench {
+
+namespace {
+
+std::vector<std::string> split_list(const std::string& text) {
+    std::vector<std::string> items;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ','))
+        if (!item.empty()) items.push_back(item);
+    return items;
+}
+
+double parse_positive(const std::string& text, const std::string& option) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(value > 0) || value > 1e6)
+        throw UsageError(option + " wants a positive number of seconds, not '" + text + "'");
+    return value;
+}
+
+int parse_count(const std::string& text, const std::string& option, int largest) {
+    char* end = nullptr;
+    const long value = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || value < 1 || value > largest)
+        throw UsageError(option + " wants a whole number from 1 to " + std::to_string(largest) + ", not '" + text +
+                         "'");
+    return int(value);
+}
+
+}  // namespace
+
+const char* to_string(BenchPart part) {
+    switch (part) {
+    case BenchPart::threads: return "threads";
+    case BenchPart::sweep: return "sweep";
+    case BenchPart::resolution: return "resolution";
+    }
+    return "sweep";
+}
+
+std::vector<int> light_counts(int max_lights) {
+    if (max_lights < 1) throw UsageError("the largest light count must be at least 1");
+    std::vector<int> counts;
+    for (int l = 1; l <= max_lights; l *= 2) {
+        counts.push_back(l);
+        if (l > max_lights / 2) break;
+    }
+    if (counts.back() != max_lights) counts.push_back(max_lights);
+    return counts;
+}
+
+FrameSize parse_frame_size(const std::string& text, const std::string& option) {
+    const std::size_t x = text.find('x');
+    if (x != std::string::npos) {
+        try {
+            const FrameSize size{parse_count(text.substr(0, x), option, 16384),
+                                 parse_count(text.substr(x + 1), option, 16384)};
+            return size;
+        } catch (const UsageError&) {
+        }
+    }
+    throw UsageError(option + " wants WIDTHxHEIGHT with sides from 1 to 16384, e.g. 1920x1080, not '" + text + "'");
+}
+
+BenchOptions parse_bench_options(const std::vector<std::string>& args, const std::filesystem::path& default_out_dir) {
+    BenchOptions o;
+    o.out_dir = default_out_dir;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string& arg = args[i];
+        auto value = [&]() -> const std::string& {
+            if (i + 1 >= args.size()) throw UsageError(arg + " needs a value (see phongcl_bench --help)");
+            return args[++i];
+        };
+        if (arg == "--help" || arg == "-h") {
+            o.help = true;
+        } else if (arg == "--list-methods") {
+            o.list_methods = true;
+        } else if (arg == "--quick") {
+            o.quick = true;
+            o.size = {64, 64};
+            o.lights = {1, 8};
+            o.scaling_lights = 8;
+            o.resolutions = {{32, 32}, {64, 64}};
+            o.min_repetitions = o.max_repetitions = 1;
+            o.point_budget_seconds = 60;
+            o.plot = false;
+        } else if (arg == "--methods") {
+            o.methods.clear();
+            for (const std::string& name : split_list(value())) {
+                try {
+                    method_named(name);
+                } catch (const std::invalid_argument& e) {
+                    throw UsageError(std::string("--methods: ") + e.what());
+                }
+                o.methods.push_back(name);
+            }
+            if (o.methods.empty()) throw UsageError("--methods wants a comma-separated list of method names");
+        } else if (arg == "--lights") {
+            o.light_kinds.clear();
+            for (const std::string& name : split_list(value())) {
+                try {
+                    o.light_kinds.push_back(parse_light_kind(name));
+                } catch (const std::invalid_argument& e) {
+                    throw UsageError(std::string("--lights: ") + e.what());
+                }
+            }
+            if (o.light_kinds.empty()) throw UsageError("--lights wants point, directional and/or spot");
+        } else if (arg == "--scenes") {
+            o.scenes = split_list(value());
+            for (const std::string& s : o.scenes)
+                if (s != "synthetic" && s != "bunny")
+                    throw UsageError("--scenes: '" + s + "' is neither synthetic nor bunny");
+            if (o.scenes.empty()) throw UsageError("--scenes wants synthetic and/or bunny");
+        } else if (arg == "--parts") {
+            o.parts.clear();
+            for (const std::string& p : split_list(value())) {
+                if (p == "threads") o.parts.push_back(BenchPart::threads);
+                else if (p == "sweep") o.parts.push_back(BenchPart::sweep);
+                else if (p == "resolution") o.parts.push_back(BenchPart::resolution);
+                else throw UsageError("--parts: '" + p + "' is none of threads, sweep, resolution");
+            }
+            if (o.parts.empty()) throw UsageError("--parts wants threads, sweep and/or resolution");
+        } else if (arg == "--size") {
+            o.size = parse_frame_size(value(), arg);
+        } else if (arg == "--max-lights") {
+            o.lights = light_counts(parse_count(value(), arg, 1 << 20));
+        } else if (arg == "--scaling-lights") {
+            o.scaling_lights = parse_count(value(), arg, 1 << 20);
+        } else if (arg == "--resolutions") {
+            o.resolutions.clear();
+            for (const std::string& r : split_list(value())) o.resolutions.push_back(parse_frame_size(r, arg));
+            if (o.resolutions.empty()) throw UsageError("--resolutions wants WxH sizes separated by commas");
+        } else if (arg == "--point-budget") {
+            o.point_budget_seconds = parse_positive(value(), arg);
+        } else if (arg == "--reference-budget") {
+            o.reference_budget_seconds = parse_positive(value(), arg);
+        } else if (arg == "--repetitions") {
+            const std::string text = value();
+            const std::size_t dash = text.find('-');
+            o.min_repetitions = parse_count(text.substr(0, dash), arg, 1000);
+            o.max_repetitions = dash == std::string::npos ? o.min_repetitions
+                                                          : parse_count(text.substr(dash + 1), arg, 1000);
+            if (o.max_repetitions < o.min_repetitions)
+                throw UsageError("--repetitions wants MIN-MAX with MIN ≤ MAX, not '" + text + "'");
+        } else if (arg == "--out") {
+            o.out_dir = value();
+        } else if (arg == "--csv") {
+            o.csv_name = value();
+            if (o.csv_name.find('/') != std::string::npos)
+                throw UsageError("--csv wants a file name inside --out, not a path");
+        } else if (arg == "--no-plot") {
+            o.plot = false;
+        } else if (arg == "--plot") {
+            o.plot = true;
+        } else if (arg == "--child-threads") {
+            o.child_threads = parse_count(value(), arg, 1024);
+        } else {
+            throw UsageError("unknown option " + arg + " (see phongcl_bench --help)");
+        }
+    }
+    return o;
+}
+
+std::string bench_usage() {
+    std::string methods;
+    for (const Method& m : all_methods()) methods += "                    " + m.name + ": " + m.description + "\n";
+    return "usage: phongcl_bench [options]\n"
+           "\n"
+           "Measures the machine's ceilings (FMA peak, memory bandwidth), then times every shading\n"
+           "method against the number of lights, frame size and PoCL threads, measures each one's\n"
+           "error against the double reference, writes every measurement to OUT/results.csv and\n"
+           "draws the charts with bench/plot.py into OUT. A progress line on stderr estimates the\n"
+           "time left. Points predicted to exceed the point budget are skipped, and the CSV says why.\n"
+           "\n"
+           "options:\n"
+           "  --quick           every method once on a 64x64 frame, L = 1 and 8, no charts (seconds)\n"
+           "  --methods A,B     only these methods:\n" +
+           methods +
+           "  --lights K,...    light kinds: point, directional, spot (default all; the scaling\n"
+           "                    parts use the first)\n"
+           "  --scenes S,...    synthetic (fully covered G-buffer), bunny (default both)\n"
+           "  --parts P,...     threads (1 vs all PoCL threads), sweep (against L), resolution\n"
+           "                    (default all)\n"
+           "  --size WxH        the sweep's frame (default 1920x1080)\n"
+           "  --max-lights N    sweep L = 1, 2, 4, ... up to N (default 65536)\n"
+           "  --scaling-lights N  L of the threads and resolution parts (default 64)\n"
+           "  --resolutions WxH,...  frames of the resolution part (default 640x480,1280x720,\n"
+           "                    1920x1080,3840x2160)\n"
+           "  --point-budget S  seconds one measurement may take, warm-up and repetitions (default 10)\n"
+           "  --reference-budget S  seconds the double reference may take per point (default 0.4)\n"
+           "  --repetitions N[-M]  timed repetitions per point (default 3-7, fewer when slow)\n"
+           "  --out DIR         results folder (default the source tree's bench/results)\n"
+           "  --csv NAME        results file name inside DIR (default results.csv)\n"
+           "  --no-plot, --plot  whether to run bench/plot.py at the end (default: plot, not with --quick)\n"
+           "  --list-methods    print the methods and exit\n"
+           "  --help            this text\n";
+}
+
+}  // namespace phongcl::bench

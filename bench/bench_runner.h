@@ -1,0 +1,85 @@
+// Benchmarks, the runner: times every method at each point, within a budget, against the reference.
+//
+// One point is (scene, light kind, L, frame size). At each point the runner
+//  1. shades a random sample of the frame's pixels with the double reference, its size chosen
+//     so the reference keeps to its budget (bench/pixel_sample.h), and reports the reference's
+//     time scaled to the whole frame;
+//  2. for every other method: shades a small probe (which also builds the kernel program),
+//     predicts a repetition's time from the method's previous point (cost linear in L) or
+//     from the probe, skips the point when the repetitions would exceed the point budget
+//     (and then every larger L of this sweep, which costs more), else warms up on the full
+//     frame when that is cheap and times several repetitions;
+//  3. measures the last repetition's image against the reference on the sampled pixels.
+// All methods run at one L before the next L, so a change of machine load between minutes
+// shifts every method alike and the ratios at a point stay fair.
+#pragma once
+
+#include "bench/bench_methods.h"
+#include "bench/bench_options.h"
+#include "bench/bench_scenes.h"
+#include "bench/measurement.h"
+#include "bench/progress.h"
+#include "cl/runtime.h"
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace phongcl::bench {
+
+struct RunnerSettings {
+    double point_budget_seconds = 10.0;
+    double reference_budget_seconds = 0.6;
+    int min_repetitions = 3;
+    int max_repetitions = 7;
+    bool full_warm_up = true;   // an untimed full-frame run before the repetitions, when cheap
+    int opencl_threads = 1;     // what the threads column says for the OpenCL methods
+    int host_threads = 1;       // std::threads of the C++ loop
+    std::size_t largest_reference_sample = 65536;
+    std::size_t smallest_reference_sample = 512;
+};
+
+class BenchRunner {
+public:
+    using RowSink = std::function<void(const Measurement&)>;
+
+    BenchRunner(ClRuntime& runtime, RunnerSettings settings, RowSink sink, ProgressLine* progress = nullptr);
+    ~BenchRunner();
+    BenchRunner(const BenchRunner&) = delete;
+    BenchRunner& operator=(const BenchRunner&) = delete;
+
+    // Every method of `methods` that applies to the scene, at each of `lights` in order; a
+    // point this runner measured before (in another part) is not measured or reported again.
+    // `part` is written into each row.
+    void run(const BenchScene& scene, LightKind kind, const std::vector<const Method*>& methods,
+             const std::vector<int>& lights, const std::string& part);
+
+    // The progress line's estimate of what a point costs, in seconds, from the method's
+    // planning rate; run() advances the progress line by the same amounts.
+    static double planned_seconds(const RunnerSettings& settings, const Method& method, std::size_t pixels,
+                                  int lights);
+
+    struct Shaders;
+
+private:
+    struct PointKey {
+        std::string scene, method, kind;
+        int lights, width, height, threads;
+        bool operator<(const PointKey& o) const {
+            return std::tie(scene, method, kind, lights, width, height, threads) <
+                   std::tie(o.scene, o.method, o.kind, o.lights, o.width, o.height, o.threads);
+        }
+    };
+
+    ClRuntime& runtime_;
+    RunnerSettings settings_;
+    RowSink sink_;
+    ProgressLine* progress_;
+    std::unique_ptr<Shaders> shaders_;
+    std::map<PointKey, Measurement> measured_;
+};
+
+}  // namespace phongcl::bench

@@ -1,0 +1,270 @@
+// Benchmarks, the benchmark program: its options, methods, samples, runner and a --quick run.
+#include "bench/bench_methods.h"
+#include "bench/bench_options.h"
+#include "bench/bench_runner.h"
+#include "bench/bench_scenes.h"
+#include "bench/csv_writer.h"
+#include "bench/measurement.h"
+#include "bench/pixel_sample.h"
+#include "cli/cli.h"
+#include "shading/reference_shader.h"
+#include "temp_folder.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <sys/wait.h>
+
+using namespace phongcl;
+using namespace phongcl::bench;
+namespace fs = std::filesystem;
+
+namespace {
+
+BenchOptions parse(const std::vector<std::string>& args) { return parse_bench_options(args, "/tmp/default-out"); }
+
+std::size_t column(const std::vector<std::string>& columns, const std::string& name) {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    REQUIRE(it != columns.end());
+    return std::size_t(it - columns.begin());
+}
+
+std::string header_value(const CsvContents& csv, const std::string& key) {
+    for (const auto& [k, v] : csv.header)
+        if (k == key) return v;
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("the benchmark names every kernel variant once, and each name finds its method", "[bench]") {
+    std::set<std::string> names;
+    for (const Method& m : all_methods()) {
+        CHECK(names.insert(m.name).second);
+        CHECK(&method_named(m.name) == &m);
+        CHECK((m.kind == MethodKind::reference) == !m.make_shader);
+    }
+    for (KernelVariant v : kKernelVariants) {
+        INFO(kernel_variant_name(v));
+        CHECK(names.count("opencl-" + kernel_variant_name(v)) == 1);
+        CHECK(kernel_variant_from_name(kernel_variant_name(v)) == v);
+    }
+    for (const char* peer : {"opencl-exact-unspecialized", "cpp-loop", "gouraud", "flat", "reference"})
+        CHECK(names.count(peer) == 1);
+    CHECK_THROWS_WITH(method_named("opencl-magic"), Catch::Contains("opencl-magic") && Catch::Contains("cpp-loop"));
+}
+
+TEST_CASE("the sweep doubles L from 1 and ends at the largest count asked for", "[bench]") {
+    CHECK(light_counts(1) == std::vector<int>{1});
+    CHECK(light_counts(8) == std::vector<int>{1, 2, 4, 8});
+    CHECK(light_counts(100) == std::vector<int>{1, 2, 4, 8, 16, 32, 64, 100});
+    const std::vector<int> all = light_counts(65536);
+    CHECK(all.size() == 17);
+    CHECK(all.back() == 65536);
+    CHECK_THROWS_AS(light_counts(0), UsageError);
+}
+
+TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[bench]") {
+    const BenchOptions defaults = parse({});
+    CHECK(defaults.size.width == 1920);
+    CHECK(defaults.size.height == 1080);
+    CHECK(defaults.lights.back() == 65536);
+    CHECK(defaults.light_kinds.size() == 3);
+    CHECK(defaults.resolutions.size() == 4);
+    CHECK(defaults.out_dir == "/tmp/default-out");
+    CHECK(defaults.methods.empty());
+    CHECK(defaults.plot);
+
+    const BenchOptions quick = parse({"--quick", "--lights", "spot", "--size", "32x16", "--out", "/tmp/q"});
+    CHECK(quick.quick);
+    CHECK(quick.lights == std::vector<int>{1, 8});
+    CHECK(quick.min_repetitions == 1);
+    CHECK(quick.max_repetitions == 1);
+    CHECK_FALSE(quick.plot);
+    CHECK(quick.light_kinds == std::vector<LightKind>{LightKind::spot});
+    CHECK(quick.size.width == 32);
+    CHECK(quick.size.height == 16);
+    CHECK(quick.out_dir == "/tmp/q");
+
+    const BenchOptions part = parse({"--methods", "cpp-loop,reference", "--parts", "sweep", "--repetitions", "2-5",
+                                     "--max-lights", "4096", "--point-budget", "2.5"});
+    CHECK(part.methods == std::vector<std::string>{"cpp-loop", "reference"});
+    CHECK(part.parts == std::vector<BenchPart>{BenchPart::sweep});
+    CHECK(part.min_repetitions == 2);
+    CHECK(part.max_repetitions == 5);
+    CHECK(part.lights.back() == 4096);
+    CHECK(part.point_budget_seconds == 2.5);
+}
+
+TEST_CASE("benchmark options: a bad value names its option and what it wants", "[bench]") {
+    CHECK_THROWS_WITH(parse({"--size", "1920"}), Catch::Contains("--size") && Catch::Contains("WIDTHxHEIGHT"));
+    CHECK_THROWS_WITH(parse({"--size", "0x10"}), Catch::Contains("--size"));
+    CHECK_THROWS_WITH(parse({"--methods", "fast"}), Catch::Contains("--methods") && Catch::Contains("'fast'"));
+    CHECK_THROWS_WITH(parse({"--lights", "area"}), Catch::Contains("--lights") && Catch::Contains("area"));
+    CHECK_THROWS_WITH(parse({"--scenes", "teapot"}), Catch::Contains("teapot"));
+    CHECK_THROWS_WITH(parse({"--parts", "all"}), Catch::Contains("--parts"));
+    CHECK_THROWS_WITH(parse({"--point-budget", "-1"}), Catch::Contains("--point-budget"));
+    CHECK_THROWS_WITH(parse({"--repetitions", "5-2"}), Catch::Contains("--repetitions"));
+    CHECK_THROWS_WITH(parse({"--csv", "a/b.csv"}), Catch::Contains("--csv"));
+    CHECK_THROWS_WITH(parse({"--max-lights"}), Catch::Contains("--max-lights needs a value"));
+    CHECK_THROWS_WITH(parse({"--fast"}), Catch::Contains("unknown option --fast"));
+}
+
+TEST_CASE("pixel samples are nested, sorted, distinct, and hold the frame's own pixels", "[bench]") {
+    const GBuffer frame = make_synthetic_gbuffer(40, 30, 3, 5);
+    const PixelSampler sampler(frame, 11);
+    const PixelSample small = sampler.sample(50);
+    const PixelSample large = sampler.sample(500);
+    REQUIRE(small.indices.size() == 50);
+    REQUIRE(large.indices.size() == 500);
+    CHECK(std::is_sorted(small.indices.begin(), small.indices.end()));
+    CHECK(std::adjacent_find(large.indices.begin(), large.indices.end()) == large.indices.end());
+    CHECK(std::includes(large.indices.begin(), large.indices.end(), small.indices.begin(), small.indices.end()));
+    // Spread over the frame, not its first rows: some pixel of the last quarter is in it.
+    CHECK(large.indices.back() >= frame.pixel_count() * 3 / 4);
+    CHECK(sampler.sample(5000).indices.size() == frame.pixel_count());
+    CHECK_THROWS_AS(sampler.sample(0), std::invalid_argument);
+
+    REQUIRE(large.gbuffer.width == 500);
+    REQUIRE(large.gbuffer.height == 1);
+    for (std::size_t k = 0; k < large.indices.size(); ++k) {
+        const std::size_t i = large.indices[k];
+        CHECK(large.gbuffer.pos_z[k] == frame.pos_z[i]);
+        CHECK(large.gbuffer.normal_x[k] == frame.normal_x[i]);
+        CHECK(large.gbuffer.material[k] == frame.material[i]);
+    }
+
+    // The reference on the sample gives each pixel exactly what it gives it in the frame.
+    const ShadingInputs inputs = make_synthetic_inputs(LightKind::spot, 5, 3, 5);
+    ShadedImage whole, sampled;
+    ReferenceShader().shade(frame, inputs, ShadeRequest{}, whole);
+    ReferenceShader().shade(small.gbuffer, inputs, ShadeRequest{}, sampled);
+    const ShadedImage gathered = gather_pixels(whole, small.indices);
+    CHECK(gathered.red == sampled.red);
+    CHECK(gathered.blue == sampled.blue);
+    CHECK(gathered.rgba8 == sampled.rgba8);
+}
+
+TEST_CASE("the runner measures every method on a small frame, the kernels within 2^-16 of the reference", "[bench]") {
+    const std::unique_ptr<BenchScene> scene = BenchScene::synthetic({48, 16});
+    RunnerSettings settings;
+    settings.min_repetitions = settings.max_repetitions = 2;
+    settings.point_budget_seconds = 60;
+    settings.opencl_threads = 2;
+    settings.host_threads = 2;
+    std::vector<Measurement> rows;
+    BenchRunner runner(default_runtime(), settings, [&](const Measurement& m) { rows.push_back(m); });
+    std::vector<const Method*> methods;
+    for (const Method& m : all_methods()) methods.push_back(&m);
+    runner.run(*scene, LightKind::point, methods, {1, 4}, "sweep");
+
+    // Gouraud and flat need a mesh: the synthetic frame has none, so 5 methods × 2 points.
+    REQUIRE(rows.size() == 2 * (all_methods().size() - 2));
+    for (const Measurement& m : rows) {
+        INFO(m.method << " L = " << m.lights << ": " << m.note);
+        REQUIRE(m.measured());
+        CHECK(m.shade_seconds.count == 2);
+        CHECK(std::isfinite(m.pixel_lights_per_second()));
+        CHECK(m.pixel_lights_per_second() > 0);
+        CHECK_FALSE(m.frame_seconds);  // nothing rasterized
+        if (m.method == "reference") {
+            CHECK_FALSE(m.accuracy);
+            CHECK(m.threads == 1);
+            continue;
+        }
+        REQUIRE(m.accuracy);
+        CHECK(m.accuracy->covered_pixels == 48 * 16);  // the whole frame fits the sample
+        CHECK(m.accuracy->max_abs_error <= std::ldexp(1.0, -16));
+    }
+
+    // The same points again are not measured or reported twice.
+    runner.run(*scene, LightKind::point, methods, {4}, "resolution");
+    CHECK(rows.size() == 2 * (all_methods().size() - 2));
+}
+
+TEST_CASE("a point over the budget is reported with its reason, and so is every larger L", "[bench]") {
+    const std::unique_ptr<BenchScene> scene = BenchScene::synthetic({64, 32});
+    RunnerSettings settings;
+    settings.point_budget_seconds = 1e-9;
+    std::vector<Measurement> rows;
+    BenchRunner runner(default_runtime(), settings, [&](const Measurement& m) { rows.push_back(m); });
+    runner.run(*scene, LightKind::directional, {&method_named("opencl-exact"), &method_named("reference")}, {1, 2, 4},
+               "sweep");
+    REQUIRE(rows.size() == 6);
+    for (const Measurement& m : rows) {
+        INFO(m.method << " L = " << m.lights);
+        if (m.method == "reference") {
+            CHECK(m.measured());  // its own budget, not the point budget
+            continue;
+        }
+        CHECK_FALSE(m.measured());
+        CHECK(m.note.find("not measured: from L = 1") == 0);
+        CHECK(m.note.find("point budget") != std::string::npos);
+        CHECK(measurement_row(m)[column(measurement_columns(), "pixel_lights_per_s")].empty());
+    }
+}
+
+TEST_CASE("phongcl_bench --quick measures every method and writes them all to its results file", "[bench]") {
+    testing::TempFolder folder;
+    const fs::path out = folder.path / "results";
+    const std::string command = std::string("'") + PHONGCL_BENCH + "' --quick --no-plot --out '" + out.string() +
+                                "' > '" + (folder.path / "log.txt").string() + "' 2>&1";
+    const int status = std::system(command.c_str());
+    std::ifstream log_file(folder.path / "log.txt");
+    const std::string log((std::istreambuf_iterator<char>(log_file)), std::istreambuf_iterator<char>());
+    INFO(log);
+    REQUIRE(WIFEXITED(status));
+    REQUIRE(WEXITSTATUS(status) == 0);
+    CHECK_FALSE(fs::exists(out / "results.csv.partial"));
+
+    std::ifstream in(out / "results.csv");
+    REQUIRE(in);
+    const CsvContents csv = read_csv(in, "results.csv");
+    CHECK(csv.columns == measurement_columns());
+    CHECK(std::atof(header_value(csv, "fma_peak_gflops").c_str()) > 0);
+    CHECK(std::atof(header_value(csv, "bandwidth_gbs").c_str()) > 0);
+    CHECK(std::atof(header_value(csv, "flops_per_pixel_light.point").c_str()) > 0);
+    CHECK_FALSE(header_value(csv, "run_seconds").empty());
+
+    const std::size_t method = column(csv.columns, "method"), rate = column(csv.columns, "pixel_lights_per_s"),
+                      scene = column(csv.columns, "scene"), threads = column(csv.columns, "threads"),
+                      rmse = column(csv.columns, "rmse"), part = column(csv.columns, "part");
+    std::set<std::string> measured, scenes, parts, thread_counts;
+    for (const auto& row : csv.rows) {
+        INFO(row[method] << " on " << row[scene]);
+        const double r = std::atof(row[rate].c_str());
+        REQUIRE(std::isfinite(r));
+        REQUIRE(r > 0);  // --quick measures every point: nothing is over its budget
+        measured.insert(row[method]);
+        scenes.insert(row[scene]);
+        parts.insert(row[part]);
+        thread_counts.insert(row[threads]);
+        if (row[method] == "opencl-exact") CHECK(std::atof(row[rmse].c_str()) < 1e-5);
+    }
+    for (const Method& m : all_methods()) {
+        INFO(m.name);
+        CHECK(measured.count(m.name) == 1);
+    }
+    CHECK(scenes == std::set<std::string>{"bunny", "synthetic"});
+    CHECK(parts == std::set<std::string>{"threads", "sweep", "resolution"});
+    if (default_runtime().description().compute_units > 1) CHECK(thread_counts.count("1") == 1);
+}
+
+TEST_CASE("phongcl_bench refuses a bad option with exit status 2 and names it", "[bench]") {
+    testing::TempFolder folder;
+    const std::string command = std::string("'") + PHONGCL_BENCH + "' --size 12 > '" +
+                                (folder.path / "log.txt").string() + "' 2>&1";
+    const int status = std::system(command.c_str());
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 2);
+    std::ifstream log_file(folder.path / "log.txt");
+    const std::string log((std::istreambuf_iterator<char>(log_file)), std::istreambuf_iterator<char>());
+    CHECK(log.find("--size") != std::string::npos);
+}
