@@ -291,8 +291,10 @@ int run(const BenchOptions& o) {
                  rows, csv_path.c_str(), format_duration(elapsed).c_str(), load_start.c_str(), load_average().c_str());
 
     if (o.plot && !child_mode) {
+        // Speed against accuracy at three light counts: the per-pixel setup dominating, balanced,
+        // and the light loop dominating; every count would be a chart per L.
         const std::string command = "'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv_path.string() + "' --out '" +
-                                    o.out_dir.string() + "' > /dev/null";
+                                    o.out_dir.string() + "' --error-lights 1,64,1024 > /dev/null";
         const int status = std::system(command.c_str());
         if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
             std::cerr << "phongcl_bench: bench/plot.py failed on " << csv_path << "\n";

@@ -198,7 +198,7 @@ std::string bench_usage() {
            "  --scaling-lights N  L of the threads and resolution parts (default 64)\n"
            "  --resolutions WxH,...  frames of the resolution part (default 640x480,1280x720,\n"
            "                    1920x1080,3840x2160)\n"
-           "  --point-budget S  seconds one measurement may take, warm-up and repetitions (default 10)\n"
+           "  --point-budget S  seconds one measurement may take, warm-up and repetitions (default 9)\n"
            "  --reference-budget S  seconds the double reference may take per point (default 0.4)\n"
            "  --repetitions N[-M]  timed repetitions per point (default 3-7, fewer when slow)\n"
            "  --out DIR         results folder (default the source tree's bench/results)\n"

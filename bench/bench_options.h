@@ -40,7 +40,7 @@ struct BenchOptions {
     std::vector<FrameSize> resolutions{{640, 480}, {1280, 720}, {1920, 1080}, {3840, 2160}};
     // Seconds one measurement may take, warm-up and repetitions together; a point predicted
     // to cost more is skipped, the results say so, and the method's sweep ends there.
-    double point_budget_seconds = 10.0;
+    double point_budget_seconds = 9.0;
     // Seconds the double reference may take at each point; they size its pixel sample.
     double reference_budget_seconds = 0.4;
     int min_repetitions = 3;

@@ -333,8 +333,10 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
             };
             if (over_budget(predicted, "was predicted from " + predicted_from + " to take")) continue;
 
+            // The probe built the program; a full-frame warm-up is for the cheap points, where a
+            // first run's page faults and cold caches would weigh on the median.
             double repetition_seconds = predicted;
-            if (settings_.full_warm_up && (1 + settings_.min_repetitions) * predicted <= budget) {
+            if (settings_.full_warm_up && predicted <= budget / 20) {
                 repetition_seconds = run_once().wall;
                 if (over_budget(repetition_seconds, "took in the warm-up")) continue;
             }

@@ -8,7 +8,7 @@
 //     predicts a repetition's time from the method's previous point (cost linear in L) or
 //     from the probe, skips the point when the repetitions would exceed the point budget
 //     (and then every larger L of this sweep, which costs more), else warms up on the full
-//     frame when that is cheap and times several repetitions;
+//     frame when that is cheap and times 3 to 7 repetitions (fewer as they get dearer);
 //  3. measures the last repetition's image against the reference on the sampled pixels.
 // All methods run at one L before the next L, so a change of machine load between minutes
 // shifts every method alike and the ratios at a point stay fair.
@@ -31,11 +31,11 @@
 namespace phongcl::bench {
 
 struct RunnerSettings {
-    double point_budget_seconds = 10.0;
+    double point_budget_seconds = 9.0;
     double reference_budget_seconds = 0.6;
     int min_repetitions = 3;
     int max_repetitions = 7;
-    bool full_warm_up = true;   // an untimed full-frame run before the repetitions, when cheap
+    bool full_warm_up = true;   // an untimed full-frame run before the repetitions of a cheap point
     int opencl_threads = 1;     // what the threads column says for the OpenCL methods
     int host_threads = 1;       // std::threads of the C++ loop
     std::size_t largest_reference_sample = 65536;
