@@ -160,7 +160,9 @@ def plot_throughput(header, rows, scene, kind, colors, out_dir, written):
         xs = [r["lights"] for r in points]
         ys = [r["pixel_lights_per_s"] for r in points]
         ranges = [rate_range(r) for r in points]
-        yerr = [[y - lo for y, (lo, _) in zip(ys, ranges)], [hi - y for y, (_, hi) in zip(ys, ranges)]]
+        # max(0, …): with one repetition the three times are one number, rounded apart in the CSV.
+        yerr = [[max(0.0, y - lo) for y, (lo, _) in zip(ys, ranges)],
+                [max(0.0, hi - y) for y, (_, hi) in zip(ys, ranges)]]
         ax.errorbar(xs, ys, yerr=yerr, marker="o", markersize=4, capsize=2, color=colors[method], label=method)
 
     # The roofline: compute-bound at peak / flops, memory-bound at bandwidth · L / bytes.
@@ -250,7 +252,7 @@ def plot_frame_time(rows, scene, kind, colors, out_dir, written):
         ys = [1e3 * r["frame_s_median"] for r in points]
         low = [1e3 * (r.get("frame_s_min") or r["frame_s_median"]) for r in points]
         high = [1e3 * (r.get("frame_s_max") or r["frame_s_median"]) for r in points]
-        yerr = [[y - lo for y, lo in zip(ys, low)], [hi - y for y, hi in zip(ys, high)]]
+        yerr = [[max(0.0, y - lo) for y, lo in zip(ys, low)], [max(0.0, hi - y) for y, hi in zip(ys, high)]]
         ax.errorbar(xs, ys, yerr=yerr, marker="o", markersize=4, capsize=2, color=colors[method], label=method)
     ax.set_xscale("log", base=2)
     ax.set_yscale("log")

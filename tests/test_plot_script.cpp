@@ -147,6 +147,19 @@ TEST_CASE("plot.py charts frame times where frames were timed, and only the erro
         skipped.note = "not measured: over the budget";
         csv.write_row(measurement_row(skipped));
     }
+    // One repetition: median, min and max are one number, and the rate recomputed from the
+    // rounded time falls a hair below the rate in the file, which must not draw a negative bar.
+    Measurement once;
+    once.scene = "bunny";
+    once.method = "flat";
+    once.light_kind = "point";
+    once.lights = 16;
+    once.width = 320;
+    once.height = 240;
+    once.threads = 2;
+    once.shade_seconds = summarize({0.00160160481444333});
+    once.frame_seconds = summarize({0.0116016048144433});
+    csv.write_row(measurement_row(once));
     const fs::path file = folder.write("frames.csv", out.str());
     const fs::path charts = folder.path / "charts";
     fs::create_directories(charts);
