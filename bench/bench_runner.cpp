@@ -2,6 +2,7 @@
 #include "bench/bench_runner.h"
 
 #include "bench/accuracy.h"
+#include "bench/ceilings.h"
 #include "bench/pixel_sample.h"
 #include "bench/statistics.h"
 #include "gbuffer/shading_points.h"
@@ -13,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 
 namespace phongcl::bench {
@@ -139,6 +141,7 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
 
     for (const int light_count : lights) {
         const ShadingInputs inputs = scene.inputs(kind, light_count);
+        double fma_now = std::numeric_limits<double>::quiet_NaN();  // measured below, once per point
         auto base_measurement = [&](const Method& method) {
             Measurement m;
             m.scene = scene.name();
@@ -151,6 +154,7 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
                         : method.runs_on_opencl               ? settings_.opencl_threads
                                                               : settings_.host_threads;
             m.part = part;
+            m.fma_peak_gflops_now = fma_now;
             return m;
         };
         auto key_of = [](const Measurement& m) {
@@ -187,6 +191,12 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
                                        method->name + ": measured in the " + done->second.part + " part");
         }
         if (pending.empty()) continue;
+
+        // What the machine can do this minute: a short run of the FMA ceiling kernel (about 10 ms).
+        CeilingOptions check;
+        check.repetitions = 3;
+        check.fma_iterations = 2048;
+        fma_now = measure_fma_peak(runtime_, check).rate;
 
         // 1. The reference on a sample of pixels sized to its budget.
         std::optional<PixelSample> sample;

@@ -14,7 +14,8 @@ const std::vector<std::string>& measurement_columns() {
         "scene", "method", "light_kind", "lights", "width", "height", "threads", "repetitions",
         "shade_s_median", "shade_s_min", "shade_s_max", "shade_s_q1", "shade_s_q3",
         "frame_s_median", "frame_s_min", "frame_s_max", "pixel_lights_per_s",
-        "max_abs_error", "rmse", "psnr_db", "differing_8bit_share", "accuracy_pixels", "part", "note",
+        "max_abs_error", "rmse", "psnr_db", "differing_8bit_share", "accuracy_pixels", "fma_peak_gflops_now", "part",
+        "note",
     };
     return columns;
 }
@@ -51,6 +52,7 @@ std::vector<std::string> measurement_row(const Measurement& m) {
     } else {
         row.insert(row.end(), 5, "");
     }
+    row.push_back(format_number(m.fma_peak_gflops_now));
     row.push_back(m.part);
     row.push_back(m.note);
     return row;

@@ -6,6 +6,7 @@
 #include "bench/accuracy.h"
 #include "bench/statistics.h"
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,10 @@ struct Measurement {
     Summary shade_seconds;    // kernel time from profiling events; a host method's shade() call
     std::optional<Summary> frame_seconds;     // rasterize + shade + read back, where measured
     std::optional<AccuracyMetrics> accuracy;  // against the double reference on the same input
+    // The FMA rate (GFLOP/s) a short run of the ceiling kernel reached just before this point:
+    // on a shared machine the share of the cores this process gets changes from minute to
+    // minute, and this says what the machine could do while the point was measured.
+    double fma_peak_gflops_now = std::numeric_limits<double>::quiet_NaN();
     std::string part;         // which part of the run measured it: threads, sweep, resolution
     // How to read the row: how a time was estimated, what the accuracy was measured on, or,
     // for a point not measured, why (then shade_seconds is empty and so is every number).
@@ -36,7 +41,7 @@ struct Measurement {
 // The columns, in order: scene, method, light_kind, lights, width, height, threads,
 // repetitions, shade_s_median, shade_s_min, shade_s_max, shade_s_q1, shade_s_q3,
 // frame_s_median, frame_s_min, frame_s_max, pixel_lights_per_s, max_abs_error, rmse,
-// psnr_db, differing_8bit_share, accuracy_pixels, part, note. A value not measured is an
+// psnr_db, differing_8bit_share, accuracy_pixels, fma_peak_gflops_now, part, note. A value not measured is an
 // empty field; a point not measured at all has every number empty and a note saying why.
 const std::vector<std::string>& measurement_columns();
 

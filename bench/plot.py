@@ -165,8 +165,11 @@ def plot_throughput(header, rows, scene, kind, colors, out_dir, written):
                 [max(0.0, hi - y) for y, (_, hi) in zip(ys, ranges)]]
         ax.errorbar(xs, ys, yerr=yerr, marker="o", markersize=4, capsize=2, color=colors[method], label=method)
 
-    # The roofline: compute-bound at peak / flops, memory-bound at bandwidth · L / bytes.
-    peak = header_float(header, "fma_peak_gflops")
+    # The roofline: compute-bound at peak / flops, memory-bound at bandwidth · L / bytes. The
+    # peak is the median of the short FMA runs taken at each point where the file has them: on
+    # a shared machine the cores this process got during the sweep, not at its start.
+    now = sorted(r["fma_peak_gflops_now"] for r in rows if r.get("fma_peak_gflops_now"))
+    peak = now[len(now) // 2] if now else header_float(header, "fma_peak_gflops")
     flops = header_float(header, f"flops_per_pixel_light.{kind}")
     bandwidth = header_float(header, "bandwidth_gbs")
     bytes_per_pixel = header_float(header, "bytes_per_pixel")
@@ -184,7 +187,8 @@ def plot_throughput(header, rows, scene, kind, colors, out_dir, written):
             ys.append(min(limits))
         what = "compute" if compute and not (bandwidth and bytes_per_pixel) else \
                "memory" if not compute else "compute and memory"
-        ax.plot(xs, ys, color="black", linestyle="--", linewidth=1.2, label=f"machine ceiling ({what})")
+        during = f", FMA {peak:.0f} GFLOP/s during the sweep" if now else ""
+        ax.plot(xs, ys, color="black", linestyle="--", linewidth=1.2, label=f"machine ceiling ({what}{during})")
 
     ax.set_xscale("log", base=2)
     ax.set_yscale("log")

@@ -174,6 +174,7 @@ TEST_CASE("the runner measures every method on a small frame, the kernels within
         CHECK(std::isfinite(m.pixel_lights_per_second()));
         CHECK(m.pixel_lights_per_second() > 0);
         CHECK_FALSE(m.frame_seconds);  // nothing rasterized
+        CHECK(m.fma_peak_gflops_now > 0);
         if (m.method == "reference") {
             CHECK_FALSE(m.accuracy);
             CHECK(m.threads == 1);
