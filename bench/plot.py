@@ -131,7 +131,8 @@ def sweep_rows(rows):
 
 def save(fig, out_dir, name, written):
     path = os.path.join(out_dir, name)
-    fig.savefig(path, dpi=120, bbox_inches="tight")
+    # 100 dpi and Pillow's optimizer keep a chart near 50 KB, small enough to commit.
+    fig.savefig(path, dpi=100, bbox_inches="tight", pil_kwargs={"optimize": True})
     plt.close(fig)
     written.append(path)
 
@@ -315,17 +316,21 @@ def plot_thread_scaling(rows, scene, kind, colors, out_dir, written):
         return
     size = most_common((r["width"], r["height"]) for r in rows)
     rows = [r for r in rows if (r["width"], r["height"]) == size]
-    threads_per_l = collections.defaultdict(set)
+    # The light count where the most methods were measured at more than one thread count (a
+    # one-thread method such as the reference beside a two-thread one is no comparison).
+    threads_of = collections.defaultdict(lambda: collections.defaultdict(set))
     for r in rows:
-        threads_per_l[r["lights"]].add(r["threads"])
-    lights = max(threads_per_l, key=lambda l: (len(threads_per_l[l]), l))
-    thread_counts = sorted(threads_per_l[lights])
-    if len(thread_counts) < 2:
-        return
-    rate = {(r["method"], r["threads"]): r["pixel_lights_per_s"] for r in rows if r["lights"] == lights}
-    methods = sorted({m for m, t in rate if any((m, u) in rate for u in thread_counts if u != t)})
+        threads_of[r["lights"]][r["method"]].add(r["threads"])
+
+    def compared(l):
+        return sorted(m for m, counts in threads_of[l].items() if len(counts) >= 2)
+
+    lights = max(threads_of, key=lambda l: (len(compared(l)), l))
+    methods = compared(lights)
     if not methods:
         return
+    thread_counts = sorted({t for m in methods for t in threads_of[lights][m]})
+    rate = {(r["method"], r["threads"]): r["pixel_lights_per_s"] for r in rows if r["lights"] == lights}
     fig, ax = plt.subplots(figsize=(max(6, 1.4 * len(methods) + 2), 5))
     width = 0.8 / len(thread_counts)
     for j, threads in enumerate(thread_counts):

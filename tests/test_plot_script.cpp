@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Made-up rows: `methods` on point and spot lights, L = 1..64 at 320x240 with 2 threads,
-// plus 1-thread rows and two more frame sizes at L = 16. The first method has no accuracy,
-// as the double reference does not.
+// plus 1-thread rows and two more frame sizes at L = 16. The first method has no accuracy and
+// one thread, as the double reference.
 std::string sample_results(const std::vector<std::string>& methods) {
     MachineDescription machine;
     machine.cpu_model = "Sample CPU";
@@ -59,8 +59,11 @@ std::string sample_results(const std::vector<std::string>& methods) {
     };
     for (std::size_t i = 0; i < methods.size(); ++i) {
         for (const std::string kind : {"point", "spot"}) {
-            for (int lights = 1; lights <= 64; lights *= 2) add(methods[i], i, kind, lights, 320, 240, 2);
-            add(methods[i], i, kind, 16, 320, 240, 1);
+            // The first method, like the reference, runs on one thread only; a one-thread row
+            // beside the others' two-thread rows must not pass for a thread comparison.
+            const int threads = i == 0 ? 1 : 2;
+            for (int lights = 1; lights <= 64; lights *= 2) add(methods[i], i, kind, lights, 320, 240, threads);
+            if (i > 0) add(methods[i], i, kind, 16, 320, 240, 1);
             add(methods[i], i, kind, 16, 160, 120, 2);
             add(methods[i], i, kind, 16, 640, 480, 2);
         }
