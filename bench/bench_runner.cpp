@@ -90,7 +90,7 @@ struct BenchRunner::Shaders {
     std::map<std::string, std::unique_ptr<Shader>> by_method;
     Rasterizer rasterizer;
     GBuffer frame_gbuffer;
-    ShadedImage image;         // the last repetition's full frame
+    std::map<std::string, ShadedImage> images;  // each method's last full frame, for its accuracy
     ShadedImage probe_image;
     ShadedImage point_colors;
     ColorFrame colors;
@@ -237,6 +237,63 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
             }
         }
 
+        // One timed run of a method on the whole frame, into its own image.
+        auto run_once = [&](const Method& method, Shader& shader, ShadedImage& image) {
+            Repetition rep;
+            const auto start = Clock::now();
+            if (method.kind == MethodKind::per_pixel) {
+                const GBuffer* gbuffer = &scene.gbuffer();
+                if (scene.has_mesh()) {
+                    shaders_->rasterizer.draw_gbuffer(scene.view(), shaders_->frame_gbuffer);
+                    gbuffer = &shaders_->frame_gbuffer;
+                }
+                const auto shade_start = Clock::now();
+                shader.shade(*gbuffer, inputs, kFrameRequest, image);
+                rep.shade = shade_seconds(shader, seconds_since(shade_start));
+            } else {
+                const ViewGeometry view = scene.view();
+                if (method.kind == MethodKind::per_vertex) {
+                    const VertexShadingPoints frame_vertices = pack_vertex_points(view);
+                    shader.shade(frame_vertices.points, inputs, kPointColors, shaders_->point_colors);
+                    rep.shade = shade_seconds(shader, 0.0);
+                    shaders_->rasterizer.draw_vertex_colors(view, frame_vertices, shaders_->point_colors,
+                                                            scene.background(), shaders_->colors);
+                } else {
+                    const FaceShadingPoints frame_faces = pack_face_points(view);
+                    shader.shade(frame_faces.points, inputs, kPointColors, shaders_->point_colors);
+                    rep.shade = shade_seconds(shader, 0.0);
+                    shaders_->rasterizer.draw_face_colors(view, frame_faces, shaders_->point_colors,
+                                                          scene.background(), shaders_->colors);
+                }
+                image_from_colors(shaders_->colors, image);
+            }
+            rep.wall = seconds_since(start);
+            if (scene.has_mesh()) rep.frame = rep.wall;
+            return rep;
+        };
+
+        // The fastest of two probe runs after one that builds the program (its build time is
+        // not in kernel time, but a host loop's first run may wait for its threads to start).
+        auto probe_seconds = [&](Shader& shader, const GBuffer& probe, const ShadeRequest& request) {
+            double fastest = std::numeric_limits<double>::infinity();
+            for (int run = 0; run < 3; ++run) {
+                const auto start = Clock::now();
+                shader.shade(probe, inputs, request, shaders_->probe_image);
+                const double t = shade_seconds(shader, seconds_since(start));
+                if (run > 0) fastest = std::min(fastest, t);
+            }
+            return fastest;
+        };
+
+        // 2. Each method's probe, prediction, budget and warm-up.
+        struct Turn {
+            const Method* method;
+            Shader* shader;
+            Measurement measurement;
+            int repetitions = 0;
+            std::vector<double> wall, shade, frame;
+        };
+        std::vector<Turn> turns;
         for (const Method* method_pointer : pending) {
             const Method& method = *method_pointer;
             Measurement m = base_measurement(method);
@@ -273,57 +330,17 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
             const GBuffer* points = method.kind == MethodKind::per_vertex ? &vertices->points
                                     : method.kind == MethodKind::per_face ? &faces->points
                                                                           : nullptr;
-            auto run_once = [&]() {
-                Repetition rep;
-                const auto start = Clock::now();
-                if (method.kind == MethodKind::per_pixel) {
-                    const GBuffer* gbuffer = &scene.gbuffer();
-                    if (scene.has_mesh()) {
-                        shaders_->rasterizer.draw_gbuffer(scene.view(), shaders_->frame_gbuffer);
-                        gbuffer = &shaders_->frame_gbuffer;
-                    }
-                    const auto shade_start = Clock::now();
-                    shader.shade(*gbuffer, inputs, kFrameRequest, shaders_->image);
-                    rep.shade = shade_seconds(shader, seconds_since(shade_start));
-                } else {
-                    const ViewGeometry view = scene.view();
-                    if (method.kind == MethodKind::per_vertex) {
-                        const VertexShadingPoints frame_vertices = pack_vertex_points(view);
-                        shader.shade(frame_vertices.points, inputs, kPointColors, shaders_->point_colors);
-                        rep.shade = shade_seconds(shader, 0.0);
-                        shaders_->rasterizer.draw_vertex_colors(view, frame_vertices, shaders_->point_colors,
-                                                                scene.background(), shaders_->colors);
-                    } else {
-                        const FaceShadingPoints frame_faces = pack_face_points(view);
-                        shader.shade(frame_faces.points, inputs, kPointColors, shaders_->point_colors);
-                        rep.shade = shade_seconds(shader, 0.0);
-                        shaders_->rasterizer.draw_face_colors(view, frame_faces, shaders_->point_colors,
-                                                              scene.background(), shaders_->colors);
-                    }
-                    image_from_colors(shaders_->colors, shaders_->image);
-                }
-                rep.wall = seconds_since(start);
-                if (scene.has_mesh()) rep.frame = rep.wall;
-                return rep;
-            };
-
-            // 2. The probe: builds the program (its build time is not in kernel time) and
-            // predicts a repetition when this sweep has no earlier point of the method.
             double predicted;
             std::string predicted_from;
             if (points) {
                 const GBuffer probe = row_prefix(*points, probe_pixels(light_count, points->pixel_count()));
-                const auto start = Clock::now();
-                shader.shade(probe, inputs, kPointColors, shaders_->probe_image);
-                const double t = shade_seconds(shader, seconds_since(start));
-                predicted = t * double(points->pixel_count()) / double(probe.pixel_count());
+                predicted = probe_seconds(shader, probe, kPointColors) * double(points->pixel_count()) /
+                            double(probe.pixel_count());
                 predicted_from = "a probe of " + std::to_string(probe.pixel_count()) + " points";
             } else {
                 const PixelSample probe = sampler.sample(probe_pixels(light_count, pixels));
-                const auto start = Clock::now();
-                shader.shade(probe.gbuffer, inputs, kFrameRequest, shaders_->probe_image);
-                const double t = shade_seconds(shader, seconds_since(start));
-                predicted = t * double(pixels) / double(probe.indices.size());
+                predicted = probe_seconds(shader, probe.gbuffer, kFrameRequest) * double(pixels) /
+                            double(probe.indices.size());
                 predicted_from = "a probe of " + std::to_string(probe.indices.size()) + " pixels";
             }
             if (state.last_lights > 0) {
@@ -347,37 +364,51 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
             // first run's page faults and cold caches would weigh on the median.
             double repetition_seconds = predicted;
             if (settings_.full_warm_up && predicted <= budget / 20) {
-                repetition_seconds = run_once().wall;
+                repetition_seconds = run_once(method, shader, shaders_->images[method.name]).wall;
                 if (over_budget(repetition_seconds, "took in the warm-up")) continue;
             }
             // Cheap points get more repetitions (a steadier median), dear ones the minimum.
             const int repetitions = std::clamp(int(0.3 * budget / std::max(repetition_seconds, 1e-9)),
                                                settings_.min_repetitions, settings_.max_repetitions);
-            std::vector<double> wall, shade, frame;
-            for (int r = 0; r < repetitions; ++r) {
-                const Repetition rep = run_once();
-                wall.push_back(rep.wall);
-                shade.push_back(rep.shade);
-                if (rep.frame) frame.push_back(*rep.frame);
-            }
-            m.shade_seconds = summarize(shade);
-            if (!frame.empty()) m.frame_seconds = summarize(frame);
+            turns.push_back({&method, &shader, m, repetitions, {}, {}, {}});
+        }
 
-            // 3. Accuracy on the reference's sample.
+        // 3. The repetitions, round-robin: each round runs every method once, so a change in
+        // what else the machine runs falls on all of them alike and the ratios stay fair.
+        int rounds = 0;
+        for (const Turn& t : turns) rounds = std::max(rounds, t.repetitions);
+        for (int round = 0; round < rounds; ++round)
+            for (Turn& t : turns) {
+                if (round >= t.repetitions) continue;
+                const Repetition rep = run_once(*t.method, *t.shader, shaders_->images[t.method->name]);
+                t.wall.push_back(rep.wall);
+                t.shade.push_back(rep.shade);
+                if (rep.frame) t.frame.push_back(*rep.frame);
+            }
+
+        // 4. The results, and each method's accuracy on the reference's sample.
+        for (Turn& t : turns) {
+            const Method& method = *t.method;
+            Measurement& m = t.measurement;
+            m.shade_seconds = summarize(t.shade);
+            if (!t.frame.empty()) m.frame_seconds = summarize(t.frame);
             if (sample) {
-                m.accuracy = measure_accuracy(gather_pixels(shaders_->image, sample->indices), reference_image,
-                                              sample->gbuffer);
+                m.accuracy = measure_accuracy(gather_pixels(shaders_->images[method.name], sample->indices),
+                                              reference_image, sample->gbuffer);
                 m.note = "accuracy on the covered pixels of a random sample of " +
                          std::to_string(sample->indices.size()) + " pixels";
             } else {
                 m.note = "no accuracy: " + reference_skipped_because.substr(reference_skipped_because.find(':') + 2);
             }
-            if (points)
-                m.note += "; shade_s lights " + std::to_string(points->pixel_count()) +
+            if (method.needs_mesh()) {
+                const std::size_t n = method.kind == MethodKind::per_vertex ? vertices->points.pixel_count()
+                                                                            : faces->points.pixel_count();
+                m.note += "; shade_s lights " + std::to_string(n) +
                           (method.kind == MethodKind::per_vertex ? " vertices" : " faces") +
                           ", pixel_lights_per_s counts the frame's pixels";
-
-            state.last_wall = summarize(wall).median;
+            }
+            SweepState& state = states[method.name];
+            state.last_wall = summarize(t.wall).median;
             state.last_lights = light_count;
             measured_[key_of(m)] = m;
             report(m, method, seconds_text(m.shade_seconds.median));

@@ -8,10 +8,11 @@
 //     predicts a repetition's time from the method's previous point (cost linear in L) or
 //     from the probe, skips the point when the repetitions would exceed the point budget
 //     (and then every larger L of this sweep, which costs more), else warms up on the full
-//     frame when that is cheap and times 3 to 7 repetitions (fewer as they get dearer);
-//  3. measures the last repetition's image against the reference on the sampled pixels.
-// All methods run at one L before the next L, so a change of machine load between minutes
-// shifts every method alike and the ratios at a point stay fair.
+//     frame when that is cheap and picks 3 to 7 repetitions (fewer as they get dearer);
+//  3. runs the repetitions round-robin, every method once per round, so that what else the
+//     machine runs meanwhile (on a shared machine it comes and goes within seconds) falls on
+//     all methods alike and the ratios at a point stay fair;
+//  4. measures each method's last image against the reference on the sampled pixels.
 #pragma once
 
 #include "bench/bench_methods.h"
