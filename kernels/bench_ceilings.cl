@@ -14,11 +14,12 @@ __kernel void copy_gbuffer(__global const float* pos_x, __global const float* po
                            __global const float* normal_z, __global const uint* material_index,
                            __global float* out_r, __global float* out_g, __global float* out_b,
                            __global uint* out_rgba8) {
+    /* Aligned 64-byte stores, as shade_phong.cl makes them (PoCL's vstore16 splits them). */
     const size_t item = get_global_id(0);
-    vstore16(vload16(item, pos_x) + vload16(item, normal_x), item, out_r);
-    vstore16(vload16(item, pos_y) + vload16(item, normal_y), item, out_g);
-    vstore16(vload16(item, pos_z) + vload16(item, normal_z), item, out_b);
-    vstore16(vload16(item, material_index) | 0xFF000000u, item, out_rgba8);
+    ((__global float16*)out_r)[item] = vload16(item, pos_x) + vload16(item, normal_x);
+    ((__global float16*)out_g)[item] = vload16(item, pos_y) + vload16(item, normal_y);
+    ((__global float16*)out_b)[item] = vload16(item, pos_z) + vload16(item, normal_z);
+    ((__global uint16*)out_rgba8)[item] = vload16(item, material_index) | 0xFF000000u;
 }
 
 #define FMA_PEAK_STEPS 4096

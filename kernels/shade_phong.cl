@@ -50,6 +50,7 @@
 #endif
 
 #define PIXELS_PER_ITEM 16
+#define PREFETCH_ITEMS 8u  /* 512 bytes ahead in each plane */
 
 /* Every helper is inlined: LLVM's own limit left add_light and the exponent loops as calls
  * in the larger programs, passing float16 values through the stack (3x slower). */
@@ -227,7 +228,11 @@ INLINE float16 clamp01(float16 x) { return fmin(fmax(x, 0.0f), 1.0f); }
 INLINE float16 highlight_base(const Surface* s, float16 n_dot_l, float16 lx, float16 ly, float16 lz) {
 #ifdef PHONGCL_BLINN
     /* H = (L + V)/|L + V|; the floor keeps L = -V finite. */
+#ifdef PHONGCL_LOCAL_VIEWER
     const float16 hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
+#else
+    const float16 hx = lx, hy = ly, hz = lz + 1.0f;
+#endif
     const float16 h2 = fmax(fma(hx, hx, fma(hy, hy, hz * hz)), FLT_MIN);
     const float16 n_dot_h = n_dot_l + s->n_dot_v;  /* N.(L + V), not normalized */
 #ifdef PHONGCL_SPECULAR_T
@@ -397,9 +402,12 @@ INLINE uint16 load_uint16(__global const uint* plane, uint base, uint count, uin
     return vload16(0, lanes);
 }
 
+/* A full work-item stores its 64 bytes with one aligned store: the planes are 64-byte
+ * aligned (ClShader checks) and base is a multiple of 16, while PoCL's vstore16 writes the
+ * same bytes as three partial stores. */
 INLINE void store_float16(__global float* plane, uint base, uint count, float16 value) {
     if (count == PIXELS_PER_ITEM) {
-        vstore16(value, 0, plane + base);
+        *(__global float16*)(plane + base) = value;
         return;
     }
     float lanes[PIXELS_PER_ITEM];
@@ -409,7 +417,7 @@ INLINE void store_float16(__global float* plane, uint base, uint count, float16 
 
 INLINE void store_uint16(__global uint* plane, uint base, uint count, uint16 value) {
     if (count == PIXELS_PER_ITEM) {
-        vstore16(value, 0, plane + base);
+        *(__global uint16*)(plane + base) = value;
         return;
     }
     uint lanes[PIXELS_PER_ITEM];
@@ -440,6 +448,20 @@ __kernel void shade_phong(__global const float* pos_x, __global const float* pos
     if (base >= pixel_count) return;
     const uint count = min((uint)PIXELS_PER_ITEM, pixel_count - base);
 
+    /* The work-item PREFETCH_ITEMS ahead on this thread reads from here: asking for its
+     * lines now keeps more memory requests in flight than the out-of-order window does for a
+     * kernel this long (OpenCL's prefetch() is a no-op in PoCL; clang's builtin is not). */
+    {
+        const uint ahead = min(base + PREFETCH_ITEMS * PIXELS_PER_ITEM, pixel_count - 1u);
+        __builtin_prefetch(pos_x + ahead, 0, 0);
+        __builtin_prefetch(pos_y + ahead, 0, 0);
+        __builtin_prefetch(pos_z + ahead, 0, 0);
+        __builtin_prefetch(normal_x + ahead, 0, 0);
+        __builtin_prefetch(normal_y + ahead, 0, 0);
+        __builtin_prefetch(normal_z + ahead, 0, 0);
+        __builtin_prefetch(material_index + ahead, 0, 0);
+    }
+
     /* Lanes past the end are padded as background pixels and never stored. */
     float16 px = load_float16(pos_x, base, count, 0.0f);
     float16 py = load_float16(pos_y, base, count, 0.0f);
@@ -450,7 +472,8 @@ __kernel void shade_phong(__global const float* pos_x, __global const float* pos
     const uint16 index = load_uint16(material_index, base, count, PHONGCL_BACKGROUND);
 
     /* The usable-pixel rule of kernels/phongcl_shared.h, on the raw values. Unusable lanes
-     * are replaced by a harmless surface at the far plane, so no NaN enters the light loop. */
+     * compute whatever NaN or Inf their values give (at full speed: only denormals are slow,
+     * and those are flushed); the selects at the end discard it. */
     const int16 is_background = index == PHONGCL_BACKGROUND;
     const int16 normal_usable = (fabs(nx) <= PHONGCL_NORMAL_MAX) & (fabs(ny) <= PHONGCL_NORMAL_MAX) &
                                 (fabs(nz) <= PHONGCL_NORMAL_MAX) &
@@ -458,12 +481,6 @@ __kernel void shade_phong(__global const float* pos_x, __global const float* pos
     const int16 position_usable = (fabs(px) <= PHONGCL_POSITION_MAX) & (fabs(py) <= PHONGCL_POSITION_MAX) &
                                   (fabs(pz) <= PHONGCL_POSITION_MAX);
     const int16 lit = normal_usable & position_usable & ~is_background;
-    nx = select((float16)0.0f, nx, lit);
-    ny = select((float16)0.0f, ny, lit);
-    nz = select((float16)1.0f, nz, lit);
-    px = select((float16)0.0f, px, lit);
-    py = select((float16)0.0f, py, lit);
-    pz = select((float16)(-far_distance), pz, lit);
 
     Surface s;
     const float16 inv_n = rsqrt(fma(nx, nx, fma(ny, ny, nz * nz)));
@@ -481,16 +498,22 @@ __kernel void shade_phong(__global const float* pos_x, __global const float* pos
         s.vy = select(-py * inv_p, (float16)0.0f, at_eye);
         s.vz = select(-pz * inv_p, (float16)1.0f, at_eye);
     }
-#else
-    s.vx = 0.0f;
-    s.vy = 0.0f;
-    s.vz = 1.0f;
-#endif
     s.n_dot_v = fma(s.nx, s.vx, fma(s.ny, s.vy, s.nz * s.vz));
     /* M = 2(N.V)N - V */
     s.mx = fma(2.0f * s.n_dot_v, s.nx, -s.vx);
     s.my = fma(2.0f * s.n_dot_v, s.ny, -s.vy);
     s.mz = fma(2.0f * s.n_dot_v, s.nz, -s.vz);
+#else
+    /* V = (0,0,1), written out: the compiler may not drop x*0 or x + 0 itself (x could be
+     * Inf, or -0). */
+    s.vx = 0.0f;
+    s.vy = 0.0f;
+    s.vz = 1.0f;
+    s.n_dot_v = s.nz;
+    s.mx = 2.0f * s.nz * s.nx;
+    s.my = 2.0f * s.nz * s.ny;
+    s.mz = fma(2.0f * s.nz, s.nz, -1.0f);
+#endif
 
     /* The material of each lane; neighbouring pixels usually share one, and then it is one
      * scalar load per coefficient instead of a 16-lane gather. */
@@ -563,7 +586,8 @@ __kernel void shade_phong(__global const float* pos_x, __global const float* pos
     /* s0 = clamp(sb + (z0 - zb)(sf - sb)/(zf - zb)) is affine in pos_z: the host folded it
      * into depth_cue.x + depth_cue.y*pos_z, held to [depth_cue.z, depth_cue.w].
      * C' = s0*C + (1 - s0)*C_atm = C_atm + s0*(C - C_atm). */
-    const float16 s0 = fmin(fmax(fma(pz, depth_cue.y, depth_cue.x), depth_cue.z), depth_cue.w);
+    const float16 cue_z = select((float16)(-far_distance), pz, lit);  /* unusable: at the far plane */
+    const float16 s0 = fmin(fmax(fma(cue_z, depth_cue.y, depth_cue.x), depth_cue.z), depth_cue.w);
     color_r = fma(s0, color_r - depth_cue_color.x, depth_cue_color.x);
     color_g = fma(s0, color_g - depth_cue_color.y, depth_cue_color.y);
     color_b = fma(s0, color_b - depth_cue_color.z, depth_cue_color.z);

@@ -1,6 +1,7 @@
 // Stage 4, shading: running the planned kernel over the G-buffer, zero-copy.
 #include "shading/cl_shader.h"
 
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -11,9 +12,12 @@ namespace {
 cl_float4 to_cl(const glm::vec4& v) { return cl_float4{{v.x, v.y, v.z, v.w}}; }
 
 // Wraps a plane in place: PoCL's device is the host, so USE_HOST_PTR on 64-byte aligned
-// memory means no copy in either direction.
+// memory means no copy in either direction. The kernel stores 64 bytes at a time with
+// aligned stores, so the alignment AlignedVector gives is a precondition, checked here.
 template <class T>
 cl::Buffer wrap_plane(cl::Context& context, cl_mem_flags access, const AlignedVector<T>& plane) {
+    if (reinterpret_cast<std::uintptr_t>(plane.data()) % AlignedAllocator<T>::alignment != 0)
+        throw std::invalid_argument("ClShader: G-buffer and image planes must be 64-byte aligned");
     return cl::Buffer(context, access | CL_MEM_USE_HOST_PTR, plane.size() * sizeof(T),
                       const_cast<T*>(plane.data()));
 }
