@@ -205,6 +205,8 @@ int main(int argc, char** argv) {
             return event_seconds(e);
         };
         cases.push_back(std::move(copy_case));
+        cl::Kernel streaming(ceilings, "copy_gbuffer_streaming");
+        for (cl_uint k = 0; k < planes.size(); ++k) streaming.setArg(k, planes[k]);
         const std::size_t peak_items = 2048;
         cl::Buffer peak_out(runtime.context(), CL_MEM_WRITE_ONLY, peak_items * 16 * sizeof(float));
         cl::Kernel peak(ceilings, "fma_peak");
@@ -221,9 +223,21 @@ int main(int argc, char** argv) {
             return event_seconds(e);
         };
         cases.push_back(std::move(peak_case));
+        Case streaming_case;
+        streaming_case.name = "copy kernel, non-temporal stores";
+        streaming_case.run = [&]() {
+            cl::Event e;
+            runtime.queue().enqueueNDRangeKernel(streaming, cl::NullRange, cl::NDRange(gbuffer.pixel_count() / 16),
+                                                 cl::NullRange, nullptr, &e);
+            e.wait();
+            return event_seconds(e);
+        };
+        streaming_case.baseline = 0;
+        cases.push_back(std::move(streaming_case));
 
         const std::vector<int> light_counts = settings.quick ? std::vector<int>{1, 16} : std::vector<int>{1, 64, 256};
         for (int l : light_counts) add_shader_case("exact, point", l, scene(l, Kind::point), ClShaderOptions{});
+        add_shader_case("exact, point (vs the streaming copy)", 1, scene(1, Kind::point), ClShaderOptions{});
         const int study = settings.quick ? 16 : 64;  // the light count of the optimization study
         add_shader_case("exact, directional", study, scene(study, Kind::directional), ClShaderOptions{});
         add_shader_case("exact, spot", study, scene(study, Kind::spot), ClShaderOptions{});
@@ -274,10 +288,12 @@ int main(int argc, char** argv) {
         const int copy_index = 0;
         const int exact_study = index_of("exact, point", study);
         const int exact_baseline = index_of("exact, point", baseline_lights);
-        for (std::size_t k = 2; k < cases.size(); ++k) {
+        const int streaming_index = 2;
+        for (std::size_t k = 3; k < cases.size(); ++k) {
             Case& c = cases[k];
             if (c.lights == study && int(k) != exact_study) c.baseline = exact_study;
             else if (c.name == "per-pixel baseline, point") c.baseline = exact_baseline;
+            else if (c.name == "exact, point (vs the streaming copy)") c.baseline = streaming_index;
             else c.baseline = copy_index;
         }
         cases[index_of("  ... s^32 denormal, denormals kept", study)].baseline =
@@ -316,10 +332,13 @@ int main(int argc, char** argv) {
                     "pixel-lights/s", "paired time ratio (median, min-max)");
         for (std::size_t k = 2; k < cases.size(); ++k) {
             const Case& c = cases[k];
+            if (c.seconds.empty()) continue;
             const double m = median(c.seconds);
-            std::printf("%-40s %6d %10.3f %10.3f %10.3f %14.3g  %6.2f (%.2f-%.2f) vs %s, L = %d\n", c.name.c_str(),
+            char rate[32] = "-";
+            if (c.lights > 0) std::snprintf(rate, sizeof rate, "%.3g", pixels * c.lights / m);
+            std::printf("%-40s %6d %10.3f %10.3f %10.3f %14s  %6.2f (%.2f-%.2f) vs %s, L = %d\n", c.name.c_str(),
                         c.lights, m * 1e3, *std::min_element(c.seconds.begin(), c.seconds.end()) * 1e3,
-                        *std::max_element(c.seconds.begin(), c.seconds.end()) * 1e3, pixels * c.lights / m,
+                        *std::max_element(c.seconds.begin(), c.seconds.end()) * 1e3, rate,
                         median(c.ratios), *std::min_element(c.ratios.begin(), c.ratios.end()),
                         *std::max_element(c.ratios.begin(), c.ratios.end()),
                         cases[std::size_t(c.baseline)].name.c_str(), cases[std::size_t(c.baseline)].lights);

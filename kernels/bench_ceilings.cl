@@ -5,6 +5,9 @@
  * arithmetic, 16 pixels per work-item: what shading at one light cannot beat. The pixel
  * count must be a multiple of 16.
  *
+ * copy_gbuffer_streaming does the same with non-temporal stores, which skip reading each
+ * output line before writing it: the stricter floor.
+ *
  * fma_peak runs eight independent chains of float16 fma per work-item, enough to keep both
  * FMA pipes of a core busy through their latency: the arithmetic ceiling.
  * bench/bench_shade.cpp times both.
@@ -20,6 +23,18 @@ __kernel void copy_gbuffer(__global const float* pos_x, __global const float* po
     ((__global float16*)out_g)[item] = vload16(item, pos_y) + vload16(item, normal_y);
     ((__global float16*)out_b)[item] = vload16(item, pos_z) + vload16(item, normal_z);
     ((__global uint16*)out_rgba8)[item] = vload16(item, material_index) | 0xFF000000u;
+}
+
+__kernel void copy_gbuffer_streaming(__global const float* pos_x, __global const float* pos_y,
+                                     __global const float* pos_z, __global const float* normal_x,
+                                     __global const float* normal_y, __global const float* normal_z,
+                                     __global const uint* material_index, __global float* out_r,
+                                     __global float* out_g, __global float* out_b, __global uint* out_rgba8) {
+    const size_t item = get_global_id(0);
+    __builtin_nontemporal_store(vload16(item, pos_x) + vload16(item, normal_x), (__global float16*)out_r + item);
+    __builtin_nontemporal_store(vload16(item, pos_y) + vload16(item, normal_y), (__global float16*)out_g + item);
+    __builtin_nontemporal_store(vload16(item, pos_z) + vload16(item, normal_z), (__global float16*)out_b + item);
+    __builtin_nontemporal_store(vload16(item, material_index) | 0xFF000000u, (__global uint16*)out_rgba8 + item);
 }
 
 #define FMA_PEAK_STEPS 4096
