@@ -9,12 +9,13 @@
  *   arithmetic operation is one AVX-512 instruction over 16 pixels.
  * - The light loop has no data-dependent branches: f = 0 behind the surface, the spot cone
  *   and the shininess bits are selects, so all 16 lanes stay in step. It takes two lights
- *   per iteration, because one light's chain of dependent operations is longer than the
- *   processor can overlap with the next light's on its own.
+ *   per iteration so that their independent chains interleave (worth about 6%).
  * - Integer powers by repeated squaring (log2(q) + popcount(q) steps) instead of pow/powr,
  *   which cost about 500 cycles a call in PoCL. Exponents above 32 work on t = 1 - x to
  *   stay accurate (see t_square). Non-integer exponents fall back to pow or exp/log1p,
  *   which are correct and slow.
+ * - Memory: the lines of the work-item PREFETCH_ITEMS ahead are prefetched, and each
+ *   plane's 64 bytes are stored at once (see store_float16), which matters at few lights.
  * - The host sorts the lights by kind and compiles only the loops and terms the scene
  *   uses (see the PHONGCL_* options below), so a scene pays for nothing it does not have.
  * - Per-light terms are summed per light colour and multiplied by the material once, at the
