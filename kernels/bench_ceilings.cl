@@ -55,19 +55,35 @@ kernel void copy_bandwidth(global float16* restrict destination, global const fl
     destination[i] = source[i];
 }
 
-/* The memory floor of shading itself: copy_gbuffer reads every G-buffer plane and writes the
+/* The memory floors of shading itself: copy_gbuffer reads every G-buffer plane and writes the
  * float colour planes and the RGBA8 plane, the same bytes as shade_phong.cl with colour and
  * rgba8 requested, with almost no arithmetic, 16 pixels per work-item: what shading at one
- * light cannot beat. The pixel count must be a multiple of 16. bench/bench_shade.cpp times it.
+ * light cannot beat. copy_gbuffer_streaming does the same with non-temporal stores, which skip
+ * reading each output line before writing it: the stricter floor. The pixel count must be a
+ * multiple of 16. bench/bench_shade.cpp times both.
  */
-kernel void copy_gbuffer(global const float* pos_x, global const float* pos_y, global const float* pos_z,
-                         global const float* normal_x, global const float* normal_y,
-                         global const float* normal_z, global const uint* material_index,
-                         global float* out_r, global float* out_g, global float* out_b,
-                         global uint* out_rgba8) {
+__kernel void copy_gbuffer(__global const float* pos_x, __global const float* pos_y, __global const float* pos_z,
+                           __global const float* normal_x, __global const float* normal_y,
+                           __global const float* normal_z, __global const uint* material_index,
+                           __global float* out_r, __global float* out_g, __global float* out_b,
+                           __global uint* out_rgba8) {
+    /* Aligned 64-byte stores, as shade_phong.cl makes them (PoCL's vstore16 splits them). */
     const size_t item = get_global_id(0);
-    vstore16(vload16(item, pos_x) + vload16(item, normal_x), item, out_r);
-    vstore16(vload16(item, pos_y) + vload16(item, normal_y), item, out_g);
-    vstore16(vload16(item, pos_z) + vload16(item, normal_z), item, out_b);
-    vstore16(vload16(item, material_index) | 0xFF000000u, item, out_rgba8);
+    ((__global float16*)out_r)[item] = vload16(item, pos_x) + vload16(item, normal_x);
+    ((__global float16*)out_g)[item] = vload16(item, pos_y) + vload16(item, normal_y);
+    ((__global float16*)out_b)[item] = vload16(item, pos_z) + vload16(item, normal_z);
+    ((__global uint16*)out_rgba8)[item] = vload16(item, material_index) | 0xFF000000u;
 }
+
+__kernel void copy_gbuffer_streaming(__global const float* pos_x, __global const float* pos_y,
+                                     __global const float* pos_z, __global const float* normal_x,
+                                     __global const float* normal_y, __global const float* normal_z,
+                                     __global const uint* material_index, __global float* out_r,
+                                     __global float* out_g, __global float* out_b, __global uint* out_rgba8) {
+    const size_t item = get_global_id(0);
+    __builtin_nontemporal_store(vload16(item, pos_x) + vload16(item, normal_x), (__global float16*)out_r + item);
+    __builtin_nontemporal_store(vload16(item, pos_y) + vload16(item, normal_y), (__global float16*)out_g + item);
+    __builtin_nontemporal_store(vload16(item, pos_z) + vload16(item, normal_z), (__global float16*)out_b + item);
+    __builtin_nontemporal_store(vload16(item, material_index) | 0xFF000000u, (__global uint16*)out_rgba8 + item);
+}
+
