@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <optional>
 
 namespace phongcl::bench {
@@ -157,9 +158,6 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
             m.fma_peak_gflops_now = fma_now;
             return m;
         };
-        auto key_of = [](const Measurement& m) {
-            return PointKey{m.scene, m.method, m.light_kind, m.lights, m.width, m.height, m.threads};
-        };
         auto report = [&](const Measurement& m, const Method& method, const std::string& what) {
             sink_(m);
             if (progress_)
@@ -169,27 +167,8 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
         };
 
         std::vector<const Method*> pending;
-        for (const Method* method : methods) {
-            if (method->needs_mesh() && !scene.has_mesh()) continue;
-            const auto done = measured_.find(key_of(base_measurement(*method)));
-            if (done == measured_.end()) {
-                pending.push_back(method);
-                continue;
-            }
-            // Measured (or skipped) in an earlier part: it still predicts this sweep's next point.
-            SweepState& state = states[method->name];
-            if (done->second.measured()) {
-                state.last_wall = done->second.frame_seconds ? done->second.frame_seconds->median
-                                                             : done->second.shade_seconds.median;
-                state.last_lights = light_count;
-            } else {
-                state.skipped_because = done->second.note;
-            }
-            if (progress_)
-                progress_->advance(planned_seconds(settings_, *method, pixels, light_count),
-                                   scene.name() + " " + to_string(kind) + " L=" + std::to_string(light_count) + " " +
-                                       method->name + ": measured in the " + done->second.part + " part");
-        }
+        for (const Method* method : methods)
+            if (!method->needs_mesh() || scene.has_mesh()) pending.push_back(method);
         if (pending.empty()) continue;
 
         // What the machine can do this minute: a short run of the FMA ceiling kernel (about 10 ms).
@@ -313,7 +292,6 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
                               "one thread; timed on a random sample of %zu of the %zu pixels and scaled by %.4g",
                               sample->indices.size(), pixels, scale);
                 m.note = note;
-                measured_[key_of(m)] = m;
                 report(m, method, seconds_text(m.shade_seconds.median) + " (scaled)");
                 continue;
             }
@@ -354,7 +332,6 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
                                         std::to_string(settings_.min_repetitions) +
                                         " repetitions exceed the point budget of " + seconds_text(budget);
                 m.note = state.skipped_because;
-                measured_[key_of(m)] = m;
                 report(m, method, "over budget");
                 return true;
             };
@@ -410,7 +387,6 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
             SweepState& state = states[method.name];
             state.last_wall = summarize(t.wall).median;
             state.last_lights = light_count;
-            measured_[key_of(m)] = m;
             report(m, method, seconds_text(m.shade_seconds.median));
         }
     }

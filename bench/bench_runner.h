@@ -23,10 +23,8 @@
 #include "cl/runtime.h"
 
 #include <functional>
-#include <map>
 #include <memory>
 #include <string>
-#include <tuple>
 #include <vector>
 
 namespace phongcl::bench {
@@ -52,9 +50,9 @@ public:
     BenchRunner(const BenchRunner&) = delete;
     BenchRunner& operator=(const BenchRunner&) = delete;
 
-    // Every method of `methods` that applies to the scene, at each of `lights` in order; a
-    // point this runner measured before (in another part) is not measured or reported again.
-    // `part` is written into each row.
+    // Every method of `methods` that applies to the scene, at each of `lights` in order, each
+    // row marked with `part`. A part measures all its own points, even one another part has
+    // measured too: the parts' charts then compare points taken within the same minutes.
     void run(const BenchScene& scene, LightKind kind, const std::vector<const Method*>& methods,
              const std::vector<int>& lights, const std::string& part);
 
@@ -66,21 +64,11 @@ public:
     struct Shaders;
 
 private:
-    struct PointKey {
-        std::string scene, method, kind;
-        int lights, width, height, threads;
-        bool operator<(const PointKey& o) const {
-            return std::tie(scene, method, kind, lights, width, height, threads) <
-                   std::tie(o.scene, o.method, o.kind, o.lights, o.width, o.height, o.threads);
-        }
-    };
-
     ClRuntime& runtime_;
     RunnerSettings settings_;
     RowSink sink_;
     ProgressLine* progress_;
     std::unique_ptr<Shaders> shaders_;
-    std::map<PointKey, Measurement> measured_;
 };
 
 }  // namespace phongcl::bench

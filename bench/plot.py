@@ -117,6 +117,14 @@ def rate_range(row):
     return low, high
 
 
+def part_rows(rows, part):
+    """The rows one part of the run measured (threads, sweep, resolution); every row when the
+    file does not say which part measured them."""
+    if any(r.get("part") for r in rows):
+        return [r for r in rows if r.get("part") == part]
+    return rows
+
+
 def sweep_rows(rows):
     """The rows of the main sweep: the most common frame size, each method at its most threads."""
     if not rows:
@@ -390,11 +398,12 @@ def main(argv):
         if (args.scene and scene != args.scene) or (args.kind and kind != args.kind):
             continue
         group = [r for r in rows if r["scene"] == scene and r["light_kind"] == kind]
-        plot_throughput(header, group, scene, kind, colors, args.out, written)
-        plot_error_vs_throughput(group, scene, kind, args.error, colors, args.out, written, only_lights)
-        plot_frame_time(group, scene, kind, colors, args.out, written)
-        plot_resolution_scaling(group, scene, kind, colors, args.out, written)
-        plot_thread_scaling(group, scene, kind, colors, args.out, written)
+        sweep = part_rows(group, "sweep")
+        plot_throughput(header, sweep, scene, kind, colors, args.out, written)
+        plot_error_vs_throughput(sweep, scene, kind, args.error, colors, args.out, written, only_lights)
+        plot_frame_time(sweep, scene, kind, colors, args.out, written)
+        plot_resolution_scaling(part_rows(group, "resolution"), scene, kind, colors, args.out, written)
+        plot_thread_scaling(part_rows(group, "threads"), scene, kind, colors, args.out, written)
     if not written:
         print(f"plot.py: {args.results}: no rows match the scene and kind asked for", file=sys.stderr)
         return 1

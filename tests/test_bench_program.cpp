@@ -185,9 +185,13 @@ TEST_CASE("the runner measures every method on a small frame, the kernels within
         CHECK(m.accuracy->max_abs_error <= std::ldexp(1.0, -16));
     }
 
-    // The same points again are not measured or reported twice.
-    runner.run(*scene, LightKind::point, methods, {4}, "resolution");
-    CHECK(rows.size() == 2 * (all_methods().size() - 2));
+    for (const Measurement& m : rows) CHECK(m.part == "sweep");
+
+    // Another part measures the same point again, within its own minutes, and says so.
+    runner.run(*scene, LightKind::point, {&method_named("opencl-exact")}, {4}, "resolution");
+    REQUIRE(rows.size() == 2 * (all_methods().size() - 2) + 1);
+    CHECK(rows.back().part == "resolution");
+    CHECK(rows.back().measured());
 }
 
 TEST_CASE("a point over the budget is reported with its reason, and so is every larger L", "[bench]") {
