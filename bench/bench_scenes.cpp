@@ -5,7 +5,6 @@
 #include "geometry/scene_meshes.h"
 #include "scene/obj_loader.h"
 
-#include <glm/gtc/constants.hpp>
 
 #include <algorithm>
 #include <cmath>
