@@ -77,6 +77,7 @@ add_library(phongcl_core STATIC
     host/shading/shading_inputs.cpp
     host/shading/reference_shader.cpp
     host/shading/kernel_plan.cpp
+    host/shading/power_approximation.cpp
     host/shading/cl_shader.cpp
     # OpenCL runtime
     host/cl/runtime.cpp
@@ -138,6 +139,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_kernel_vs_reference.cpp
         tests/test_kernel_robustness.cpp
         tests/test_kernel_specialization.cpp
+        tests/test_approximate_kernels.cpp
         tests/test_lecture_scenes.cpp
         tests/test_gallery_scenes.cpp
     )

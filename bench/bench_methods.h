@@ -19,6 +19,10 @@ namespace phongcl::bench {
 // The shading stage's kernel variants, each benchmarked as a method. One line per variant.
 inline const std::vector<KernelVariant> kKernelVariants = {
     KernelVariant::exact,
+    KernelVariant::fast_math,
+    KernelVariant::power_table,
+    KernelVariant::power_exp2_log2,
+    KernelVariant::power_schlick,
     KernelVariant::per_pixel,
 };
 

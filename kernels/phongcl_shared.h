@@ -56,4 +56,29 @@ typedef struct {
     phongcl_float4 emission;       /* rgb e; a unused */
 } PhongclMaterial;
 
+/* The approximate powers of the highlight, x^q for x in [0, 1] (host/shading/power_approximation.h
+ * models them in double for the tests and the error bounds; kernels/shade_phong.cl computes them).
+ *
+ * Table: Mesa's shine table. PHONGCL_POWER_TABLE_INTERVALS + 1 values of x^q at x = i/INTERVALS,
+ * then a pad 1 so the lookup at x = 1 reads no further; linear interpolation in between. */
+#define PHONGCL_POWER_TABLE_INTERVALS 255
+#define PHONGCL_POWER_TABLE_ENTRIES (PHONGCL_POWER_TABLE_INTERVALS + 2)
+
+/* exp2/log2: x^q = 2^(q log2 x). log2 x = e + log2(1 + t) with x = 2^e (1 + t), 1 + t in
+ * [sqrt(1/2), sqrt(2)), and log2(1 + t) = t (C0 + C1 t + ... + C5 t^5): relative error 7.4e-6.
+ * 2^y = 2^n 2^f with n = rint(y), f in [-1/2, 1/2], 2^f = 1 + f (D1 + D2 f + D3 f^2 + D4 f^3):
+ * relative error 2.8e-6. Both fitted for least maximum relative error (iteratively
+ * reweighted least squares on 20,001 Chebyshev nodes). A relative error r in log2 x moves
+ * x^q by x^q |ln x^q| r <= r/e, so the power is within about 5.5e-6 of x^q. */
+#define PHONGCL_LOG2_C0 1.442701617f
+#define PHONGCL_LOG2_C1 -7.212063814e-01f
+#define PHONGCL_LOG2_C2 4.798119187e-01f
+#define PHONGCL_LOG2_C3 -3.664920107e-01f
+#define PHONGCL_LOG2_C4 3.181991899e-01f
+#define PHONGCL_LOG2_C5 -2.061885726e-01f
+#define PHONGCL_EXP2_D1 6.931241927e-01f
+#define PHONGCL_EXP2_D2 2.402409869e-01f
+#define PHONGCL_EXP2_D3 5.590642892e-02f
+#define PHONGCL_EXP2_D4 9.582850780e-03f
+
 #endif /* PHONGCL_SHARED_H */

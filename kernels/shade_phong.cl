@@ -34,6 +34,9 @@
  *   PHONGCL_BLINN, PHONGCL_LOCAL_VIEWER, PHONGCL_DEPTH_CUE
  *   PHONGCL_LIGHTS_IN_CONSTANT, PHONGCL_MATERIALS_IN_CONSTANT
  *   PHONGCL_WRITE_COLOR, PHONGCL_WRITE_UNCLAMPED, PHONGCL_WRITE_RGBA8
+ *   PHONGCL_POWER_TABLE | PHONGCL_POWER_EXP2_LOG2 | PHONGCL_POWER_SCHLICK
+ *                                                      an approximate highlight power instead
+ *                                                      (see "Approximate powers" below)
  *   PHONGCL_LIBRARY_POW                                pow even for integers (benchmarks only)
  *   PHONGCL_ONE_LIGHT_PER_ITERATION                    no interleaving of lights (benchmarks only)
  *   PHONGCL_NO_UNROLL_HINT                             unrolling left to LLVM (benchmarks only)
@@ -177,7 +180,12 @@ INLINE float16 one_minus_cos(float16 ax, float16 ay, float16 az, float16 bx, flo
     return select((float16)1.0f, fmin(sin2 / (1.0f + a_dot_b), 1.0f), a_dot_b > 0.0f);
 }
 
-/* ---- The two exponentiated factors -------------------------------------------------- */
+/* ---- Approximate powers ----------------------------------------------------------------
+ * The cheaper methods of the benchmarks: each replaces the highlight's s^q (the spot factor
+ * keeps its exact power) by an approximation of x^q on [0, 1], the same for any real q, so
+ * a non-integer shininess costs no more than an integer one. Their error bounds are worked
+ * out in host/shading/power_approximation.cpp; the host defines no PHONGCL_SHININESS* or
+ * PHONGCL_SPECULAR_T with them. */
 
 /* The material's shininess as each power method wants it. */
 typedef struct {
@@ -185,11 +193,85 @@ typedef struct {
     uint16 lanes;      /* q per lane otherwise */
     float16 real;      /* q as given */
     int same;          /* every lane has the same material */
+    int16 table_start; /* where each lane's material's table starts in `tables` */
+    __global const float* tables;  /* PHONGCL_POWER_TABLE: one table per material */
 } Shininess;
+
+#ifdef PHONGCL_POWER_TABLE
+/* Mesa's shine table: x^q at 256 evenly spaced x, linearly interpolated. Each lane reads two
+ * neighbouring entries of its material's table: 32 scalar loads per 16 pixels (or gathers,
+ * as LLVM decides), against a few multiplications for an integer q by squaring, so the
+ * table only pays where q is not an integer. */
+INLINE float16 table_power(float16 x, const Shininess* q) {
+    const float16 f = x * (float)PHONGCL_POWER_TABLE_INTERVALS;
+    /* _sat takes NaN to 0 and the min keeps x = 1 at the last interval: no lane reads
+     * outside its table, whatever an unusable lane computed. */
+    const int16 k = min(convert_int16_sat(f), PHONGCL_POWER_TABLE_INTERVALS);
+    const float16 fraction = f - convert_float16(k);
+    int lane_index[PIXELS_PER_ITEM];
+    vstore16(q->table_start + k, 0, lane_index);
+    float below[PIXELS_PER_ITEM], above[PIXELS_PER_ITEM];
+    for (uint lane = 0; lane < PIXELS_PER_ITEM; ++lane) {
+        below[lane] = q->tables[lane_index[lane]];
+        above[lane] = q->tables[lane_index[lane] + 1];
+    }
+    const float16 low = vload16(0, below);
+    return fma(fraction, vload16(0, above) - low, low);
+}
+#endif
+
+#ifdef PHONGCL_POWER_EXP2_LOG2
+/* 2^(q log2 x) by the polynomials of kernels/phongcl_shared.h: about 25 vector instructions
+ * whatever q is, so dearer than squaring for small integer q, far cheaper than pow. */
+INLINE float16 exp2_log2_power(float16 x, float16 q) {
+    /* log2 x = e + log2(m), the mantissa m folded into [sqrt(1/2), sqrt(2)) so that
+     * log2(m) = t r(t) keeps its relative precision near x = 1, where highlights peak.
+     * x >= 0 here, so its sign bit is clear. */
+    const int16 bits = as_int16(x);
+    const int16 mantissa = bits & 0x007FFFFF;
+    const int16 fold = mantissa > 0x003504F3;  /* sqrt(2) = 0x3FB504F3: -1 where folded */
+    const float16 m = as_float16(mantissa | 0x3F800000) * select((float16)1.0f, (float16)0.5f, fold);
+    const float16 e = convert_float16((bits >> 23) - 127 - fold);
+    const float16 t = m - 1.0f;
+    float16 r = fma(t, PHONGCL_LOG2_C5, PHONGCL_LOG2_C4);
+    r = fma(r, t, PHONGCL_LOG2_C3);
+    r = fma(r, t, PHONGCL_LOG2_C2);
+    r = fma(r, t, PHONGCL_LOG2_C1);
+    r = fma(r, t, PHONGCL_LOG2_C0);
+    /* y = q log2 x <= 0; below -127 the power is 0 in float anyway, and 2^-127 built from
+     * its exponent bits is exactly 0, so the clamp also keeps the bits in range. */
+    const float16 y = fmax(q * fma(t, r, e), -127.0f);
+    const float16 n = rint(y);
+    const float16 f = y - n;
+    float16 p = fma(f, PHONGCL_EXP2_D4, PHONGCL_EXP2_D3);
+    p = fma(p, f, PHONGCL_EXP2_D2);
+    p = fma(p, f, PHONGCL_EXP2_D1);
+    const float16 two_to_f = fma(p, f, 1.0f);
+    const float16 two_to_n = as_float16((convert_int16(n) + 127) << 23);
+    /* x = 0 read as 2^-127 above: 0^q is 0 for q > 0 (and 1 for q = 0, which y = 0 gives) */
+    return select(two_to_f * two_to_n, (float16)0.0f, (x == 0.0f) & (q > 0.0f));
+}
+#endif
+
+#ifdef PHONGCL_POWER_SCHLICK
+/* Schlick's rational approximation (1994), x / (q - q x + x): exact at x = 0 and 1, one
+ * division, and the highlight's width roughly right, but not its shape. */
+INLINE float16 schlick_power(float16 x, float16 q) {
+    return select(x / fma(q, 1.0f - x, x), (float16)1.0f, q == 0.0f);
+}
+#endif
+
+/* ---- The two exponentiated factors -------------------------------------------------- */
 
 /* max(s, 0)^q from b = max(s, 0) clamped to 1, or b = 1 - max(s, 0) under PHONGCL_SPECULAR_T. */
 INLINE float16 specular_power(float16 b, const Shininess* q) {
-#if defined(PHONGCL_SPECULAR_T)
+#if defined(PHONGCL_POWER_TABLE)
+    return table_power(b, q);
+#elif defined(PHONGCL_POWER_EXP2_LOG2)
+    return exp2_log2_power(b, q->real);
+#elif defined(PHONGCL_POWER_SCHLICK)
+    return schlick_power(b, q->real);
+#elif defined(PHONGCL_SPECULAR_T)
 #if defined(PHONGCL_LIBRARY_POW)
     return pow(1.0f - b, q->real);
 #elif defined(PHONGCL_SHININESS)
@@ -444,7 +526,7 @@ __kernel void shade_phong(__global const float* pos_x, __global const float* pos
                           float4 depth_cue, float4 depth_cue_color, float far_distance,
                           __global float* out_r, __global float* out_g, __global float* out_b,
                           __global float* unclamped_r, __global float* unclamped_g, __global float* unclamped_b,
-                          __global uint* out_rgba8) {
+                          __global uint* out_rgba8, __global const float* power_tables) {
     const uint base = (uint)get_global_id(0) * PIXELS_PER_ITEM;
     if (base >= pixel_count) return;
     const uint count = min((uint)PIXELS_PER_ITEM, pixel_count - base);
@@ -549,6 +631,8 @@ __kernel void shade_phong(__global const float* pos_x, __global const float* pos
     }
     q.uniform = (uint)q.real.s0;
     q.lanes = convert_uint16(q.real);
+    q.table_start = convert_int16(table_index) * PHONGCL_POWER_TABLE_ENTRIES;
+    q.tables = power_tables;
 
     Sums sum;
     sum.a_r = sum.a_g = sum.a_b = 0.0f;

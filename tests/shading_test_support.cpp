@@ -6,8 +6,10 @@
 #include "shading_conditioning.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 
 namespace phongcl::test {
@@ -163,6 +165,7 @@ ImageDifference& ImageDifference::operator+=(const ImageDifference& other) {
     max_color = std::max(max_color, other.max_color);
     max_unclamped_relative = std::max(max_unclamped_relative, other.max_unclamped_relative);
     rgba8_off_by_one += other.rgba8_off_by_one;
+    rgba8_off_by_one_colors += other.rgba8_off_by_one_colors;
     rgba8_off_by_more += other.rgba8_off_by_more;
     non_finite += other.non_finite;
     return *this;
@@ -171,6 +174,7 @@ ImageDifference& ImageDifference::operator+=(const ImageDifference& other) {
 ImageDifference compare_images(const ShadedImage& reference, const ShadedImage& tested,
                                const std::vector<std::uint8_t>* skip) {
     ImageDifference diff;
+    std::set<std::array<float, 3>> off_by_one_colors;
     const std::size_t n = reference.pixel_count();
     using Plane = const AlignedVector<float>;
     Plane* ref_color[] = {&reference.red, &reference.green, &reference.blue};
@@ -199,10 +203,17 @@ ImageDifference compare_images(const ShadedImage& reference, const ShadedImage& 
             for (int shift = 0; shift < 32; shift += 8)
                 worst = std::max(worst, std::abs(int(reference.rgba8[i] >> shift & 0xFFu) -
                                                  int(tested.rgba8[i] >> shift & 0xFFu)));
-            if (worst == 1) ++diff.rgba8_off_by_one;
+            if (worst == 1) {
+                ++diff.rgba8_off_by_one;
+                if (ref_color[0]->size() == n)
+                    off_by_one_colors.insert({(*ref_color[0])[i], (*ref_color[1])[i], (*ref_color[2])[i]});
+                else
+                    off_by_one_colors.insert({float(reference.rgba8[i]), 0.0f, 0.0f});
+            }
             if (worst > 1) ++diff.rgba8_off_by_more;
         }
     }
+    diff.rgba8_off_by_one_colors = off_by_one_colors.size();
     return diff;
 }
 
@@ -233,6 +244,8 @@ std::vector<NamedShader> all_shaders() {
     shaders.push_back({"opencl-exact unspecialized", std::make_unique<ClShader>(default_runtime(), unspecialized)});
     shaders.push_back({"opencl-per-pixel", std::make_unique<ClShader>(default_runtime(),
                                                                       options_for_variant(KernelVariant::per_pixel))});
+    shaders.push_back({"opencl-fast-math", std::make_unique<ClShader>(default_runtime(),
+                                                                      options_for_variant(KernelVariant::fast_math))});
     return shaders;
 }
 

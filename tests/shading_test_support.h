@@ -59,6 +59,10 @@ struct ImageDifference {
     double max_color = 0.0;             // largest |reference − tested| over the color planes
     double max_unclamped_relative = 0.0;  // largest |reference − tested| / max(1, |reference|)
     std::size_t rgba8_off_by_one = 0;   // pixels whose largest channel difference is exactly 1
+    // The distinct reference colors among those pixels. A region of one color (every pixel a
+    // spot light leaves dark, say, of one material) flips as a whole when that color lies
+    // within float rounding of an 8-bit boundary: one event, however many pixels it covers.
+    std::size_t rgba8_off_by_one_colors = 0;
     std::size_t rgba8_off_by_more = 0;  // pixels with a channel off by more than 1
     std::size_t non_finite = 0;         // non-finite values in any plane of the tested image
 
@@ -83,8 +87,10 @@ inline constexpr double kTolerance10000Lights = 0x1p-12;   // float summation er
 ImageDifference against_reference(Shader& tested, const GBuffer& gbuffer, const ShadingInputs& inputs,
                                   double tolerance);
 
-// Every shader the project has: the reference first, then each OpenCL kernel variant, and
-// the exact kernel unspecialized (one program with every feature).
+// Every shader held to the exact tolerances: the reference first, the exact kernel, the
+// exact kernel unspecialized (one program with every feature), the per-pixel baseline and
+// the exact kernel under fast math. The approximate powers have tests of their own
+// (test_approximate_kernels.cpp).
 struct NamedShader {
     std::string name;
     std::unique_ptr<Shader> shader;

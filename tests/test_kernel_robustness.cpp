@@ -1,4 +1,5 @@
 // Tests, shading: no NaN or Inf in any output, whatever the G-buffer holds.
+#include "shading/cl_shader.h"
 #include "shading/reference_shader.h"
 #include "shading_conditioning.h"
 #include "shading_test_support.h"
@@ -40,6 +41,13 @@ GBuffer hostile_gbuffer(int width, int height, Rng& rng, std::uint32_t material_
     return g;
 }
 
+bool colors_in_range(const ShadedImage& image) {
+    for (const auto* plane : {&image.red, &image.green, &image.blue})
+        for (float c : *plane)
+            if (!(c >= 0.0f && c <= 1.0f)) return false;
+    return true;
+}
+
 }  // namespace
 
 TEST_CASE("Every shader gives finite outputs in range, and the kernels the reference's, whatever the G-buffer "
@@ -68,10 +76,7 @@ TEST_CASE("Every shader gives finite outputs in range, and the kernels the refer
                 ShadedImage image;
                 shader->shade(gbuffer, inputs, ShadeRequest{true, true, true}, image);
                 CHECK(all_finite(image));
-                bool in_range = true;
-                for (const auto* plane : {&image.red, &image.green, &image.blue})
-                    for (float c : *plane) in_range &= c >= 0.0f && c <= 1.0f;
-                CHECK(in_range);
+                CHECK(colors_in_range(image));
                 // The usable-pixel rule is the same comparisons on the same floats in every
                 // shader, so where the reference lights a pixel the kernels do too. The
                 // per-pixel baseline's float pow is outside the tolerance at q = 300.
@@ -79,6 +84,17 @@ TEST_CASE("Every shader gives finite outputs in range, and the kernels the refer
                 const ImageDifference diff = compare_images(reference, image, &ill_conditioned);
                 CHECK(diff.max_color <= kTolerance);
                 CHECK(diff.rgba8_off_by_more == 0);
+            }
+            // The approximate powers err by design (test_approximate_kernels.cpp bounds them);
+            // here they only must stay finite and in range.
+            for (KernelVariant variant :
+                 {KernelVariant::power_table, KernelVariant::power_exp2_log2, KernelVariant::power_schlick}) {
+                INFO(kernel_variant_name(variant));
+                ClShader shader(default_runtime(), options_for_variant(variant));
+                ShadedImage image;
+                shader.shade(gbuffer, inputs, ShadeRequest{true, true, true}, image);
+                CHECK(all_finite(image));
+                CHECK(colors_in_range(image));
             }
         }
 }

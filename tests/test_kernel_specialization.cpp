@@ -226,7 +226,7 @@ TEST_CASE("The kernels quantize to 8 bits exactly as quantize_unorm8, at every r
         }
     }
     const GBuffer gbuffer = gbuffer_of(samples);
-    for (KernelVariant variant : {KernelVariant::exact, KernelVariant::per_pixel}) {
+    for (KernelVariant variant : all_kernel_variants()) {
         ClShader shader(default_runtime(), options_for_variant(variant));
         ShadedImage image;
         shader.shade(gbuffer, inputs, ShadeRequest{}, image);
@@ -252,6 +252,34 @@ TEST_CASE("The shader reports its kernel's device time and its variant's name", 
     CHECK(shader.last_kernel_seconds() > 0.0);
     CHECK(shader.name() == "opencl-exact");
     CHECK(kernel_variant_from_name("per-pixel") == KernelVariant::per_pixel);
-    CHECK(kernel_variant_from_name(kernel_variant_name(KernelVariant::exact)) == KernelVariant::exact);
+    for (KernelVariant variant : all_kernel_variants())
+        CHECK(kernel_variant_from_name(kernel_variant_name(variant)) == variant);
     CHECK_THROWS_AS(kernel_variant_from_name("fastest"), std::invalid_argument);
+}
+
+TEST_CASE("Each cheaper variant builds the exact kernel with its one difference", "[kernel][power]") {
+    Rng rng(5);
+    RandomSceneSpec spec;
+    spec.shininess = {32.0f};
+    const GBuffer gbuffer = random_gbuffer(32, 8, rng, 1);
+    const ShadingInputs inputs = random_inputs(spec, rng);
+    const struct {
+        KernelVariant variant;
+        const char* option;
+    } cases[] = {{KernelVariant::fast_math, "-cl-fast-relaxed-math"},
+                 {KernelVariant::power_table, "-DPHONGCL_POWER_TABLE"},
+                 {KernelVariant::power_exp2_log2, "-DPHONGCL_POWER_EXP2_LOG2"},
+                 {KernelVariant::power_schlick, "-DPHONGCL_POWER_SCHLICK"}};
+    for (const auto& c : cases) {
+        ClShader shader(default_runtime(), options_for_variant(c.variant));
+        ShadedImage image;
+        shader.shade(gbuffer, inputs, ShadeRequest{}, image);
+        const std::string& options = shader.last_build_options();
+        INFO(kernel_variant_name(c.variant) << ": " << options);
+        CHECK(options.find(c.option) != std::string::npos);
+        // An approximate power replaces the exact one, which then has no exponent options.
+        const bool approximate = c.variant != KernelVariant::fast_math;
+        CHECK((options.find("-DPHONGCL_SHININESS") == std::string::npos) == approximate);
+        CHECK(options.find("-DPHONGCL_SPECULAR ") != std::string::npos);
+    }
 }

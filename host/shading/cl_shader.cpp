@@ -56,6 +56,8 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     cl::Buffer materials(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
                          plan.materials.size() * sizeof(PhongclMaterial),
                          const_cast<PhongclMaterial*>(plan.materials.data()));
+    cl::Buffer power_tables(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, plan.power_tables.size() * sizeof(float),
+                            const_cast<float*>(plan.power_tables.data()));
     std::vector<cl::Buffer> inputs_wrapped = {
         wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.pos_x),    wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.pos_y),
         wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.pos_z),    wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.normal_x),
@@ -82,6 +84,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     kernel.setArg(arg++, to_cl(plan.depth_cue_color));
     kernel.setArg(arg++, plan.far_distance);
     for (cl::Buffer& b : outputs) kernel.setArg(arg++, b);
+    if (plan.kernel_name == "shade_phong") kernel.setArg(arg++, power_tables);  // the baseline has no table
 
     const std::size_t group = options_.work_group_size ? options_.work_group_size : kDefaultWorkGroupSize;
     const std::size_t items = (pixels + plan.pixels_per_item - 1) / plan.pixels_per_item;

@@ -104,24 +104,48 @@ void define_power(std::string& options, const std::vector<float>& exponents, con
 
 }  // namespace
 
+const std::vector<KernelVariant>& all_kernel_variants() {
+    static const std::vector<KernelVariant> variants = {
+        KernelVariant::exact,           KernelVariant::fast_math,     KernelVariant::power_table,
+        KernelVariant::power_exp2_log2, KernelVariant::power_schlick, KernelVariant::per_pixel};
+    return variants;
+}
+
 std::string kernel_variant_name(KernelVariant variant) {
     switch (variant) {
         case KernelVariant::exact: return "exact";
+        case KernelVariant::fast_math: return "fast-math";
+        case KernelVariant::power_table: return "power-table";
+        case KernelVariant::power_exp2_log2: return "power-exp2-log2";
+        case KernelVariant::power_schlick: return "power-schlick";
         case KernelVariant::per_pixel: return "per-pixel";
     }
     return "unknown";
 }
 
 KernelVariant kernel_variant_from_name(const std::string& name) {
-    for (KernelVariant v : {KernelVariant::exact, KernelVariant::per_pixel})
+    std::string known;
+    for (KernelVariant v : all_kernel_variants()) {
         if (kernel_variant_name(v) == name) return v;
-    throw std::invalid_argument("unknown kernel variant '" + name + "' (known: exact, per-pixel)");
+        known += (known.empty() ? "" : ", ") + kernel_variant_name(v);
+    }
+    throw std::invalid_argument("unknown kernel variant '" + name + "' (known: " + known + ")");
+}
+
+PowerApproximation power_approximation_of(KernelVariant variant) {
+    switch (variant) {
+        case KernelVariant::power_table: return PowerApproximation::table;
+        case KernelVariant::power_exp2_log2: return PowerApproximation::exp2_log2;
+        case KernelVariant::power_schlick: return PowerApproximation::schlick;
+        default: return PowerApproximation::exact;
+    }
 }
 
 KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& request,
                                const ClShaderOptions& options, std::size_t max_constant_bytes) {
     KernelPlan plan;
-    const bool vector16 = options.variant == KernelVariant::exact;
+    const bool vector16 = options.variant != KernelVariant::per_pixel;
+    const PowerApproximation approximation = power_approximation_of(options.variant);
     plan.file = vector16 ? "shade_phong.cl" : "shade_per_pixel.cl";
     plan.kernel_name = vector16 ? "shade_phong" : "shade_per_pixel";
     plan.pixels_per_item = vector16 ? 16 : 1;
@@ -172,6 +196,13 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
         any_material_specular |= nonzero(m.specular);
     }
     if (plan.materials.empty()) plan.materials.push_back(PhongclMaterial{});
+    if (approximation == PowerApproximation::table)
+        for (const PhongclMaterial& m : plan.materials) {
+            const std::vector<float> table = power_table(m.specular.s[3]);
+            plan.power_tables.insert(plan.power_tables.end(), table.begin(), table.end());
+        }
+    else
+        plan.power_tables = {0.0f};
 
     plan.lights_in_constant = plan.lights.size() * sizeof(PhongclLight) <= max_constant_bytes / 2;
     plan.materials_in_constant = plan.materials.size() * sizeof(PhongclMaterial) <= max_constant_bytes / 2;
@@ -194,6 +225,7 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
     std::string& o = plan.build_options;
     o = "-cl-std=CL1.2";
     if (options.flush_denormals) o += " -cl-denorms-are-zero";
+    if (options.variant == KernelVariant::fast_math) o += " -cl-fast-relaxed-math";
     if (plan.lights_in_constant) define(o, "PHONGCL_LIGHTS_IN_CONSTANT");
     if (plan.materials_in_constant) define(o, "PHONGCL_MATERIALS_IN_CONSTANT");
     if (request.color) define(o, "PHONGCL_WRITE_COLOR");
@@ -215,7 +247,12 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
             define_power(o, spot_exponents, "PHONGCL_SPOT_EXPONENT", "PHONGCL_SPOT_EXPONENT_BITS", specialize, 8, true);
             if (!specialize || largest(spot_exponents) > kDirectPowerMaxExponent) define(o, "PHONGCL_SPOT_T");
         }
-        if (any_light_specular && any_material_specular) {
+        if (any_light_specular && any_material_specular && approximation != PowerApproximation::exact) {
+            define(o, "PHONGCL_SPECULAR");
+            define(o, approximation == PowerApproximation::table       ? "PHONGCL_POWER_TABLE"
+                      : approximation == PowerApproximation::exp2_log2 ? "PHONGCL_POWER_EXP2_LOG2"
+                                                                       : "PHONGCL_POWER_SCHLICK");
+        } else if (any_light_specular && any_material_specular) {
             define(o, "PHONGCL_SPECULAR");
             define_power(o, shininess, "PHONGCL_SHININESS", "PHONGCL_SHININESS_BITS", specialize, 10, false);
             if (!specialize || largest(shininess) > kDirectPowerMaxExponent) define(o, "PHONGCL_SPECULAR_T");

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "kernels/phongcl_shared.h"
+#include "shading/power_approximation.h"
 #include "shading/shaded_image.h"
 #include "shading/shading_inputs.h"
 
@@ -14,17 +15,25 @@
 namespace phongcl {
 
 // The ways the OpenCL shader can evaluate the equation, selected by ClShaderOptions::variant.
-// A cheaper method (fast math, a table or exp2/log2 power, Schlick's approximation, a
-// half-precision G-buffer) becomes a new entry here, a name in kernel_variant_name, and the
-// kernel file and -D options it selects in plan_shading_kernel.
+// A method becomes a new entry here, a name in kernel_variant_name, and the kernel file and
+// -D options it selects in plan_shading_kernel; the benchmarks list it in bench/bench_methods.h.
 enum class KernelVariant {
-    exact,      // kernels/shade_phong.cl: float, 16 pixels per work-item, exact integer powers
-    per_pixel,  // kernels/shade_per_pixel.cl: one pixel per work-item, library pow (the baseline)
+    exact,            // kernels/shade_phong.cl: float, 16 pixels per work-item, exact integer powers
+    fast_math,        // the same built with -cl-fast-relaxed-math
+    power_table,      // the exact kernel with Mesa's shine table for the highlight's power
+    power_exp2_log2,  // ... with 2^(q log2 x) by short polynomials
+    power_schlick,    // ... with Schlick's rational approximation
+    per_pixel,        // kernels/shade_per_pixel.cl: one pixel per work-item, library pow (the baseline)
 };
+
+// Every variant, in the order above.
+const std::vector<KernelVariant>& all_kernel_variants();
 
 std::string kernel_variant_name(KernelVariant variant);
 // Throws std::invalid_argument listing the known names.
 KernelVariant kernel_variant_from_name(const std::string& name);
+// How the variant raises the highlight's base to the shininess.
+PowerApproximation power_approximation_of(KernelVariant variant);
 
 struct ClShaderOptions {
     KernelVariant variant = KernelVariant::exact;
@@ -55,6 +64,9 @@ struct KernelPlan {
     std::vector<PhongclLight> lights;
     cl_uint directional_count = 0, point_count = 0, spot_count = 0;
     std::vector<PhongclMaterial> materials;  // never empty
+    // PHONGCL_POWER_TABLE: one table per material, in the materials' order (see
+    // power_table); else a single placeholder entry, since a kernel argument cannot be empty.
+    std::vector<float> power_tables;
     bool lights_in_constant = false;
     bool materials_in_constant = false;
     glm::vec4 global_ambient{0.0f};
