@@ -14,7 +14,8 @@ const std::vector<std::string>& measurement_columns() {
         "scene", "method", "light_kind", "lights", "width", "height", "threads", "repetitions",
         "shade_s_median", "shade_s_min", "shade_s_max", "shade_s_q1", "shade_s_q3",
         "frame_s_median", "frame_s_min", "frame_s_max", "pixel_lights_per_s",
-        "max_abs_error", "rmse", "psnr_db", "differing_8bit_share", "accuracy_pixels", "fma_peak_gflops_now", "part",
+        "max_abs_error", "rmse", "psnr_db", "differing_8bit_share", "accuracy_pixels", "fma_peak_gflops_now",
+        "shininess", "part",
         "note",
     };
     return columns;
@@ -26,7 +27,8 @@ std::vector<std::string> measurement_row(const Measurement& m) {
         std::to_string(m.height), std::to_string(m.threads),
     };
     if (!m.measured()) {
-        row.resize(measurement_columns().size() - 2);
+        row.resize(measurement_columns().size() - 3);
+        row.push_back(format_number(m.shininess));
         row.push_back(m.part);
         row.push_back(m.note);
         return row;
@@ -53,6 +55,7 @@ std::vector<std::string> measurement_row(const Measurement& m) {
         row.insert(row.end(), 5, "");
     }
     row.push_back(format_number(m.fma_peak_gflops_now));
+    row.push_back(format_number(m.shininess));
     row.push_back(m.part);
     row.push_back(m.note);
     return row;

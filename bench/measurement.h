@@ -28,7 +28,10 @@ struct Measurement {
     // on a shared machine the share of the cores this process gets changes from minute to
     // minute, and this says what the machine could do while the point was measured.
     double fma_peak_gflops_now = std::numeric_limits<double>::quiet_NaN();
-    std::string part;         // which part of the run measured it: threads, sweep, resolution
+    // The Phong exponent q of the frame's one material (32 but in the shininess part), as the
+    // run was asked for it; the kernels get it as a float. NaN: not stated.
+    double shininess = std::numeric_limits<double>::quiet_NaN();
+    std::string part;         // which part of the run measured it: threads, sweep, shininess, resolution
     // How to read the row: how a time was estimated, what the accuracy was measured on, or,
     // for a point not measured, why (then shade_seconds is empty and so is every number).
     std::string note;
@@ -41,8 +44,9 @@ struct Measurement {
 // The columns, in order: scene, method, light_kind, lights, width, height, threads,
 // repetitions, shade_s_median, shade_s_min, shade_s_max, shade_s_q1, shade_s_q3,
 // frame_s_median, frame_s_min, frame_s_max, pixel_lights_per_s, max_abs_error, rmse,
-// psnr_db, differing_8bit_share, accuracy_pixels, fma_peak_gflops_now, part, note. A value not measured is an
-// empty field; a point not measured at all has every number empty and a note saying why.
+// psnr_db, differing_8bit_share, accuracy_pixels, fma_peak_gflops_now, shininess, part, note. A value not
+// measured is an empty field; a point not measured at all has every measured number empty (its
+// inputs, shininess among them, are still there) and a note saying why.
 const std::vector<std::string>& measurement_columns();
 
 std::vector<std::string> measurement_row(const Measurement& m);

@@ -14,6 +14,7 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -264,6 +265,7 @@ TEST_CASE("a measurement row has one field per column, empty where nothing was m
     m.height = 10;
     m.threads = 2;
     m.shade_seconds = summarize({0.002, 0.001, 0.003});
+    m.shininess = 96.078431;
     const std::vector<std::string> row = measurement_row(m);
     const std::vector<std::string>& columns = measurement_columns();
     REQUIRE(row.size() == columns.size());
@@ -278,6 +280,11 @@ TEST_CASE("a measurement row has one field per column, empty where nothing was m
     CHECK(field("pixel_lights_per_s") == "32000000");  // 1000 pixels × 64 lights / 2 ms
     CHECK(field("frame_s_median").empty());
     CHECK(field("max_abs_error").empty());
+    CHECK(field("shininess") == "96.078431");  // as asked for, not the float the kernels get
+
+    m.shininess = std::numeric_limits<double>::quiet_NaN();
+    CHECK(measurement_row(m)[std::size_t(std::find(columns.begin(), columns.end(), "shininess") - columns.begin())]
+              .empty());
 }
 
 TEST_CASE("a results file reads back as written, quoted notes and trailing entries included", "[bench]") {
@@ -314,6 +321,7 @@ TEST_CASE("a point not measured has a row with its reason and no numbers", "[ben
     m.height = 1080;
     m.threads = 2;
     m.part = "sweep";
+    m.shininess = 32;
     m.note = "not measured: over the budget";
     const std::vector<std::string> row = measurement_row(m);
     const std::vector<std::string>& columns = measurement_columns();
@@ -323,6 +331,7 @@ TEST_CASE("a point not measured has a row with its reason and no numbers", "[ben
         if (columns[i] == "note") CHECK(row[i] == m.note);
         else if (columns[i] == "part") CHECK(row[i] == "sweep");
         else if (columns[i] == "lights") CHECK(row[i] == "512");
+        else if (columns[i] == "shininess") CHECK(row[i] == "32");  // an input, kept
         else if (i >= 7) CHECK(row[i].empty());
     }
 }
