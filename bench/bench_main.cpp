@@ -33,6 +33,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -65,6 +66,7 @@ struct Job {
     std::vector<const Method*> methods;
     std::vector<int> lights;
     BenchPart part;
+    double shininess = kBenchShininess;  // of the scene's one material
 };
 
 std::vector<const Method*> selected_methods(const BenchOptions& o) {
@@ -98,6 +100,17 @@ std::vector<Job> plan_jobs(const BenchOptions& o, bool run_threads_part) {
     if (has_part(o, BenchPart::sweep))
         for (const std::string& scene : o.scenes)
             for (LightKind kind : o.light_kinds) jobs.push_back({scene, o.size, kind, methods, o.lights, BenchPart::sweep});
+    // The shininess part: the per-pixel methods and the reference (Gouraud and flat need a
+    // mesh) on the synthetic frame, one material of each q.
+    if (has_part(o, BenchPart::shininess)) {
+        std::vector<const Method*> per_pixel;
+        for (const Method* m : methods)
+            if (!m->needs_mesh()) per_pixel.push_back(m);
+        if (!per_pixel.empty())
+            for (double q : o.shininess)
+                jobs.push_back({"synthetic", o.size, scaling_kind, per_pixel, {o.scaling_lights}, BenchPart::shininess,
+                                q});
+    }
     if (has_part(o, BenchPart::resolution)) {
         // The reference's time is its sample's, scaled: it says nothing about frame sizes.
         std::vector<const Method*> scaling;
@@ -142,17 +155,26 @@ class SceneCache {
 public:
     explicit SceneCache(fs::path bunny_mesh) : bunny_mesh_(std::move(bunny_mesh)) {}
 
-    const BenchScene& get(const std::string& name, FrameSize size) {
-        std::unique_ptr<BenchScene>& scene = scenes_[{name, {size.width, size.height}}];
-        if (!scene) scene = name == "bunny" ? BenchScene::bunny(size, bunny_mesh_) : BenchScene::synthetic(size);
+    // The bunny has the one shininess of bench_material(); the synthetic frame any.
+    const BenchScene& get(const std::string& name, FrameSize size, double shininess = kBenchShininess) {
+        std::unique_ptr<BenchScene>& scene = scenes_[key(name, size, shininess)];
+        if (!scene)
+            scene = name == "bunny" ? BenchScene::bunny(size, bunny_mesh_) : BenchScene::synthetic(size, shininess);
         return *scene;
     }
-    // Frees the scenes of one size once no job needs them: a 3840×2160 G-buffer is 230 MB.
-    void drop(const std::string& name, FrameSize size) { scenes_.erase({name, {size.width, size.height}}); }
+    // Frees a scene once no job needs it: a 3840×2160 G-buffer is 230 MB.
+    void drop(const std::string& name, FrameSize size, double shininess) {
+        scenes_.erase(key(name, size, shininess));
+    }
 
 private:
+    using Key = std::tuple<std::string, int, int, double>;
+    static Key key(const std::string& name, FrameSize size, double shininess) {
+        return {name, size.width, size.height, shininess};
+    }
+
     fs::path bunny_mesh_;
-    std::map<std::pair<std::string, std::pair<int, int>>, std::unique_ptr<BenchScene>> scenes_;
+    std::map<Key, std::unique_ptr<BenchScene>> scenes_;
 };
 
 std::vector<std::pair<std::string, std::string>> run_header(const BenchOptions& o, ClRuntime& runtime,
@@ -178,7 +200,8 @@ std::vector<std::pair<std::string, std::string>> run_header(const BenchOptions& 
                   o.quick ? " (--quick)" : "");
     add("budget", budget);
     add("scene.synthetic", "every pixel covered, surfaces 3 to 6 units away, normals toward the viewer; "
-                           "one material (shininess 32); Phong, infinite viewer, no depth cue");
+                           "one material (shininess 32, but in the shininess part); Phong, infinite viewer, "
+                           "no depth cue");
     if (bunny) {
         char text[240];
         std::snprintf(text, sizeof text,
@@ -188,6 +211,14 @@ std::vector<std::pair<std::string, std::string>> run_header(const BenchOptions& 
                       100.0 * double(bunny->covered_pixels()) / double(bunny->pixel_count()), bunny->width(),
                       bunny->height());
         add("scene.bunny", text);
+    }
+    if (has_part(o, BenchPart::shininess)) {
+        std::string values;
+        for (double q : o.shininess) values += (values.empty() ? "" : ", ") + format_number(q);
+        add("note.shininess", "the shininess part: the synthetic frame at " + size_text(o.size) + ", L = " +
+                                  std::to_string(o.scaling_lights) + " " + to_string(o.light_kinds.front()) +
+                                  " lights, its material's shininess q = " + values +
+                                  " in turn; every other part's rows have q = 32");
     }
     add("note.shade_s", "OpenCL methods: kernel time from profiling events; cpp-loop and reference: "
                         "wall time of the shade call");
@@ -273,11 +304,13 @@ int run(const BenchOptions& o) {
         runtime, settings, [&](const Measurement& m) { csv.write_row(measurement_row(m)), ++rows; }, &progress);
     for (std::size_t j = 0; j < jobs.size(); ++j) {
         const Job& job = jobs[j];
-        runner.run(scenes.get(job.scene, job.size), job.kind, job.methods, job.lights, to_string(job.part));
+        runner.run(scenes.get(job.scene, job.size, job.shininess), job.kind, job.methods, job.lights,
+                   to_string(job.part));
         const bool needed_later = std::any_of(jobs.begin() + std::ptrdiff_t(j) + 1, jobs.end(), [&](const Job& k) {
-            return k.scene == job.scene && k.size.width == job.size.width && k.size.height == job.size.height;
+            return k.scene == job.scene && k.size.width == job.size.width && k.size.height == job.size.height &&
+                   k.shininess == job.shininess;
         });
-        if (!needed_later) scenes.drop(job.scene, job.size);
+        if (!needed_later) scenes.drop(job.scene, job.size, job.shininess);
     }
     progress.finish();
 

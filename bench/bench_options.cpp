@@ -3,6 +3,7 @@
 
 #include "bench/bench_methods.h"
 #include "cli/cli.h"
+#include "scene/scene.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -45,6 +46,7 @@ const char* to_string(BenchPart part) {
     switch (part) {
     case BenchPart::threads: return "threads";
     case BenchPart::sweep: return "sweep";
+    case BenchPart::shininess: return "shininess";
     case BenchPart::resolution: return "resolution";
     }
     return "sweep";
@@ -74,6 +76,20 @@ FrameSize parse_frame_size(const std::string& text, const std::string& option) {
     throw UsageError(option + " wants WIDTHxHEIGHT with sides from 1 to 16384, e.g. 1920x1080, not '" + text + "'");
 }
 
+std::vector<double> parse_shininess_list(const std::string& text, const std::string& option) {
+    std::vector<double> values;
+    for (const std::string& item : split_list(text)) {
+        char* end = nullptr;
+        const double q = std::strtod(item.c_str(), &end);
+        if (*end != '\0' || !(q >= 0) || q > double(kMaxShininess))
+            throw UsageError(option + " wants shininess values from 0 to " + std::to_string(int(kMaxShininess)) +
+                             " separated by commas, not '" + item + "'");
+        values.push_back(q);
+    }
+    if (values.empty()) throw UsageError(option + " wants shininess values separated by commas, e.g. 1,32,96.078431");
+    return values;
+}
+
 BenchOptions parse_bench_options(const std::vector<std::string>& args, const std::filesystem::path& default_out_dir) {
     BenchOptions o;
     o.out_dir = default_out_dir;
@@ -93,6 +109,7 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
             o.lights = {1, 8};
             o.scaling_lights = 8;
             o.resolutions = {{32, 32}, {64, 64}};
+            o.shininess = {32, 96.078431};  // one whole exponent and one that takes pow
             o.min_repetitions = o.max_repetitions = 1;
             o.point_budget_seconds = 60;
             o.plot = false;
@@ -128,10 +145,11 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
             for (const std::string& p : split_list(value())) {
                 if (p == "threads") o.parts.push_back(BenchPart::threads);
                 else if (p == "sweep") o.parts.push_back(BenchPart::sweep);
+                else if (p == "shininess") o.parts.push_back(BenchPart::shininess);
                 else if (p == "resolution") o.parts.push_back(BenchPart::resolution);
-                else throw UsageError("--parts: '" + p + "' is none of threads, sweep, resolution");
+                else throw UsageError("--parts: '" + p + "' is none of threads, sweep, shininess, resolution");
             }
-            if (o.parts.empty()) throw UsageError("--parts wants threads, sweep and/or resolution");
+            if (o.parts.empty()) throw UsageError("--parts wants threads, sweep, shininess and/or resolution");
         } else if (arg == "--size") {
             o.size = parse_frame_size(value(), arg);
         } else if (arg == "--max-lights") {
@@ -142,6 +160,8 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
             o.resolutions.clear();
             for (const std::string& r : split_list(value())) o.resolutions.push_back(parse_frame_size(r, arg));
             if (o.resolutions.empty()) throw UsageError("--resolutions wants WxH sizes separated by commas");
+        } else if (arg == "--shininess") {
+            o.shininess = parse_shininess_list(value(), arg);
         } else if (arg == "--point-budget") {
             o.point_budget_seconds = parse_positive(value(), arg);
         } else if (arg == "--reference-budget") {
@@ -185,17 +205,20 @@ std::string bench_usage() {
            "time left. Points predicted to exceed the point budget are skipped, and the CSV says why.\n"
            "\n"
            "options:\n"
-           "  --quick           every method once on a 64x64 frame, L = 1 and 8, no charts (seconds)\n"
+           "  --quick           every method once on a 64x64 frame, L = 1 and 8, shininess 32 and\n"
+           "                    96.078431, no charts (seconds)\n"
            "  --methods A,B     only these methods:\n" +
            methods +
            "  --lights K,...    light kinds: point, directional, spot (default all; the scaling\n"
            "                    parts use the first)\n"
            "  --scenes S,...    synthetic (fully covered G-buffer), bunny (default both)\n"
-           "  --parts P,...     threads (1 vs all PoCL threads), sweep (against L), resolution\n"
-           "                    (default all)\n"
+           "  --parts P,...     threads (1 vs all PoCL threads), sweep (against L), shininess\n"
+           "                    (against the material's exponent q), resolution (default all)\n"
            "  --size WxH        the sweep's frame (default 1920x1080)\n"
            "  --max-lights N    sweep L = 1, 2, 4, ... up to N (default 65536)\n"
-           "  --scaling-lights N  L of the threads and resolution parts (default 64)\n"
+           "  --scaling-lights N  L of the threads, shininess and resolution parts (default 64)\n"
+           "  --shininess Q,...  q of the shininess part, 0 to 1000 (default 1,8,32,96.078431,\n"
+           "                    128,300; every other part uses 32)\n"
            "  --resolutions WxH,...  frames of the resolution part (default 640x480,1280x720,\n"
            "                    1920x1080,3840x2160)\n"
            "  --point-budget S  seconds one measurement may take, warm-up and repetitions (default 9)\n"

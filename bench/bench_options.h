@@ -15,8 +15,9 @@ struct FrameSize {
 };
 
 // The parts of one run, in the order they run: one PoCL thread against two first (it starts
-// a child process), then the sweep over the number of lights, then the frame sizes.
-enum class BenchPart { threads, sweep, resolution };
+// a child process), then the sweep over the number of lights, then the material's shininess,
+// then the frame sizes.
+enum class BenchPart { threads, sweep, shininess, resolution };
 
 const char* to_string(BenchPart part);
 
@@ -31,13 +32,17 @@ struct BenchOptions {
     std::vector<std::string> methods;    // empty: every method (see bench/bench_methods.h)
     std::vector<LightKind> light_kinds{LightKind::point, LightKind::directional, LightKind::spot};
     std::vector<std::string> scenes{"synthetic", "bunny"};
-    std::vector<BenchPart> parts{BenchPart::threads, BenchPart::sweep, BenchPart::resolution};
+    std::vector<BenchPart> parts{BenchPart::threads, BenchPart::sweep, BenchPart::shininess, BenchPart::resolution};
     FrameSize size{1920, 1080};                     // the sweep's frame
     std::vector<int> lights = light_counts(65536);  // the sweep's light counts
     // Lights of the scaling parts (resolution, threads): enough that every method's cost is
     // mostly its light loop, few enough that the slower methods still fit the budget.
     int scaling_lights = 64;
     std::vector<FrameSize> resolutions{{640, 480}, {1280, 720}, {1920, 1080}, {3840, 2160}};
+    // The shininess part's exponents q, on the synthetic frame at `size` with `scaling_lights`
+    // point lights: the exact kernel squares for whole q (dearer with log2 q, and on 1 − s
+    // above 32) and takes the library pow otherwise, as for the 96.078431 Blender writes.
+    std::vector<double> shininess{1, 8, 32, 96.078431, 128, 300};
     // Seconds one measurement may take, warm-up and repetitions together; a point predicted
     // to cost more is skipped, the results say so, and the method's sweep ends there.
     double point_budget_seconds = 9.0;
@@ -53,7 +58,7 @@ struct BenchOptions {
 };
 
 // Parses argv[1..]; `default_out_dir` is used when --out is not given. --quick changes the
-// defaults (a 64×64 frame, L ∈ {1, 8}, one repetition, no charts), and options after it still
+// defaults (a 64×64 frame, L ∈ {1, 8}, q ∈ {32, 96.078431}, one repetition, no charts), and options after it still
 // apply. Throws UsageError (cli/cli.h) naming the option and what it wants.
 BenchOptions parse_bench_options(const std::vector<std::string>& args, const std::filesystem::path& default_out_dir);
 
@@ -62,5 +67,9 @@ std::string bench_usage();
 
 // "1920x1080" → {1920, 1080}; throws UsageError naming `option` for anything else.
 FrameSize parse_frame_size(const std::string& text, const std::string& option);
+
+// "1,8,96.078431" → {1, 8, 96.078431}: shininess values from 0 to kMaxShininess, as a scene
+// file may hold them; throws UsageError naming `option` for anything else.
+std::vector<double> parse_shininess_list(const std::string& text, const std::string& option);
 
 }  // namespace phongcl::bench

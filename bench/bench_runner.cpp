@@ -3,6 +3,7 @@
 
 #include "bench/accuracy.h"
 #include "bench/ceilings.h"
+#include "bench/csv_writer.h"
 #include "bench/pixel_sample.h"
 #include "bench/statistics.h"
 #include "gbuffer/shading_points.h"
@@ -155,6 +156,7 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
                         : method.runs_on_opencl               ? settings_.opencl_threads
                                                               : settings_.host_threads;
             m.part = part;
+            m.shininess = scene.shininess();
             m.fma_peak_gflops_now = fma_now;
             return m;
         };
@@ -162,8 +164,8 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
             sink_(m);
             if (progress_)
                 progress_->advance(planned_seconds(settings_, method, pixels, light_count),
-                                   scene.name() + " " + to_string(kind) + " L=" + std::to_string(light_count) + " " +
-                                       method.name + ": " + what);
+                                   scene.name() + " " + to_string(kind) + " L=" + std::to_string(light_count) +
+                                       " q=" + format_number(scene.shininess()) + " " + method.name + ": " + what);
         };
 
         std::vector<const Method*> pending;

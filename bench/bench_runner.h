@@ -1,6 +1,6 @@
 // Benchmarks, the runner: times every method at each point, within a budget, against the reference.
 //
-// One point is (scene, light kind, L, frame size). At each point the runner
+// One point is (scene, light kind, L, frame size, the scene's shininess). At each point the runner
 //  1. shades a random sample of the frame's pixels with the double reference, its size chosen
 //     so the reference keeps to its budget (bench/pixel_sample.h), and reports the reference's
 //     time scaled to the whole frame;

@@ -31,12 +31,12 @@ std::size_t count_covered(const GBuffer& g) {
 
 }  // namespace
 
-Material bench_material() {
+Material bench_material(double shininess) {
     Material m;
     m.diffuse = {0.75f, 0.6f, 0.45f};
     m.ambient = 0.5f * m.diffuse;
     m.specular = glm::vec3(0.5f);
-    m.shininess = 32.0f;
+    m.shininess = float(shininess);
     return m;
 }
 
@@ -60,13 +60,14 @@ std::size_t BenchScene::vertex_count() const {
     return n;
 }
 
-std::unique_ptr<BenchScene> BenchScene::synthetic(FrameSize size) {
+std::unique_ptr<BenchScene> BenchScene::synthetic(FrameSize size, double shininess) {
     std::unique_ptr<BenchScene> s(new BenchScene);
     s->name_ = "synthetic";
+    s->shininess_ = shininess;
     s->gbuffer_ = make_synthetic_gbuffer(size.width, size.height, 1, kBenchSeed);
     s->covered_ = count_covered(s->gbuffer_);
     s->inputs_ = make_synthetic_inputs(LightKind::point, 0, 1, kBenchSeed);
-    s->inputs_.materials = {bench_material()};
+    s->inputs_.materials = {bench_material(shininess)};
     s->inputs_.background = kBackground;
     return s;
 }

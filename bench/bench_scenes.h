@@ -23,10 +23,14 @@ namespace phongcl::bench {
 // One seed for every G-buffer, light set and pixel sample, so a rerun measures the same work.
 inline constexpr std::uint64_t kBenchSeed = 20240601;
 
-// What both scenes' surfaces are made of: one material, a whole shininess of 32 (the exact
-// power is then 5 squarings), no emission. One material keeps the kernels on their
+// The shininess of the sweep and of every part but the shininess part: a whole 32, for which
+// the exact kernel's power is 5 squarings.
+inline constexpr double kBenchShininess = 32.0;
+
+// What both scenes' surfaces are made of: one material with shininess q (kBenchShininess but
+// in the shininess part), no emission. One material keeps the kernels on their
 // neighbouring-pixels-share-a-material path, as a real object does.
-Material bench_material();
+Material bench_material(double shininess = kBenchShininess);
 
 class BenchScene {
 public:
@@ -35,6 +39,8 @@ public:
     int height() const { return gbuffer_.height; }
     std::size_t pixel_count() const { return gbuffer_.pixel_count(); }
     std::size_t covered_pixels() const { return covered_; }
+    // Its material's shininess q as it was asked for (the material holds it as a float).
+    double shininess() const { return shininess_; }
 
     // The frame's G-buffer: made for the synthetic scene, rasterized once for the bunny.
     const GBuffer& gbuffer() const { return gbuffer_; }
@@ -50,8 +56,9 @@ public:
     std::size_t triangle_count() const;
     std::size_t vertex_count() const;
 
-    // Fully covered: every pixel a surface between 3 and 6 units away (make_synthetic_gbuffer).
-    static std::unique_ptr<BenchScene> synthetic(FrameSize size);
+    // Fully covered: every pixel a surface between 3 and 6 units away (make_synthetic_gbuffer),
+    // of bench_material(shininess). The G-buffer does not depend on the shininess.
+    static std::unique_ptr<BenchScene> synthetic(FrameSize size, double shininess = kBenchShininess);
     // The Stanford bunny, centered where the synthetic surfaces are and scaled so that its
     // body fills most of the frame (its ears and sides cut by the frame's edges).
     static std::unique_ptr<BenchScene> bunny(FrameSize size, const std::filesystem::path& mesh_file);
@@ -62,6 +69,7 @@ private:
     std::string name_;
     GBuffer gbuffer_;
     std::size_t covered_ = 0;
+    double shininess_ = kBenchShininess;
     ShadingInputs inputs_;  // everything but the lights
     Scene scene_;
     std::vector<Mesh> meshes_;

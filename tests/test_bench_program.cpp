@@ -81,10 +81,13 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(defaults.out_dir == "/tmp/default-out");
     CHECK(defaults.methods.empty());
     CHECK(defaults.plot);
+    CHECK(defaults.shininess == std::vector<double>{1, 8, 32, 96.078431, 128, 300});
+    CHECK(std::count(defaults.parts.begin(), defaults.parts.end(), BenchPart::shininess) == 1);
 
     const BenchOptions quick = parse({"--quick", "--lights", "spot", "--size", "32x16", "--out", "/tmp/q"});
     CHECK(quick.quick);
     CHECK(quick.lights == std::vector<int>{1, 8});
+    CHECK(quick.shininess == std::vector<double>{32, 96.078431});
     CHECK(quick.min_repetitions == 1);
     CHECK(quick.max_repetitions == 1);
     CHECK_FALSE(quick.plot);
@@ -101,6 +104,11 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(part.max_repetitions == 5);
     CHECK(part.lights.back() == 4096);
     CHECK(part.point_budget_seconds == 2.5);
+
+    const BenchOptions shininess = parse({"--parts", "shininess", "--shininess", "0,2.5,1000"});
+    CHECK(shininess.parts == std::vector<BenchPart>{BenchPart::shininess});
+    CHECK(shininess.shininess == std::vector<double>{0, 2.5, 1000});
+    CHECK(std::string(to_string(BenchPart::shininess)) == "shininess");
 }
 
 TEST_CASE("benchmark options: a bad value names its option and what it wants", "[bench]") {
@@ -114,6 +122,12 @@ TEST_CASE("benchmark options: a bad value names its option and what it wants", "
     CHECK_THROWS_WITH(parse({"--repetitions", "5-2"}), Catch::Contains("--repetitions"));
     CHECK_THROWS_WITH(parse({"--csv", "a/b.csv"}), Catch::Contains("--csv"));
     CHECK_THROWS_WITH(parse({"--max-lights"}), Catch::Contains("--max-lights needs a value"));
+    // The scene format's range: 0 to kMaxShininess.
+    CHECK_THROWS_WITH(parse({"--shininess", "32,1000.5"}), Catch::Contains("--shininess") && Catch::Contains("1000.5"));
+    CHECK_THROWS_WITH(parse({"--shininess", "-1"}), Catch::Contains("--shininess") && Catch::Contains("'-1'"));
+    CHECK_THROWS_WITH(parse({"--shininess", "8,shiny"}), Catch::Contains("'shiny'"));
+    CHECK_THROWS_WITH(parse({"--shininess", "nan"}), Catch::Contains("--shininess"));
+    CHECK_THROWS_WITH(parse({"--shininess", ","}), Catch::Contains("--shininess"));
     CHECK_THROWS_WITH(parse({"--fast"}), Catch::Contains("unknown option --fast"));
 }
 
@@ -185,13 +199,47 @@ TEST_CASE("the runner measures every method on a small frame, the kernels within
         CHECK(m.accuracy->max_abs_error <= std::ldexp(1.0, -16));
     }
 
-    for (const Measurement& m : rows) CHECK(m.part == "sweep");
+    for (const Measurement& m : rows) {
+        CHECK(m.part == "sweep");
+        CHECK(m.shininess == kBenchShininess);
+    }
 
     // Another part measures the same point again, within its own minutes, and says so.
     runner.run(*scene, LightKind::point, {&method_named("opencl-exact")}, {4}, "resolution");
     REQUIRE(rows.size() == 2 * (all_methods().size() - 2) + 1);
     CHECK(rows.back().part == "resolution");
     CHECK(rows.back().measured());
+}
+
+TEST_CASE("a scene of another shininess lights with it, and its rows say which, the kernels within 2^-16", "[bench]") {
+    const std::unique_ptr<BenchScene> scene = BenchScene::synthetic({32, 16}, 96.078431);
+    CHECK(scene->shininess() == 96.078431);
+    const ShadingInputs inputs = scene->inputs(LightKind::point, 4);
+    REQUIRE(inputs.materials.size() == 1);
+    CHECK(inputs.materials[0].shininess == 96.078431f);
+    // The same frame as at the sweep's shininess: only the material differs.
+    const std::unique_ptr<BenchScene> sweep = BenchScene::synthetic({32, 16});
+    CHECK(scene->gbuffer().normal_x == sweep->gbuffer().normal_x);
+
+    RunnerSettings settings;
+    settings.min_repetitions = settings.max_repetitions = 1;
+    settings.point_budget_seconds = 60;
+    std::vector<Measurement> rows;
+    BenchRunner runner(default_runtime(), settings, [&](const Measurement& m) { rows.push_back(m); });
+    runner.run(*scene, LightKind::point, {&method_named("opencl-exact"), &method_named("cpp-loop"),
+                                          &method_named("reference")},
+               {4}, "shininess");
+    REQUIRE(rows.size() == 3);
+    for (const Measurement& m : rows) {
+        INFO(m.method << ": " << m.note);
+        REQUIRE(m.measured());
+        CHECK(m.shininess == 96.078431);
+        CHECK(m.part == "shininess");
+        CHECK(measurement_row(m)[column(measurement_columns(), "shininess")] == "96.078431");
+        if (m.method == "reference") continue;
+        REQUIRE(m.accuracy);
+        CHECK(m.accuracy->max_abs_error <= std::ldexp(1.0, -16));
+    }
 }
 
 TEST_CASE("a point over the budget is reported with its reason, and so is every larger L", "[bench]") {
@@ -240,13 +288,36 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
 
     const std::size_t method = column(csv.columns, "method"), rate = column(csv.columns, "pixel_lights_per_s"),
                       scene = column(csv.columns, "scene"), threads = column(csv.columns, "threads"),
-                      rmse = column(csv.columns, "rmse"), part = column(csv.columns, "part");
+                      rmse = column(csv.columns, "rmse"), part = column(csv.columns, "part"),
+                      shininess = column(csv.columns, "shininess"), max_error = column(csv.columns, "max_abs_error"),
+                      lights = column(csv.columns, "lights"), width = column(csv.columns, "width"),
+                      kind = column(csv.columns, "light_kind");
     std::set<std::string> measured, scenes, parts, thread_counts;
+    std::multiset<std::pair<std::string, std::string>> shininess_points;  // (method, q) of the shininess part
     for (const auto& row : csv.rows) {
-        INFO(row[method] << " on " << row[scene]);
+        INFO(row[method] << " on " << row[scene] << ", part " << row[part] << ", q = " << row[shininess]);
         const double r = std::atof(row[rate].c_str());
         REQUIRE(std::isfinite(r));
         REQUIRE(r > 0);  // --quick measures every point: nothing is over its budget
+        const double q = std::atof(row[shininess].c_str());
+        REQUIRE(std::isfinite(q));
+        REQUIRE(q > 0);
+        if (row[part] == "shininess") {
+            shininess_points.insert({row[method], row[shininess]});
+            CHECK(row[scene] == "synthetic");
+            CHECK(row[kind] == "point");
+            CHECK(row[lights] == "8");   // --quick's scaling lights
+            CHECK(row[width] == "64");   // --quick's frame
+            if (row[method] != "reference") {
+                const double e = std::atof(row[max_error].c_str());
+                REQUIRE_FALSE(row[max_error].empty());
+                CHECK(std::isfinite(e));
+                CHECK(e >= 0);
+                CHECK(e <= std::ldexp(1.0, -16));
+            }
+        } else {
+            CHECK(q == kBenchShininess);
+        }
         measured.insert(row[method]);
         scenes.insert(row[scene]);
         parts.insert(row[part]);
@@ -258,7 +329,14 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
         CHECK(measured.count(m.name) == 1);
     }
     CHECK(scenes == std::set<std::string>{"bunny", "synthetic"});
-    CHECK(parts == std::set<std::string>{"threads", "sweep", "resolution"});
+    CHECK(parts == std::set<std::string>{"threads", "sweep", "shininess", "resolution"});
+    // Every per-pixel method and the reference at each of --quick's two q, once; Gouraud and
+    // flat need a mesh, which the synthetic frame has not.
+    std::multiset<std::pair<std::string, std::string>> expected;
+    for (const Method& m : all_methods())
+        if (!m.needs_mesh())
+            for (const char* q : {"32", "96.078431"}) expected.insert({m.name, q});
+    CHECK(shininess_points == expected);
     if (default_runtime().description().compute_units > 1) CHECK(thread_counts.count("1") == 1);
 }
 
