@@ -310,19 +310,25 @@ void BenchRunner::run(const BenchScene& scene, LightKind kind, const std::vector
             const GBuffer* points = method.kind == MethodKind::per_vertex ? &vertices->points
                                     : method.kind == MethodKind::per_face ? &faces->points
                                                                           : nullptr;
-            double predicted;
             std::string predicted_from;
-            if (points) {
-                const GBuffer probe = row_prefix(*points, probe_pixels(light_count, points->pixel_count()));
-                predicted = probe_seconds(shader, probe, kPointColors) * double(points->pixel_count()) /
-                            double(probe.pixel_count());
-                predicted_from = "a probe of " + std::to_string(probe.pixel_count()) + " points";
-            } else {
+            auto probe_prediction = [&] {
+                if (points) {
+                    const GBuffer probe = row_prefix(*points, probe_pixels(light_count, points->pixel_count()));
+                    predicted_from = "a probe of " + std::to_string(probe.pixel_count()) + " points";
+                    return probe_seconds(shader, probe, kPointColors) * double(points->pixel_count()) /
+                           double(probe.pixel_count());
+                }
                 const PixelSample probe = sampler.sample(probe_pixels(light_count, pixels));
-                predicted = probe_seconds(shader, probe.gbuffer, kFrameRequest) * double(pixels) /
-                            double(probe.indices.size());
                 predicted_from = "a probe of " + std::to_string(probe.indices.size()) + " pixels";
-            }
+                return probe_seconds(shader, probe.gbuffer, kFrameRequest) * double(pixels) /
+                       double(probe.indices.size());
+            };
+            double predicted = probe_prediction();
+            // A probe run takes a millisecond or less, and on a shared machine one preemption of a
+            // host loop's threads makes it look ten times dearer: before a first point is skipped
+            // on a probe's word, a second probe is asked.
+            if (state.last_lights == 0 && settings_.min_repetitions * predicted > budget)
+                predicted = std::min(predicted, probe_prediction());
             if (state.last_lights > 0) {
                 predicted = state.last_wall * double(light_count) / double(state.last_lights);
                 predicted_from = "L = " + std::to_string(state.last_lights) + " (cost linear in L)";
