@@ -18,6 +18,9 @@ Charts, each drawn only when the CSV holds what it needs, so a partial run still
   frame_time_<scene>_<kind>.png    end-to-end frame time against L, where frames were timed
   scaling_resolution_<scene>_<kind>.png   throughput against pixels per frame
   scaling_threads_<scene>_<kind>.png      throughput at each thread count, per method
+  shininess_throughput.png         pixel-lights/s against the material's shininess q, log-log,
+                                   one line per method, q that are not whole numbers marked
+  shininess_error.png              error (log) against q, one line per method
 
 Runs on Debian's python3-matplotlib (and the numpy it brings); hence /usr/bin/python3.
 """
@@ -365,6 +368,93 @@ def plot_thread_scaling(rows, scene, kind, colors, out_dir, written):
     save(fig, out_dir, f"scaling_threads_{scene}_{kind}.png", written)
 
 
+def shininess_rows(rows):
+    """The shininess part's rows at its most common point (scene, kind, L, frame size), each
+    method at its most threads; [] when the file has no such part (older files have none)."""
+    rows = [r for r in rows if r.get("part") == "shininess" and r.get("shininess") is not None]
+    if not rows:
+        return []
+    point = most_common((r["scene"], r["light_kind"], r["lights"], r["width"], r["height"]) for r in rows)
+    rows = [r for r in rows if (r["scene"], r["light_kind"], r["lights"], r["width"], r["height"]) == point]
+    most_threads = {}
+    for r in rows:
+        most_threads[r["method"]] = max(most_threads.get(r["method"], 0), r["threads"])
+    return [r for r in rows if r["threads"] == most_threads[r["method"]]]
+
+
+def shininess_axis(ax, rows):
+    """A log x axis with the measured q as its ticks; q = 0, which a log axis cannot show, is
+    drawn at half the smallest other q and labelled 0. Returns the function placing a q."""
+    values = sorted({r["shininess"] for r in rows})
+    positive = [q for q in values if q > 0]
+    zero_at = positive[0] / 2 if positive else 0.5
+
+    def at(q):
+        return q if q > 0 else zero_at
+
+    ax.set_xscale("log")
+    ax.set_xticks([at(q) for q in values])
+    ax.set_xticklabels([f"{q:g}" + ("" if q.is_integer() else "*") for q in values], fontsize=8)
+    ax.minorticks_off()
+    # The q that are not whole numbers: the exact kernel's squaring does not apply there.
+    for q in values:
+        if not q.is_integer():
+            ax.axvline(at(q), color="gray", linestyle=":", linewidth=1, zorder=1)
+    ax.set_xlabel("material shininess q (log; * and hollow markers: not a whole number)")
+    return at
+
+
+def plot_shininess_lines(rows, value, colors, ax, at):
+    """One line per method through its q, whole q filled, the others hollow."""
+    by_method = collections.defaultdict(list)
+    for r in rows:
+        if value(r) is not None:
+            by_method[r["method"]].append(r)
+    for method in sorted(by_method):
+        points = sorted(by_method[method], key=lambda r: r["shininess"])
+        xs = [at(r["shininess"]) for r in points]
+        ys = [value(r) for r in points]
+        ax.plot(xs, ys, color=colors[method], label=method, zorder=2)
+        for x, y, r in zip(xs, ys, points):
+            whole = r["shininess"].is_integer()
+            ax.scatter([x], [y], s=30, zorder=3, color=colors[method] if whole else "white",
+                       edgecolors=colors[method], linewidths=1.5)
+    return bool(by_method)
+
+
+def plot_shininess(header, rows, metric, colors, out_dir, written):
+    rows = shininess_rows(rows)
+    if not rows:
+        return
+    scene, kind, lights = rows[0]["scene"], rows[0]["light_kind"], rows[0]["lights"]
+    width, height = rows[0]["width"], rows[0]["height"]
+
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    at = shininess_axis(ax, rows)
+    plot_shininess_lines(rows, lambda r: r["pixel_lights_per_s"], colors, ax, at)
+    ax.set_yscale("log")
+    ax.set_ylabel("pixel-lights per second (median)")
+    ax.set_title(f"Shading throughput against shininess, L = {lights} {kind} lights, {scene} {width}×{height}\n"
+                 f"{machine_caption(header)}", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out_dir, "shininess_throughput.png", written)
+
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    at = shininess_axis(ax, rows)
+    drawn = plot_shininess_lines(rows, lambda r: None if r.get(metric) is None else max(r[metric], EXACT_FLOOR),
+                                 colors, ax, at)
+    if not drawn:
+        plt.close(fig)
+        return
+    ax.set_yscale("log")
+    ax.set_ylabel(f"{ERROR_METRICS[metric]} against the double reference (exact: {EXACT_FLOOR:g})")
+    ax.set_title(f"Error against shininess, L = {lights} {kind} lights, {scene} {width}×{height}", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out_dir, "shininess_error.png", written)
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description="Draw the benchmark charts from a results CSV.")
     parser.add_argument("results", help="the CSV the benchmark program wrote")
@@ -404,6 +494,8 @@ def main(argv):
         plot_frame_time(sweep, scene, kind, colors, args.out, written)
         plot_resolution_scaling(part_rows(group, "resolution"), scene, kind, colors, args.out, written)
         plot_thread_scaling(part_rows(group, "threads"), scene, kind, colors, args.out, written)
+    plot_shininess(header, [r for r in rows if (not args.scene or r["scene"] == args.scene) and
+                            (not args.kind or r["light_kind"] == args.kind)], args.error, colors, args.out, written)
     if not written:
         print(f"plot.py: {args.results}: no rows match the scene and kind asked for", file=sys.stderr)
         return 1

@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -99,6 +100,95 @@ TEST_CASE("plot.py draws throughput, error-against-speed and scaling charts from
         INFO(name);
         CHECK(nonempty_png(charts / name));
     }
+    // No row of a shininess part: no shininess charts.
+    CHECK_FALSE(fs::exists(charts / "shininess_throughput.png"));
+    CHECK_FALSE(fs::exists(charts / "shininess_error.png"));
+}
+
+TEST_CASE("plot.py charts throughput and error against the shininess part's q, whole or not", "[bench]") {
+    testing::TempFolder folder;
+    std::ostringstream out;
+    CsvWriter csv(out, header_entries(MachineDescription{}), measurement_columns());
+    auto add = [&](const std::string& method, double q, const std::string& part) {
+        Measurement m;
+        m.scene = "synthetic";
+        m.method = method;
+        m.light_kind = "point";
+        m.lights = 64;
+        m.width = 320;
+        m.height = 240;
+        m.threads = method == "reference" ? 1 : 2;
+        m.shininess = q;
+        m.part = part;
+        // Made up: dearer with log2 q, and four times dearer where q is no whole number.
+        const double seconds = 1e-3 * (1 + std::log2(q + 1)) * (q == std::floor(q) ? 1 : 4);
+        m.shade_seconds = summarize({seconds, seconds * 1.1});
+        if (method != "reference") {
+            AccuracyMetrics a;
+            a.max_abs_error = method == "cpp-loop" ? 1e-6 * (1 + q / 100) : 0.0;  // 0: drawn as exact
+            m.accuracy = a;
+        }
+        csv.write_row(measurement_row(m));
+    };
+    for (const std::string method : {"reference", "opencl-exact", "cpp-loop"}) {
+        for (double q : {0.0, 1.0, 32.0, 96.078431, 300.0}) add(method, q, "shininess");
+        for (int lights : {1, 4}) {
+            Measurement m;  // a sweep row beside them, which the shininess charts leave out
+            m.scene = "synthetic";
+            m.method = method;
+            m.light_kind = "point";
+            m.lights = lights;
+            m.width = 320;
+            m.height = 240;
+            m.threads = 2;
+            m.shininess = 32;
+            m.part = "sweep";
+            m.shade_seconds = summarize({1e-3 * lights});
+            csv.write_row(measurement_row(m));
+        }
+    }
+    const fs::path file = folder.write("shininess.csv", out.str());
+    const fs::path charts = folder.path / "charts";
+    REQUIRE(run_plot(file, charts) == 0);
+    CHECK(nonempty_png(charts / "shininess_throughput.png"));
+    CHECK(nonempty_png(charts / "shininess_error.png"));
+    CHECK(nonempty_png(charts / "throughput_synthetic_point.png"));
+
+    // Only the reference, which has no error: its throughput, and no error chart.
+    std::ostringstream reference_only;
+    CsvWriter one(reference_only, header_entries(MachineDescription{}), measurement_columns());
+    for (double q : {8.0, 96.078431}) {
+        Measurement m;
+        m.scene = "synthetic";
+        m.method = "reference";
+        m.light_kind = "point";
+        m.lights = 64;
+        m.width = 320;
+        m.height = 240;
+        m.threads = 1;
+        m.shininess = q;
+        m.part = "shininess";
+        m.shade_seconds = summarize({0.5});
+        one.write_row(measurement_row(m));
+    }
+    const fs::path reference_file = folder.write("reference.csv", reference_only.str());
+    REQUIRE(run_plot(reference_file, folder.path / "reference") == 0);
+    CHECK(nonempty_png(folder.path / "reference" / "shininess_throughput.png"));
+    CHECK_FALSE(fs::exists(folder.path / "reference" / "shininess_error.png"));
+}
+
+TEST_CASE("plot.py reads a results file from before the part and shininess columns", "[bench]") {
+    testing::TempFolder folder;
+    const fs::path file = folder.write("old.csv",
+                                       "# cpu_model = Old CPU\n"
+                                       "scene,method,light_kind,lights,width,height,threads,shade_s_median,"
+                                       "pixel_lights_per_s\n"
+                                       "synthetic,opencl-exact,point,1,100,100,2,0.001,10000000\n"
+                                       "synthetic,opencl-exact,point,4,100,100,2,0.002,20000000\n");
+    const fs::path charts = folder.path / "charts";
+    REQUIRE(run_plot(file, charts) == 0);
+    CHECK(nonempty_png(charts / "throughput_synthetic_point.png"));
+    CHECK_FALSE(fs::exists(charts / "shininess_throughput.png"));
 }
 
 TEST_CASE("plot.py draws what it can when methods are missing, and names a bad file", "[bench]") {
