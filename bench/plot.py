@@ -394,7 +394,9 @@ def shininess_axis(ax, rows):
 
     ax.set_xscale("log")
     ax.set_xticks([at(q) for q in values])
-    ax.set_xticklabels([f"{q:g}" + ("" if q.is_integer() else "*") for q in values], fontsize=8)
+    # Four digits and a slant keep neighbours such as 96.078431 and 128 from overlapping.
+    ax.set_xticklabels([f"{q:.4g}" + ("" if q.is_integer() else "*") for q in values], fontsize=8, rotation=30,
+                       ha="right")
     ax.minorticks_off()
     # The q that are not whole numbers: the exact kernel's squaring does not apply there.
     for q in values:
@@ -404,8 +406,9 @@ def shininess_axis(ax, rows):
     return at
 
 
-def plot_shininess_lines(rows, value, colors, ax, at):
-    """One line per method through its q, whole q filled, the others hollow."""
+def plot_shininess_lines(rows, value, colors, ax, at, spread=None):
+    """One line per method through its q, whole q filled, the others hollow; `spread` gives a
+    point's (low, high) for its bar."""
     by_method = collections.defaultdict(list)
     for r in rows:
         if value(r) is not None:
@@ -415,6 +418,11 @@ def plot_shininess_lines(rows, value, colors, ax, at):
         xs = [at(r["shininess"]) for r in points]
         ys = [value(r) for r in points]
         ax.plot(xs, ys, color=colors[method], label=method, zorder=2)
+        if spread:
+            ranges = [spread(r) for r in points]
+            yerr = [[max(0.0, y - lo) for y, (lo, _) in zip(ys, ranges)],
+                    [max(0.0, hi - y) for y, (_, hi) in zip(ys, ranges)]]
+            ax.errorbar(xs, ys, yerr=yerr, fmt="none", ecolor=colors[method], capsize=2, zorder=2)
         for x, y, r in zip(xs, ys, points):
             whole = r["shininess"].is_integer()
             ax.scatter([x], [y], s=30, zorder=3, color=colors[method] if whole else "white",
@@ -431,9 +439,9 @@ def plot_shininess(header, rows, metric, colors, out_dir, written):
 
     fig, ax = plt.subplots(figsize=(8, 5.5))
     at = shininess_axis(ax, rows)
-    plot_shininess_lines(rows, lambda r: r["pixel_lights_per_s"], colors, ax, at)
+    plot_shininess_lines(rows, lambda r: r["pixel_lights_per_s"], colors, ax, at, rate_range)
     ax.set_yscale("log")
-    ax.set_ylabel("pixel-lights per second (median)")
+    ax.set_ylabel("pixel-lights per second (median; bars: min–max)")
     ax.set_title(f"Shading throughput against shininess, L = {lights} {kind} lights, {scene} {width}×{height}\n"
                  f"{machine_caption(header)}", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
