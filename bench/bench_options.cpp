@@ -209,8 +209,8 @@ std::string bench_usage() {
            "                    96.078431, no charts (seconds)\n"
            "  --methods A,B     only these methods:\n" +
            methods +
-           "  --lights K,...    light kinds: point, directional, spot (default all; the scaling\n"
-           "                    parts use the first)\n"
+           "  --lights K,...    light kinds: point, directional, spot (default all; the threads,\n"
+           "                    shininess and resolution parts use the first)\n"
            "  --scenes S,...    synthetic (fully covered G-buffer), bunny (default both)\n"
            "  --parts P,...     threads (1 vs all PoCL threads), sweep (against L), shininess\n"
            "                    (against the material's exponent q), resolution (default all)\n"
