@@ -59,10 +59,11 @@ typedef struct {
 /* The approximate powers of the highlight, x^q for x in [0, 1] (host/shading/power_approximation.h
  * models them in double for the tests and the error bounds; kernels/shade_phong.cl computes them).
  *
- * Table: Mesa's shine table. PHONGCL_POWER_TABLE_INTERVALS + 1 values of x^q at x = i/INTERVALS,
- * then a pad 1 so the lookup at x = 1 reads no further; linear interpolation in between. */
+ * Table: Mesa's shine table, x^q at x = i/INTERVALS for i = 0 ... INTERVALS, linearly
+ * interpolated in between. Stored as PHONGCL_POWER_TABLE_ENTRIES pairs (x_i^q, x_{i+1}^q - x_i^q),
+ * the last with slope 0, so each lookup is one 8-byte read. */
 #define PHONGCL_POWER_TABLE_INTERVALS 255
-#define PHONGCL_POWER_TABLE_ENTRIES (PHONGCL_POWER_TABLE_INTERVALS + 2)
+#define PHONGCL_POWER_TABLE_ENTRIES (PHONGCL_POWER_TABLE_INTERVALS + 1)
 
 /* exp2/log2: x^q = 2^(q log2 x). log2 x = e + log2(1 + t) with x = 2^e (1 + t), 1 + t in
  * [sqrt(1/2), sqrt(2)), and log2(1 + t) = t (C0 + C1 t + ... + C5 t^5): relative error 7.4e-6.

@@ -194,29 +194,29 @@ typedef struct {
     float16 real;      /* q as given */
     int same;          /* every lane has the same material */
     int16 table_start; /* where each lane's material's table starts in `tables` */
-    __global const float* tables;  /* PHONGCL_POWER_TABLE: one table per material */
+    __global const float2* tables;  /* PHONGCL_POWER_TABLE: one table per material */
 } Shininess;
 
 #ifdef PHONGCL_POWER_TABLE
-/* Mesa's shine table: x^q at 256 evenly spaced x, linearly interpolated. Each lane reads two
- * neighbouring entries of its material's table: 32 scalar loads per 16 pixels (or gathers,
- * as LLVM decides), against a few multiplications for an integer q by squaring, so the
- * table only pays where q is not an integer. */
+/* Mesa's shine table: x^q at 256 evenly spaced x, linearly interpolated. Each lane reads its
+ * interval's (value, slope) pair from its material's table: LLVM makes the lane loop
+ * gathers, and a gather costs far more than the few multiplications of an integer q by
+ * squaring, so the table can only pay where q is not an integer. */
 INLINE float16 table_power(float16 x, const Shininess* q) {
     const float16 f = x * (float)PHONGCL_POWER_TABLE_INTERVALS;
-    /* _sat takes NaN to 0 and the min keeps x = 1 at the last interval: no lane reads
-     * outside its table, whatever an unusable lane computed. */
+    /* _sat takes NaN to 0 and the min keeps x = 1 in the last entry: no lane reads outside
+     * its table, whatever an unusable lane computed. */
     const int16 k = min(convert_int16_sat(f), PHONGCL_POWER_TABLE_INTERVALS);
     const float16 fraction = f - convert_float16(k);
     int lane_index[PIXELS_PER_ITEM];
     vstore16(q->table_start + k, 0, lane_index);
-    float below[PIXELS_PER_ITEM], above[PIXELS_PER_ITEM];
+    float value[PIXELS_PER_ITEM], slope[PIXELS_PER_ITEM];
     for (uint lane = 0; lane < PIXELS_PER_ITEM; ++lane) {
-        below[lane] = q->tables[lane_index[lane]];
-        above[lane] = q->tables[lane_index[lane] + 1];
+        const float2 entry = q->tables[lane_index[lane]];
+        value[lane] = entry.x;
+        slope[lane] = entry.y;
     }
-    const float16 low = vload16(0, below);
-    return fma(fraction, vload16(0, above) - low, low);
+    return fma(fraction, vload16(0, slope), vload16(0, value));
 }
 #endif
 
@@ -241,13 +241,16 @@ INLINE float16 exp2_log2_power(float16 x, float16 q) {
     /* y = q log2 x <= 0; below -127 the power is 0 in float anyway, and 2^-127 built from
      * its exponent bits is exactly 0, so the clamp also keeps the bits in range. */
     const float16 y = fmax(q * fma(t, r, e), -127.0f);
-    const float16 n = rint(y);
+    /* n = rint(y) by adding 1.5 * 2^23, which leaves n in the low mantissa bits: two
+     * instructions where PoCL's rint takes about fifteen. */
+    const float16 shifted = y + 0x1.8p23f;
+    const float16 n = shifted - 0x1.8p23f;
     const float16 f = y - n;
     float16 p = fma(f, PHONGCL_EXP2_D4, PHONGCL_EXP2_D3);
     p = fma(p, f, PHONGCL_EXP2_D2);
     p = fma(p, f, PHONGCL_EXP2_D1);
     const float16 two_to_f = fma(p, f, 1.0f);
-    const float16 two_to_n = as_float16((convert_int16(n) + 127) << 23);
+    const float16 two_to_n = as_float16((as_int16(shifted) - (0x4B400000 - 127)) << 23);
     /* x = 0 read as 2^-127 above: 0^q is 0 for q > 0 (and 1 for q = 0, which y = 0 gives) */
     return select(two_to_f * two_to_n, (float16)0.0f, (x == 0.0f) & (q > 0.0f));
 }
@@ -526,7 +529,7 @@ __kernel void shade_phong(__global const float* pos_x, __global const float* pos
                           float4 depth_cue, float4 depth_cue_color, float far_distance,
                           __global float* out_r, __global float* out_g, __global float* out_b,
                           __global float* unclamped_r, __global float* unclamped_g, __global float* unclamped_b,
-                          __global uint* out_rgba8, __global const float* power_tables) {
+                          __global uint* out_rgba8, __global const float2* power_tables) {
     const uint base = (uint)get_global_id(0) * PIXELS_PER_ITEM;
     if (base >= pixel_count) return;
     const uint count = min((uint)PIXELS_PER_ITEM, pixel_count - base);

@@ -202,7 +202,7 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
             plan.power_tables.insert(plan.power_tables.end(), table.begin(), table.end());
         }
     else
-        plan.power_tables = {0.0f};
+        plan.power_tables = {0.0f, 0.0f};
 
     plan.lights_in_constant = plan.lights.size() * sizeof(PhongclLight) <= max_constant_bytes / 2;
     plan.materials_in_constant = plan.materials.size() * sizeof(PhongclMaterial) <= max_constant_bytes / 2;

@@ -18,7 +18,7 @@ double table_lookup(const std::vector<float>& table, double x) {
     const double f = x * kIntervals;
     const int k = std::min(int(f), kIntervals);
     const double fraction = f - k;
-    return double(table[k]) + fraction * (double(table[k + 1]) - double(table[k]));
+    return double(table[2 * k]) + fraction * double(table[2 * k + 1]);
 }
 
 // The kernel's steps, without its float rounding.
@@ -43,9 +43,13 @@ double schlick(double x, double q) { return q == 0.0 ? 1.0 : x / (q - q * x + x)
 }  // namespace
 
 std::vector<float> power_table(double q) {
-    std::vector<float> table(PHONGCL_POWER_TABLE_ENTRIES);
-    for (int i = 0; i <= kIntervals; ++i) table[i] = float(exact_power(double(i) / kIntervals, q));
-    table[kIntervals + 1] = 1.0f;  // read, times 0, by the lookup at x = 1
+    std::vector<float> samples(kIntervals + 1);
+    for (int i = 0; i <= kIntervals; ++i) samples[i] = float(exact_power(double(i) / kIntervals, q));
+    std::vector<float> table(2 * PHONGCL_POWER_TABLE_ENTRIES);
+    for (int i = 0; i <= kIntervals; ++i) {
+        table[2 * i] = samples[i];
+        table[2 * i + 1] = i < kIntervals ? samples[i + 1] - samples[i] : 0.0f;  // x = 1 reads the last
+    }
     return table;
 }
 

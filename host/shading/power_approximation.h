@@ -18,7 +18,8 @@ enum class PowerApproximation {
     schlick,    // Schlick's rational x / (q - q x + x)
 };
 
-// The table the kernel reads for shininess q: PHONGCL_POWER_TABLE_ENTRIES floats.
+// The table the kernel reads for shininess q: PHONGCL_POWER_TABLE_ENTRIES pairs of floats
+// (x^q at the interval's start, the change to its end).
 std::vector<float> power_table(double q);
 
 // x^q as the approximation computes it (in double: what its formula gives without float
