@@ -42,6 +42,7 @@ set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/bench_ceilings.cl
     ${CMAKE_SOURCE_DIR}/kernels/shade_phong.cl
     ${CMAKE_SOURCE_DIR}/kernels/shade_per_pixel.cl
+    ${CMAKE_SOURCE_DIR}/kernels/pack_half_gbuffer.cl
 )
 set(PHONGCL_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
 # A command argument would split the list at its semicolons; $<SEMICOLON> keeps it whole.
@@ -78,6 +79,7 @@ add_library(phongcl_core STATIC
     host/shading/reference_shader.cpp
     host/shading/kernel_plan.cpp
     host/shading/cl_shader.cpp
+    host/shading/half_gbuffer_packer.cpp
     # OpenCL runtime
     host/cl/runtime.cpp
     host/cl/kernel_sources.cpp

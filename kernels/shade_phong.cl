@@ -37,6 +37,7 @@
  *   PHONGCL_LIBRARY_POW                                pow even for integers (benchmarks only)
  *   PHONGCL_ONE_LIGHT_PER_ITERATION                    no interleaving of lights (benchmarks only)
  *   PHONGCL_NO_UNROLL_HINT                             unrolling left to LLVM (benchmarks only)
+ *   PHONGCL_HALF_GBUFFER                               positions and normals stored as half
  */
 
 #ifdef PHONGCL_LIGHTS_IN_CONSTANT
@@ -396,6 +397,23 @@ INLINE float16 load_float16(__global const float* plane, uint base, uint count, 
     return vload16(0, lanes);
 }
 
+/* The six position and normal planes: float, or under PHONGCL_HALF_GBUFFER half, converted
+ * to float on load (vload_half needs no cl_khr_fp16), which halves their bytes. The half
+ * planes come from kernels/pack_half_gbuffer.cl: normals normalized, positions rounded to
+ * nearest, those beyond half's range Inf and so unusable below. */
+#ifdef PHONGCL_HALF_GBUFFER
+#define GBUFFER_PLANE __global const half*
+INLINE float16 load_plane16(GBUFFER_PLANE plane, uint base, uint count, float pad) {
+    if (count == PIXELS_PER_ITEM) return vload_half16(0, plane + base);
+    float lanes[PIXELS_PER_ITEM];
+    for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? vload_half(base + k, plane) : pad;
+    return vload16(0, lanes);
+}
+#else
+#define GBUFFER_PLANE __global const float*
+#define load_plane16 load_float16
+#endif
+
 INLINE uint16 load_uint16(__global const uint* plane, uint base, uint count, uint pad) {
     if (count == PIXELS_PER_ITEM) return vload16(0, plane + base);
     uint lanes[PIXELS_PER_ITEM];
@@ -435,9 +453,9 @@ INLINE uint16 quantize_unorm8(float16 c) {
     return convert_uint16(scaled + 0.5f);
 }
 
-__kernel void shade_phong(__global const float* pos_x, __global const float* pos_y, __global const float* pos_z,
-                          __global const float* normal_x, __global const float* normal_y,
-                          __global const float* normal_z, __global const uint* material_index, uint pixel_count,
+__kernel void shade_phong(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,
+                          GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y,
+                          GBUFFER_PLANE normal_z, __global const uint* material_index, uint pixel_count,
                           LIGHT_SPACE const PhongclLight* lights, uint directional_count, uint point_count,
                           uint spot_count, MATERIAL_SPACE const PhongclMaterial* materials, uint material_count,
                           float4 global_ambient, float4 folded_ambient, float4 background,
@@ -464,12 +482,12 @@ __kernel void shade_phong(__global const float* pos_x, __global const float* pos
     }
 
     /* Lanes past the end are padded as background pixels and never stored. */
-    float16 px = load_float16(pos_x, base, count, 0.0f);
-    float16 py = load_float16(pos_y, base, count, 0.0f);
-    float16 pz = load_float16(pos_z, base, count, 0.0f);
-    float16 nx = load_float16(normal_x, base, count, 0.0f);
-    float16 ny = load_float16(normal_y, base, count, 0.0f);
-    float16 nz = load_float16(normal_z, base, count, 1.0f);
+    float16 px = load_plane16(pos_x, base, count, 0.0f);
+    float16 py = load_plane16(pos_y, base, count, 0.0f);
+    float16 pz = load_plane16(pos_z, base, count, 0.0f);
+    float16 nx = load_plane16(normal_x, base, count, 0.0f);
+    float16 ny = load_plane16(normal_y, base, count, 0.0f);
+    float16 nz = load_plane16(normal_z, base, count, 1.0f);
     const uint16 index = load_uint16(material_index, base, count, PHONGCL_BACKGROUND);
 
     /* The usable-pixel rule of kernels/phongcl_shared.h, on the raw values. Unusable lanes

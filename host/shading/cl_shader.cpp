@@ -1,6 +1,7 @@
 // Stage 4, shading: running the planned kernel over the G-buffer, zero-copy.
 #include "shading/cl_shader.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
@@ -36,6 +37,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
                      ShadedImage& out) {
     out.allocate(gbuffer.width, gbuffer.height, request);
     last_kernel_seconds_ = 0.0;
+    last_packing_seconds_ = 0.0;
     const std::size_t pixels = gbuffer.pixel_count();
     if (pixels > std::numeric_limits<cl_uint>::max() - 64)
         throw std::invalid_argument("ClShader: a G-buffer of more than 2^32 - 64 pixels is not supported");
@@ -65,6 +67,12 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
                                        wrap_output(context, out.blue),          wrap_output(context, out.unclamped_red),
                                        wrap_output(context, out.unclamped_green), wrap_output(context, out.unclamped_blue),
                                        wrap_output(context, out.rgba8)};
+
+    if (plan.half_gbuffer) {
+        if (!packer_) packer_ = std::make_unique<HalfGBufferPacker>(runtime_);
+        packer_->pack(gbuffer);
+        std::copy(packer_->planes().begin(), packer_->planes().end(), inputs_wrapped.begin());
+    }
 
     cl_uint arg = 0;
     for (cl::Buffer& b : inputs_wrapped) kernel.setArg(arg++, b);
@@ -99,6 +107,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     const cl_ulong start = done.getProfilingInfo<CL_PROFILING_COMMAND_START>();
     const cl_ulong end = done.getProfilingInfo<CL_PROFILING_COMMAND_END>();
     last_kernel_seconds_ = double(end - start) * 1e-9;
+    if (plan.half_gbuffer) last_packing_seconds_ = packer_->last_seconds();
 }
 
 }  // namespace phongcl

@@ -3,7 +3,10 @@
 
 #include "cl/runtime.h"
 #include "shading/kernel_plan.h"
+#include "shading/half_gbuffer_packer.h"
 #include "shading/shader.h"
+
+#include <memory>
 
 namespace phongcl {
 
@@ -24,12 +27,19 @@ public:
     // The device time of the last shade()'s kernel, from its profiling events (0 when the
     // G-buffer was empty). Excludes building, buffer setup and synchronization.
     double last_kernel_seconds() const { return last_kernel_seconds_; }
+    // The half_gbuffer variant packs positions and normals to half before shading
+    // (kernels/pack_half_gbuffer.cl): the device time of the last shade()'s packing kernel,
+    // 0 for the other variants. last_kernel_seconds() leaves it out, since a rasterizer could
+    // write half itself; shade()'s wall time includes it.
+    double last_packing_seconds() const { return last_packing_seconds_; }
 
 private:
     ClRuntime& runtime_;
     ClShaderOptions options_;
     std::string last_build_options_;
     double last_kernel_seconds_ = 0.0;
+    double last_packing_seconds_ = 0.0;
+    std::unique_ptr<HalfGBufferPacker> packer_;  // made on the first half_gbuffer shade()
 };
 
 }  // namespace phongcl

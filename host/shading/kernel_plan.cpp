@@ -108,20 +108,22 @@ std::string kernel_variant_name(KernelVariant variant) {
     switch (variant) {
         case KernelVariant::exact: return "exact";
         case KernelVariant::per_pixel: return "per-pixel";
+        case KernelVariant::half_gbuffer: return "half-gbuffer";
     }
     return "unknown";
 }
 
 KernelVariant kernel_variant_from_name(const std::string& name) {
-    for (KernelVariant v : {KernelVariant::exact, KernelVariant::per_pixel})
+    for (KernelVariant v : {KernelVariant::exact, KernelVariant::per_pixel, KernelVariant::half_gbuffer})
         if (kernel_variant_name(v) == name) return v;
-    throw std::invalid_argument("unknown kernel variant '" + name + "' (known: exact, per-pixel)");
+    throw std::invalid_argument("unknown kernel variant '" + name + "' (known: exact, per-pixel, half-gbuffer)");
 }
 
 KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& request,
                                const ClShaderOptions& options, std::size_t max_constant_bytes) {
     KernelPlan plan;
-    const bool vector16 = options.variant == KernelVariant::exact;
+    const bool vector16 = options.variant != KernelVariant::per_pixel;
+    plan.half_gbuffer = options.variant == KernelVariant::half_gbuffer;
     plan.file = vector16 ? "shade_phong.cl" : "shade_per_pixel.cl";
     plan.kernel_name = vector16 ? "shade_phong" : "shade_per_pixel";
     plan.pixels_per_item = vector16 ? 16 : 1;
@@ -221,6 +223,8 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
             if (!specialize || largest(shininess) > kDirectPowerMaxExponent) define(o, "PHONGCL_SPECULAR_T");
         }
     }
+    if (plan.half_gbuffer) define(o, "PHONGCL_HALF_GBUFFER");
+
     if (!options.extra_build_options.empty()) o += " " + options.extra_build_options;
     return plan;
 }

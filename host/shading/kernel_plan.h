@@ -20,6 +20,7 @@ namespace phongcl {
 enum class KernelVariant {
     exact,      // kernels/shade_phong.cl: float, 16 pixels per work-item, exact integer powers
     per_pixel,  // kernels/shade_per_pixel.cl: one pixel per work-item, library pow (the baseline)
+    half_gbuffer,  // the exact kernel reading positions and normals stored as half (16 of 28 bytes a pixel)
 };
 
 std::string kernel_variant_name(KernelVariant variant);
@@ -64,6 +65,8 @@ struct KernelPlan {
     glm::vec4 depth_cue{1.0f, 0.0f, 1.0f, 1.0f};  // s0 = x + y·pos_z held to [z, w]
     glm::vec4 depth_cue_color{0.0f};
     float far_distance = 100.0f;
+    // The six position and normal planes are half, packed by kernels/pack_half_gbuffer.cl.
+    bool half_gbuffer = false;
 };
 
 // max_constant_bytes is the device's CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE.
