@@ -139,6 +139,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_shading_hand_values.cpp
         tests/test_kernel_vs_reference.cpp
         tests/test_kernel_robustness.cpp
+        tests/test_half_gbuffer.cpp
         tests/test_kernel_specialization.cpp
         tests/test_lecture_scenes.cpp
         tests/test_gallery_scenes.cpp
