@@ -20,6 +20,7 @@ namespace phongcl::bench {
 inline const std::vector<KernelVariant> kKernelVariants = {
     KernelVariant::exact,
     KernelVariant::per_pixel,
+    KernelVariant::half_gbuffer,
 };
 
 enum class MethodKind {
