@@ -281,6 +281,25 @@ int main(int argc, char** argv) {
         add_shader_case("exact, point", baseline_lights, scene(baseline_lights, Kind::point), ClShaderOptions{});
         add_shader_case("per-pixel baseline, point", baseline_lights, scene(baseline_lights, Kind::point),
                         options_for_variant(KernelVariant::per_pixel));
+        // Half-precision G-buffer: the shading kernel alone, each paired with the exact kernel at
+        // its L, and the packing kernel that stands for a rasterizer writing half, paired with
+        // the copy kernel.
+        const std::vector<int> half_light_counts = {light_counts.front(), baseline_lights, study};
+        for (int l : half_light_counts)
+            add_shader_case("half G-buffer, point", l, scene(l, Kind::point),
+                            options_for_variant(KernelVariant::half_gbuffer));
+        {
+            auto packing = std::make_shared<ClShader>(runtime, options_for_variant(KernelVariant::half_gbuffer));
+            auto packing_inputs = std::make_shared<ShadingInputs>(scene(1, Kind::point));
+            Case c;
+            c.name = "half G-buffer packing kernel";
+            c.run = [packing, packing_inputs, &gbuffer, &image]() {
+                packing->shade(gbuffer, *packing_inputs, ShadeRequest{}, image);
+                return packing->last_packing_seconds();
+            };
+            c.shader = packing;
+            cases.push_back(std::move(c));
+        }
 
         auto index_of = [&](const std::string& name, int lights) {
             for (std::size_t k = 0; k < cases.size(); ++k)
@@ -300,6 +319,7 @@ int main(int argc, char** argv) {
         }
         cases[index_of("  ... s^32 denormal, denormals kept", study)].baseline =
             index_of("exact, directional, s^32 denormal", study);
+        for (int l : half_light_counts) cases[index_of("half G-buffer, point", l)].baseline = index_of("exact, point", l);
 
         const DeviceDescription& device = runtime.description();
         std::printf("device: %s (%s), %u compute units\n", device.device_name.c_str(), device.version.c_str(),
