@@ -319,7 +319,8 @@ int main(int argc, char** argv) {
         }
         cases[index_of("  ... s^32 denormal, denormals kept", study)].baseline =
             index_of("exact, directional, s^32 denormal", study);
-        for (int l : half_light_counts) cases[index_of("half G-buffer, point", l)].baseline = index_of("exact, point", l);
+        for (int l : half_light_counts)
+            cases[index_of("half G-buffer, point", l)].baseline = index_of("exact, point", l);
 
         const DeviceDescription& device = runtime.description();
         std::printf("device: %s (%s), %u compute units\n", device.device_name.c_str(), device.version.c_str(),

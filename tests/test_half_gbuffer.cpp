@@ -198,12 +198,14 @@ TEST_CASE("Against the reference on the float G-buffer, the half-gbuffer kernel 
         for (std::size_t i = 0; i < gbuffer.pixel_count(); ++i) {
             const glm::dvec3 p(gbuffer.pos_x[i], gbuffer.pos_y[i], gbuffer.pos_z[i]);
             for (const Light& light : inputs.lights)
-                if (!light.is_directional()) r = std::max(r, glm::length(p) / glm::length(glm::dvec3(light.position) - p));
+                if (!light.is_directional())
+                    r = std::max(r, glm::length(p) / glm::length(glm::dvec3(light.position) - p));
         }
         const double u = kHalfRounding;
         std::size_t switching = 0;
         for (std::size_t i = 0; i < gbuffer.pixel_count(); ++i) {
-            const glm::dvec3 n = glm::normalize(glm::dvec3(gbuffer.normal_x[i], gbuffer.normal_y[i], gbuffer.normal_z[i]));
+            const glm::dvec3 n =
+                glm::normalize(glm::dvec3(gbuffer.normal_x[i], gbuffer.normal_y[i], gbuffer.normal_z[i]));
             const glm::dvec3 p(gbuffer.pos_x[i], gbuffer.pos_y[i], gbuffer.pos_z[i]);
             for (const Light& light : inputs.lights) {
                 const glm::dvec3 l = light.is_directional() ? glm::normalize(glm::dvec3(light.position))

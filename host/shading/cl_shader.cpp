@@ -68,6 +68,8 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
                                        wrap_output(context, out.unclamped_green), wrap_output(context, out.unclamped_blue),
                                        wrap_output(context, out.rgba8)};
 
+    // The half variant shades from half copies of the six planes; the float ones, wrapped and
+    // checked above, are what the packing kernel reads.
     if (plan.half_gbuffer) {
         if (!packer_) packer_ = std::make_unique<HalfGBufferPacker>(runtime_);
         packer_->pack(gbuffer);
