@@ -152,7 +152,9 @@ TEST_CASE("pixel samples are nested, sorted, distinct, and hold the frame's own 
     CHECK(gathered.rgba8 == sampled.rgba8);
 }
 
-TEST_CASE("the runner measures every method on a small frame, the kernels within 2^-16 of the reference", "[bench]") {
+TEST_CASE("the runner measures every method on a small frame, the float kernels within 2^-16 of the reference "
+          "and the half G-buffer within 2^-6",
+          "[bench]") {
     const std::unique_ptr<BenchScene> scene = BenchScene::synthetic({48, 16});
     RunnerSettings settings;
     settings.min_repetitions = settings.max_repetitions = 2;
@@ -165,7 +167,7 @@ TEST_CASE("the runner measures every method on a small frame, the kernels within
     for (const Method& m : all_methods()) methods.push_back(&m);
     runner.run(*scene, LightKind::point, methods, {1, 4}, "sweep");
 
-    // Gouraud and flat need a mesh: the synthetic frame has none, so 5 methods × 2 points.
+    // Gouraud and flat need a mesh: the synthetic frame has none, so 6 methods × 2 points.
     REQUIRE(rows.size() == 2 * (all_methods().size() - 2));
     for (const Measurement& m : rows) {
         INFO(m.method << " L = " << m.lights << ": " << m.note);
@@ -182,7 +184,14 @@ TEST_CASE("the runner measures every method on a small frame, the kernels within
         }
         REQUIRE(m.accuracy);
         CHECK(m.accuracy->covered_pixels == 48 * 16);  // the whole frame fits the sample
-        CHECK(m.accuracy->max_abs_error <= std::ldexp(1.0, -16));
+        if (m.method == "opencl-half-gbuffer") {
+            // Half positions and normals: an error of a few 10^-3 at 5 units from the eye
+            // (tests/test_half_gbuffer.cpp bounds it), which the benchmark must measure.
+            CHECK(m.accuracy->max_abs_error > std::ldexp(1.0, -16));
+            CHECK(m.accuracy->max_abs_error <= std::ldexp(1.0, -6));
+        } else {
+            CHECK(m.accuracy->max_abs_error <= std::ldexp(1.0, -16));
+        }
     }
 
     for (const Measurement& m : rows) CHECK(m.part == "sweep");
