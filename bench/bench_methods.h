@@ -23,6 +23,7 @@ inline const std::vector<KernelVariant> kKernelVariants = {
     KernelVariant::power_table,
     KernelVariant::power_exp2_log2,
     KernelVariant::power_schlick,
+    KernelVariant::half_gbuffer,
     KernelVariant::per_pixel,
 };
 

@@ -166,7 +166,38 @@ TEST_CASE("pixel samples are nested, sorted, distinct, and hold the frame's own 
     CHECK(gathered.rgba8 == sampled.rgba8);
 }
 
-TEST_CASE("the runner measures every method on a small frame, the kernels within 2^-16 of the reference", "[bench]") {
+namespace {
+
+// The power a benchmark method's kernel variant uses; exact for every other method.
+PowerApproximation power_approximation_of_method(const std::string& method) {
+    for (KernelVariant variant : kKernelVariants)
+        if (method == "opencl-" + kernel_variant_name(variant)) return power_approximation_of(variant);
+    return PowerApproximation::exact;
+}
+
+// The largest error against the reference a method may show on a benchmark scene at
+// shininess q. The bench lights' Is sum to at most 1.5 and its material's ks is 0.5, so an
+// approximate power adds at most its error bound times 0.75. Half positions and normals
+// err by a few 10^-3 at 5 units from the eye (tests/test_half_gbuffer.cpp bounds it).
+double allowed_error(const std::string& method, double q) {
+    if (method == "opencl-half-gbuffer") return std::ldexp(1.0, -6);
+    const PowerApproximation approximation = power_approximation_of_method(method);
+    if (approximation != PowerApproximation::exact)
+        return 0.75 * largest_power_error(approximation, q) + std::ldexp(1.0, -16);
+    return std::ldexp(1.0, -16);
+}
+
+// Whether the method errs by design, beyond float rounding, on the benchmark scenes.
+bool errs_by_design(const std::string& method) {
+    const PowerApproximation approximation = power_approximation_of_method(method);
+    return method == "opencl-half-gbuffer" || approximation == PowerApproximation::table ||
+           approximation == PowerApproximation::schlick;
+}
+
+}  // namespace
+
+TEST_CASE("the runner measures every method on a small frame, each within its error bound of the reference",
+          "[bench]") {
     const std::unique_ptr<BenchScene> scene = BenchScene::synthetic({48, 16});
     RunnerSettings settings;
     settings.min_repetitions = settings.max_repetitions = 2;
@@ -179,7 +210,7 @@ TEST_CASE("the runner measures every method on a small frame, the kernels within
     for (const Method& m : all_methods()) methods.push_back(&m);
     runner.run(*scene, LightKind::point, methods, {1, 4}, "sweep");
 
-    // Gouraud and flat need a mesh: the synthetic frame has none, so 5 methods × 2 points.
+    // Gouraud and flat need a mesh: the synthetic frame has none, so 6 methods × 2 points.
     REQUIRE(rows.size() == 2 * (all_methods().size() - 2));
     for (const Measurement& m : rows) {
         INFO(m.method << " L = " << m.lights << ": " << m.note);
@@ -196,7 +227,9 @@ TEST_CASE("the runner measures every method on a small frame, the kernels within
         }
         REQUIRE(m.accuracy);
         CHECK(m.accuracy->covered_pixels == 48 * 16);  // the whole frame fits the sample
-        CHECK(m.accuracy->max_abs_error <= std::ldexp(1.0, -16));
+        CHECK(m.accuracy->max_abs_error <= allowed_error(m.method, kBenchShininess));
+        // ... and the benchmark sees the error of the methods that err by design.
+        if (errs_by_design(m.method)) CHECK(m.accuracy->max_abs_error > std::ldexp(1.0, -16));
     }
 
     for (const Measurement& m : rows) {
@@ -313,7 +346,7 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
                 REQUIRE_FALSE(row[max_error].empty());
                 CHECK(std::isfinite(e));
                 CHECK(e >= 0);
-                CHECK(e <= std::ldexp(1.0, -16));
+                CHECK(e <= allowed_error(row[method], q));
             }
         } else {
             CHECK(q == kBenchShininess);

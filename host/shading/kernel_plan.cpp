@@ -107,7 +107,8 @@ void define_power(std::string& options, const std::vector<float>& exponents, con
 const std::vector<KernelVariant>& all_kernel_variants() {
     static const std::vector<KernelVariant> variants = {
         KernelVariant::exact,           KernelVariant::fast_math,     KernelVariant::power_table,
-        KernelVariant::power_exp2_log2, KernelVariant::power_schlick, KernelVariant::per_pixel};
+        KernelVariant::power_exp2_log2, KernelVariant::power_schlick, KernelVariant::half_gbuffer,
+        KernelVariant::per_pixel};
     return variants;
 }
 
@@ -118,6 +119,7 @@ std::string kernel_variant_name(KernelVariant variant) {
         case KernelVariant::power_table: return "power-table";
         case KernelVariant::power_exp2_log2: return "power-exp2-log2";
         case KernelVariant::power_schlick: return "power-schlick";
+        case KernelVariant::half_gbuffer: return "half-gbuffer";
         case KernelVariant::per_pixel: return "per-pixel";
     }
     return "unknown";
@@ -146,6 +148,7 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
     KernelPlan plan;
     const bool vector16 = options.variant != KernelVariant::per_pixel;
     const PowerApproximation approximation = power_approximation_of(options.variant);
+    plan.half_gbuffer = options.variant == KernelVariant::half_gbuffer;
     plan.file = vector16 ? "shade_phong.cl" : "shade_per_pixel.cl";
     plan.kernel_name = vector16 ? "shade_phong" : "shade_per_pixel";
     plan.pixels_per_item = vector16 ? 16 : 1;
@@ -258,6 +261,8 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
             if (!specialize || largest(shininess) > kDirectPowerMaxExponent) define(o, "PHONGCL_SPECULAR_T");
         }
     }
+    if (plan.half_gbuffer) define(o, "PHONGCL_HALF_GBUFFER");
+
     if (!options.extra_build_options.empty()) o += " " + options.extra_build_options;
     return plan;
 }

@@ -23,6 +23,7 @@ enum class KernelVariant {
     power_table,      // the exact kernel with Mesa's shine table for the highlight's power
     power_exp2_log2,  // ... with 2^(q log2 x) by short polynomials
     power_schlick,    // ... with Schlick's rational approximation
+    half_gbuffer,     // the exact kernel reading positions and normals stored as half (16 of 28 bytes a pixel)
     per_pixel,        // kernels/shade_per_pixel.cl: one pixel per work-item, library pow (the baseline)
 };
 
@@ -76,6 +77,8 @@ struct KernelPlan {
     glm::vec4 depth_cue{1.0f, 0.0f, 1.0f, 1.0f};  // s0 = x + y·pos_z held to [z, w]
     glm::vec4 depth_cue_color{0.0f};
     float far_distance = 100.0f;
+    // The six position and normal planes are half, packed by kernels/pack_half_gbuffer.cl.
+    bool half_gbuffer = false;
 };
 
 // max_constant_bytes is the device's CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE.
