@@ -314,6 +314,14 @@ int run(const BenchOptions& o) {
     }
     progress.finish();
 
+    // The ceilings once more: a reading at the start that something else disturbed shows as
+    // a lower one here (plot.py charts the higher).
+    const Ceilings ceilings_end = measure_ceilings(runtime, ceiling_options);
+    csv.write_entry("fma_peak_gflops_end", format_number(ceilings_end.fma.rate));
+    csv.write_entry("bandwidth_gbs_end", format_number(ceilings_end.copy.rate));
+    std::fprintf(stderr, "phongcl_bench: at the end, FMA peak %.0f GFLOP/s, copy bandwidth %.0f GB/s\n",
+                 ceilings_end.fma.rate, ceilings_end.copy.rate);
+
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     csv.write_entry("load_average_end", load_average());
     csv.write_entry("run_seconds", format_number(elapsed));

@@ -103,8 +103,16 @@ def header_float(header, key):
 def method_colors(rows):
     """One color per method, the same in every chart."""
     methods = sorted({r["method"] for r in rows})
-    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    # tab20's ten strong colors first, then their light partners: a dozen methods stay apart.
+    palette = list(plt.get_cmap("tab20").colors)
+    cycle = palette[0::2] + palette[1::2]
     return {m: cycle[i % len(cycle)] for i, m in enumerate(methods)}
+
+
+def line_style(method, colors):
+    """Solid, dashed, dash-dot or dotted by method, so that methods of the same speed, whose
+    lines lie on one another, still show."""
+    return ["-", "--", "-.", ":"][sorted(colors).index(method) % 4]
 
 
 def most_common(values):
@@ -148,9 +156,16 @@ def save(fig, out_dir, name, written):
     written.append(path)
 
 
+def ceiling(header, key):
+    """A ceiling the run measured at its start and, in newer files, again at its end: the
+    higher of the two, since anything else the machine ran meanwhile can only lower it."""
+    values = [v for v in (header_float(header, key), header_float(header, key + "_end")) if v]
+    return max(values) if values else None
+
+
 def machine_caption(header):
     parts = [header.get("cpu_model", "")]
-    peak, bandwidth = header_float(header, "fma_peak_gflops"), header_float(header, "bandwidth_gbs")
+    peak, bandwidth = ceiling(header, "fma_peak_gflops"), ceiling(header, "bandwidth_gbs")
     if peak:
         parts.append(f"FMA peak {peak:.0f} GFLOP/s")
     if bandwidth:
@@ -175,15 +190,16 @@ def plot_throughput(header, rows, scene, kind, colors, out_dir, written):
         # max(0, …): with one repetition the three times are one number, rounded apart in the CSV.
         yerr = [[max(0.0, y - lo) for y, (lo, _) in zip(ys, ranges)],
                 [max(0.0, hi - y) for y, (_, hi) in zip(ys, ranges)]]
-        ax.errorbar(xs, ys, yerr=yerr, marker="o", markersize=4, capsize=2, color=colors[method], label=method)
+        ax.errorbar(xs, ys, yerr=yerr, marker="o", markersize=4, capsize=2, color=colors[method], label=method,
+                    linestyle=line_style(method, colors))
 
     # The roofline: compute-bound at peak / flops, memory-bound at bandwidth · L / bytes. The
     # peak is the median of the short FMA runs taken at each point where the file has them: on
     # a shared machine the cores this process got during the sweep, not at its start.
     now = sorted(r["fma_peak_gflops_now"] for r in rows if r.get("fma_peak_gflops_now"))
-    peak = now[len(now) // 2] if now else header_float(header, "fma_peak_gflops")
+    peak = now[len(now) // 2] if now else ceiling(header, "fma_peak_gflops")
     flops = header_float(header, f"flops_per_pixel_light.{kind}")
-    bandwidth = header_float(header, "bandwidth_gbs")
+    bandwidth = ceiling(header, "bandwidth_gbs")
     bytes_per_pixel = header_float(header, "bytes_per_pixel")
     lo, hi = min(all_lights), max(all_lights)
     xs = [lo * (hi / lo) ** (i / 50) for i in range(51)] if hi > lo else [lo]
@@ -235,10 +251,16 @@ def plot_error_vs_throughput(rows, scene, kind, metric, colors, out_dir, written
         if not points:
             continue
         fig, ax = plt.subplots(figsize=(7, 5))
-        for rate, error, method in points:
+        # Methods of about the same speed and error sit on one spot: each label goes above or
+        # below the ones already placed near it, so they do not print over each other.
+        placed = []
+        for rate, error, method in sorted(points):
             ax.scatter([rate], [error], color=colors[method], s=40, zorder=3)
             label = method + (" (exact)" if error <= EXACT_FLOOR else "")
-            ax.annotate(label, (rate, error), textcoords="offset points", xytext=(5, 4), fontsize=8)
+            near = sum(1 for r, e in placed if abs(math.log(rate / r)) < 0.15 and abs(math.log10(error / e)) < 0.5)
+            placed.append((rate, error))
+            ax.annotate(label, (rate, error), textcoords="offset points", xytext=(5, [4, -11, 15, -22][near % 4]),
+                        fontsize=8)
         front = pareto_front(points)
         if len(front) > 1:
             xs, ys = [p[0] for p in front], [p[1] for p in front]
@@ -269,7 +291,8 @@ def plot_frame_time(rows, scene, kind, colors, out_dir, written):
         low = [1e3 * (r.get("frame_s_min") or r["frame_s_median"]) for r in points]
         high = [1e3 * (r.get("frame_s_max") or r["frame_s_median"]) for r in points]
         yerr = [[max(0.0, y - lo) for y, lo in zip(ys, low)], [max(0.0, hi - y) for y, hi in zip(ys, high)]]
-        ax.errorbar(xs, ys, yerr=yerr, marker="o", markersize=4, capsize=2, color=colors[method], label=method)
+        ax.errorbar(xs, ys, yerr=yerr, marker="o", markersize=4, capsize=2, color=colors[method], label=method,
+                    linestyle=line_style(method, colors))
     ax.set_xscale("log", base=2)
     ax.set_yscale("log")
     width, height = rows[0]["width"], rows[0]["height"]
@@ -417,7 +440,7 @@ def plot_shininess_lines(rows, value, colors, ax, at, spread=None):
         points = sorted(by_method[method], key=lambda r: r["shininess"])
         xs = [at(r["shininess"]) for r in points]
         ys = [value(r) for r in points]
-        ax.plot(xs, ys, color=colors[method], label=method, zorder=2)
+        ax.plot(xs, ys, color=colors[method], label=method, zorder=2, linestyle=line_style(method, colors))
         if spread:
             ranges = [spread(r) for r in points]
             yerr = [[max(0.0, y - lo) for y, (lo, _) in zip(ys, ranges)],

@@ -10,6 +10,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,13 @@ RenderOptions render_options(const CliOptions& options) {
         throw UsageError("--method " + options.method + ": not one of phong, gouraud, flat, reference");
     RenderOptions render;
     render.method = *method;
+    try {
+        render.kernel = kernel_variant_from_name(options.kernel);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--kernel: ") + e.what());
+    }
+    if (render.method == ShadingMethod::reference && options.kernel != "exact")
+        throw UsageError("--kernel " + options.kernel + ": --method reference runs no kernel");
     if (!options.device.empty()) {
         // One runtime for the process, on the device the user named.
         static ClRuntime named_runtime(options.device);
@@ -51,8 +59,8 @@ int run_render(const CliOptions& options) {
         save_gbuffer_exr(options.gbuffer_output, frame.gbuffer, frame.camera);
     }
     write_image(options.output, frame.image, options.hdr);
-    std::printf("wrote %s (%dx%d, %s)\n", options.output.c_str(), frame.image.width, frame.image.height,
-                options.method.c_str());
+    std::printf("wrote %s (%dx%d, %s, kernel %s)\n", options.output.c_str(), frame.image.width, frame.image.height,
+                options.method.c_str(), options.kernel.c_str());
     return 0;
 }
 

@@ -318,6 +318,13 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
     CHECK(std::atof(header_value(csv, "bandwidth_gbs").c_str()) > 0);
     CHECK(std::atof(header_value(csv, "flops_per_pixel_light.point").c_str()) > 0);
     CHECK_FALSE(header_value(csv, "run_seconds").empty());
+    // The ceilings measured again at the end of the run, so a disturbed first reading shows.
+    for (const char* key : {"fma_peak_gflops_end", "bandwidth_gbs_end"}) {
+        INFO(key);
+        const double value = std::atof(header_value(csv, key).c_str());
+        CHECK(std::isfinite(value));
+        CHECK(value > 0);
+    }
 
     const std::size_t method = column(csv.columns, "method"), rate = column(csv.columns, "pixel_lights_per_s"),
                       scene = column(csv.columns, "scene"), threads = column(csv.columns, "threads"),

@@ -37,12 +37,14 @@ TEST_CASE("command lines that make no sense exit 2 and say what is wrong", "[cli
 
 TEST_CASE("parse_command_line fills the options a render asks for", "[cli]") {
     const auto o = phongcl::parse_command_line(
-        {"render", "s.json", "-o", "out.exr", "--width", "320", "--height", "200", "--method", "gouraud", "--hdr"});
+        {"render", "s.json", "-o", "out.exr", "--width", "320", "--height", "200", "--method", "gouraud", "--hdr",
+         "--kernel", "power-table"});
     CHECK(o.subcommand == phongcl::Subcommand::render);
     CHECK(o.input == "s.json");
     CHECK(o.output == "out.exr");
     CHECK(o.width == 320);
     CHECK(o.height == 200);
     CHECK(o.method == "gouraud");
+    CHECK(o.kernel == "power-table");
     CHECK(o.hdr);
 }

@@ -154,3 +154,37 @@ TEST_CASE("a saved G-buffer whose materials the scene lacks is refused", "[rende
     CHECK_THROWS_AS(shade_saved_gbuffer(gbuffer, CameraTransforms{}, scene, RenderOptions{}, ShadeRequest{}, "g.exr"),
                     InputError);
 }
+
+TEST_CASE("--kernel picks the kernel variant: fast math renders the default scene as the exact kernel does, "
+          "Schlick's power visibly not",
+          "[render][cli]") {
+    const phongcl::testing::TempFolder folder;
+    const fs::path& dir = folder.path;
+    const std::string scene = kDefaultScene.string();
+    auto render = [&](const std::string& kernel) {
+        const fs::path out = dir / (kernel + ".png");
+        const auto result =
+            run_cli("render '" + scene + "' -o '" + out.string() + "' --width 240 --height 135 --kernel " + kernel);
+        INFO(result.output);
+        REQUIRE(result.exit_code == 0);
+        CHECK(result.output.find("kernel " + kernel) != std::string::npos);
+        return out.string();
+    };
+    const std::string exact = render("exact");
+    // compare exits 0 when no pixel differs by more than one 8-bit step, 1 otherwise.
+    CHECK(run_cli("compare '" + exact + "' '" + render("fast-math") + "'").exit_code == 0);
+    CHECK(run_cli("compare '" + exact + "' '" + render("power-exp2-log2") + "'").exit_code == 0);
+    CHECK(run_cli("compare '" + exact + "' '" + render("power-schlick") + "'").exit_code == 1);
+}
+
+TEST_CASE("an unknown --kernel, or one with the reference method, exits 2 naming the choices", "[render][cli]") {
+    const std::string scene = kDefaultScene.string();
+    const auto unknown = run_cli("render '" + scene + "' -o /tmp/never.png --kernel fastest");
+    CHECK(unknown.exit_code == 2);
+    CHECK(unknown.output.find("fastest") != std::string::npos);
+    CHECK(unknown.output.find("power-schlick") != std::string::npos);
+    const auto reference = run_cli("render '" + scene + "' -o /tmp/never.png --method reference --kernel fast-math");
+    CHECK(reference.exit_code == 2);
+    CHECK(reference.output.find("runs no kernel") != std::string::npos);
+    CHECK_FALSE(fs::exists("/tmp/never.png"));
+}

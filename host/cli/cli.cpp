@@ -21,6 +21,11 @@ const char* kOverview =
     "`phongcl <command> --help` describes a command's options.\n";
 
 const char* kMethods = "phong (per pixel, default), gouraud (per vertex), flat (per face), reference (scalar double)";
+const char* kKernels =
+    "  --kernel K          the OpenCL kernel that lights the phong, gouraud and flat methods:\n"
+    "                      exact (default), fast-math, power-table, power-exp2-log2, power-schlick\n"
+    "                      (cheaper highlight powers), half-gbuffer, per-pixel (the plain baseline);\n"
+    "                      README.md, \"Cheaper methods\", charts what each costs and errs\n";
 
 int parse_int(const std::string& option, const std::string& text) {
     char* end = nullptr;
@@ -48,7 +53,7 @@ std::string usage(std::optional<Subcommand> subcommand) {
                            "  -o OUT              the image; its extension picks the format (.png 8-bit, .exr float)\n"
                            "  --width W           override the scene's image width\n"
                            "  --height H          override the scene's image height\n"
-                           "  --method M          ") + kMethods + "\n"
+                           "  --method M          ") + kMethods + "\n" + kKernels +
                "  --device D          OpenCL device: P:D indices or part of its name (see `phongcl info`)\n"
                "  --hdr               float formats store the sum before the clamp\n"
                "  --gbuffer FILE.exr  also save the G-buffer\n";
@@ -56,7 +61,7 @@ std::string usage(std::optional<Subcommand> subcommand) {
         return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
                "  --scene SCENE       the scene whose lights and materials shade the G-buffer\n"
                "  -o OUT              the image; its extension picks the format\n"
-               "  --method M          phong (default) or reference\n"
+               "  --method M          phong (default) or reference\n" + std::string(kKernels) +
                "  --device D          OpenCL device (see `phongcl info`)\n"
                "  --hdr               float formats store the sum before the clamp\n";
     case Subcommand::compare:
@@ -99,6 +104,7 @@ CliOptions parse_command_line(const std::vector<std::string>& args) {
         else if (arg == "--height") options.height = parse_int(arg, value());
         else if (arg == "--device") options.device = value();
         else if (arg == "--method") options.method = value();
+        else if (arg == "--kernel") options.kernel = value();
         else if (arg == "--hdr") options.hdr = true;
         else if (arg == "--fail") options.fail_threshold = parse_double(arg, value());
         else if (!arg.empty() && arg[0] == '-') throw UsageError("unknown option " + arg + help_hint);

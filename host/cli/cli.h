@@ -27,6 +27,7 @@ struct CliOptions {
     std::optional<int> width, height;   // --width/--height override the scene's image size
     std::string device;                 // --device: "" = PoCL's CPU device
     std::string method = "phong";       // --method
+    std::string kernel = "exact";       // --kernel: the OpenCL kernel variant (shading/kernel_plan.h)
     bool hdr = false;                   // --hdr: float formats get the sum before the clamp
     double fail_threshold = 1.0 / 255;  // compare --fail
 };

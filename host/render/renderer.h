@@ -5,6 +5,7 @@
 #include "gbuffer/gbuffer.h"
 #include "geometry/transforms.h"
 #include "scene/scene.h"
+#include "shading/kernel_plan.h"
 #include "shading/shaded_image.h"
 #include "shading/shading_inputs.h"
 
@@ -25,6 +26,8 @@ std::optional<ShadingMethod> shading_method_from_name(const std::string& name);
 
 struct RenderOptions {
     ShadingMethod method = ShadingMethod::phong;
+    // The kernel that lights phong's pixels and gouraud's and flat's points.
+    KernelVariant kernel = KernelVariant::exact;
     ClRuntime* runtime = nullptr;  // nullptr: default_runtime(), created on first use
 };
 
