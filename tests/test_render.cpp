@@ -155,7 +155,7 @@ TEST_CASE("a saved G-buffer whose materials the scene lacks is refused", "[rende
                     InputError);
 }
 
-TEST_CASE("--kernel picks the kernel variant: fast math renders the default scene as the exact kernel does, "
+TEST_CASE("The --kernel option picks the kernel variant: fast math renders the default scene as the exact kernel does, "
           "Schlick's power visibly not",
           "[render][cli]") {
     const phongcl::testing::TempFolder folder;
