@@ -5,10 +5,14 @@
 #include "shading/reference_shader.h"
 #include "shading_conditioning.h"
 
+#include <catch2/catch.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <iterator>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -100,6 +104,28 @@ GBuffer random_gbuffer(int width, int height, Rng& rng, std::uint32_t material_c
     return g;
 }
 
+GBuffer hostile_gbuffer(int width, int height, Rng& rng, std::uint32_t material_count) {
+    const float hostile[] = {std::numeric_limits<float>::quiet_NaN(),
+                             std::numeric_limits<float>::infinity(),
+                             -std::numeric_limits<float>::infinity(),
+                             0.0f,
+                             -0.0f,
+                             std::numeric_limits<float>::denorm_min(),
+                             std::numeric_limits<float>::min(),
+                             std::numeric_limits<float>::max(),
+                             -std::numeric_limits<float>::max(),
+                             1e30f,
+                             -1e18f,
+                             1e-30f};
+    std::uniform_int_distribution<std::size_t> pick(0, std::size(hostile) - 1);
+    std::bernoulli_distribution corrupt(0.5);
+    GBuffer g = random_gbuffer(width, height, rng, material_count);
+    for (auto* plane : {&g.pos_x, &g.pos_y, &g.pos_z, &g.normal_x, &g.normal_y, &g.normal_z})
+        for (float& x : *plane)
+            if (corrupt(rng)) x = hostile[pick(rng)];
+    return g;
+}
+
 ShadingInputs random_inputs(const RandomSceneSpec& spec, Rng& rng) {
     ShadingInputs inputs;
     inputs.light_model.ambient = random_color(rng, 0.3f);
@@ -159,6 +185,25 @@ ShadingInputs random_inputs(const RandomSceneSpec& spec, Rng& rng) {
     return inputs;
 }
 
+void for_each_hostile_case(const std::function<void(const GBuffer&, const ShadingInputs&)>& check) {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    std::uint64_t case_seed = seed;
+    for (bool local_viewer : {false, true})
+        for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn}) {
+            RandomSceneSpec spec;
+            spec.local_viewer = local_viewer;
+            spec.specular_model = model;
+            spec.depth_cue = local_viewer;
+            INFO((local_viewer ? "local" : "infinite") << (model == SpecularModel::phong ? " phong" : " blinn")
+                                                       << ", case seed " << case_seed);
+            Rng rng(case_seed++);
+            const GBuffer gbuffer = hostile_gbuffer(97, 61, rng, std::uint32_t(spec.shininess.size()));
+            const ShadingInputs inputs = random_inputs(spec, rng);
+            check(gbuffer, inputs);
+        }
+}
+
 ImageDifference& ImageDifference::operator+=(const ImageDifference& other) {
     pixels += other.pixels;
     skipped += other.skipped;
@@ -215,6 +260,13 @@ ImageDifference compare_images(const ShadedImage& reference, const ShadedImage& 
     }
     diff.rgba8_off_by_one_colors = off_by_one_colors.size();
     return diff;
+}
+
+bool colors_in_range(const ShadedImage& image) {
+    for (const auto* plane : {&image.red, &image.green, &image.blue})
+        for (float c : *plane)
+            if (!(c >= 0.0f && c <= 1.0f)) return false;
+    return true;
 }
 
 bool all_finite(const ShadedImage& image) {

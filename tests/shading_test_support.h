@@ -7,6 +7,7 @@
 #include "shading/shading_inputs.h"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -49,6 +50,16 @@ struct RandomSceneSpec {
 // a tenth of the pixels background; materials uniform over [0, material_count).
 GBuffer random_gbuffer(int width, int height, Rng& rng, std::uint32_t material_count);
 
+// random_gbuffer with about half of its position and normal values replaced by ones a
+// G-buffer should never hold, or holds only at the edge of float's range: NaN, ±Inf, ±0,
+// denormals, FLT_MIN, ±FLT_MAX, 1e30, -1e18, 1e-30.
+GBuffer hostile_gbuffer(int width, int height, Rng& rng, std::uint32_t material_count);
+
+// The hostile cases the robustness tests share: both viewers and both specular models (a depth
+// cue with the local viewer), mixed light kinds, one 97×61 hostile_gbuffer each, from a fresh
+// random_seed. `check` runs once per case, with INFO naming the case and how to replay it.
+void for_each_hostile_case(const std::function<void(const GBuffer&, const ShadingInputs&)>& check);
+
 // Lights of the spec's kind scattered around the G-buffer's positions, with colours scaled
 // so that some pixels saturate and many do not.
 ShadingInputs random_inputs(const RandomSceneSpec& spec, Rng& rng);
@@ -76,6 +87,9 @@ ImageDifference compare_images(const ShadedImage& reference, const ShadedImage& 
 
 // Every value of every plane the image has is finite.
 bool all_finite(const ShadedImage& image);
+
+// Every value of the color planes lies in [0, 1].
+bool colors_in_range(const ShadedImage& image);
 
 // The tolerances for the clamped float output against the reference.
 inline constexpr double kTolerance = 0x1p-16;              // up to 100 lights

@@ -81,22 +81,6 @@ ImageDifference against_rounded_reference(ClShader& kernel, const GBuffer& gbuff
     return compare_images(reference, image, &skip);
 }
 
-// A random G-buffer about half of whose values are NaN, Inf, huge, tiny or denormal, as in
-// test_kernel_robustness.cpp.
-GBuffer hostile_gbuffer(int width, int height, Rng& rng, std::uint32_t material_count) {
-    const float choices[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                             -std::numeric_limits<float>::infinity(), 0.0f, -0.0f,
-                             std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::min(),
-                             std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(), 1e30f, -1e18f,
-                             1e-30f};
-    std::uniform_int_distribution<std::size_t> pick(0, std::size(choices) - 1);
-    std::bernoulli_distribution corrupt(0.5);
-    GBuffer g = random_gbuffer(width, height, rng, material_count);
-    for (auto* plane : {&g.pos_x, &g.pos_y, &g.pos_z, &g.normal_x, &g.normal_y, &g.normal_z})
-        for (float& x : *plane)
-            if (corrupt(rng)) x = choices[pick(rng)];
-    return g;
-}
 
 double max_color_difference(const ShadedImage& a, const ShadedImage& b) {
     double worst = 0.0;
@@ -271,32 +255,16 @@ TEST_CASE("The half-gbuffer kernel really shades half values: it differs from th
 TEST_CASE("On hostile G-buffers the half-gbuffer kernel gives finite outputs in range, and the reference's on the "
           "half-rounded G-buffer",
           "[kernel][half]") {
-    const std::uint64_t seed = random_seed();
-    INFO(replay_hint(seed));
-    std::uint64_t case_seed = seed;
     ClShader kernel(default_runtime(), half_options());
-    for (bool local_viewer : {false, true})
-        for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn}) {
-            RandomSceneSpec spec;
-            spec.local_viewer = local_viewer;
-            spec.specular_model = model;
-            spec.depth_cue = local_viewer;
-            INFO((local_viewer ? "local" : "infinite") << (model == SpecularModel::phong ? " phong" : " blinn")
-                                                       << ", case seed " << case_seed);
-            Rng rng(case_seed++);
-            const GBuffer gbuffer = hostile_gbuffer(97, 61, rng, std::uint32_t(spec.shininess.size()));
-            const ShadingInputs inputs = random_inputs(spec, rng);
-            ShadedImage image;
-            kernel.shade(gbuffer, inputs, ShadeRequest{true, true, true}, image);
-            CHECK(all_finite(image));
-            bool in_range = true;
-            for (const auto* plane : {&image.red, &image.green, &image.blue})
-                for (float c : *plane) in_range &= c >= 0.0f && c <= 1.0f;
-            CHECK(in_range);
-            const ImageDifference diff = against_rounded_reference(kernel, gbuffer, inputs);
-            CHECK(diff.max_color <= kTolerance);
-            CHECK(diff.rgba8_off_by_more == 0);
-        }
+    for_each_hostile_case([&](const GBuffer& gbuffer, const ShadingInputs& inputs) {
+        ShadedImage image;
+        kernel.shade(gbuffer, inputs, ShadeRequest{true, true, true}, image);
+        CHECK(all_finite(image));
+        CHECK(colors_in_range(image));
+        const ImageDifference diff = against_rounded_reference(kernel, gbuffer, inputs);
+        CHECK(diff.max_color <= kTolerance);
+        CHECK(diff.rgba8_off_by_more == 0);
+    });
 }
 
 TEST_CASE("Positions beyond half's range make the pixel unusable: emission and global ambient only", "[kernel][half]") {
