@@ -579,6 +579,27 @@ __kernel void shade_phong(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLAN
      * compute whatever NaN or Inf their values give (at full speed: only denormals are slow,
      * and those are flushed); the selects at the end discard it. */
     const int16 is_background = index == PHONGCL_BACKGROUND;
+
+    /* A work-item that no surface covers (a sixth to a half of a mesh frame's) writes the
+     * background and skips the light loop: the branch is the same for all 16 lanes. */
+    if (all(is_background)) {
+        const float16 r = background.x, g = background.y, b = background.z;
+#ifdef PHONGCL_WRITE_UNCLAMPED
+        store_float16(unclamped_r, base, count, r);
+        store_float16(unclamped_g, base, count, g);
+        store_float16(unclamped_b, base, count, b);
+#endif
+#ifdef PHONGCL_WRITE_COLOR
+        store_float16(out_r, base, count, r);
+        store_float16(out_g, base, count, g);
+        store_float16(out_b, base, count, b);
+#endif
+#ifdef PHONGCL_WRITE_RGBA8
+        store_uint16(out_rgba8, base, count,
+                     quantize_unorm8(r) | quantize_unorm8(g) << 8 | quantize_unorm8(b) << 16 | 0xFF000000u);
+#endif
+        return;
+    }
     const int16 normal_usable = (fabs(nx) <= PHONGCL_NORMAL_MAX) & (fabs(ny) <= PHONGCL_NORMAL_MAX) &
                                 (fabs(nz) <= PHONGCL_NORMAL_MAX) &
                                 (fmax(fabs(nx), fmax(fabs(ny), fabs(nz))) >= PHONGCL_NORMAL_MIN);

@@ -322,6 +322,25 @@ TEST_CASE("Background pixels get the background color in every output", "[refere
     check_hand_values(gbuffer, inputs, background, &background);
 }
 
+TEST_CASE("Work-items no surface covers write the background in every output, a short last one too",
+          "[reference][kernel]") {
+    // 45 pixels: the kernels' first work-item (0-15) mixes surface and background, the second
+    // (16-31) and the short last one (32-44) cover no surface, so they take the early exit.
+    ShadingInputs inputs = dark_inputs();
+    inputs.background = {0.25f, 0.5f, 0.75f};
+    const glm::vec3 emission{0.5f, 0.25f, 0.125f};
+    inputs.materials = std::vector<Material>{material(glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f), 1.0f, emission)};
+    inputs.lights = {directional_light({0, 0, 1})};
+    std::vector<Sample> samples;
+    std::vector<glm::dvec3> expected;
+    for (int i = 0; i < 45; ++i) {
+        const bool surface = i < 16 && i % 3 == 0;
+        samples.push_back({{0, 0, -5}, kFacingViewer, surface ? 0u : PHONGCL_BACKGROUND});
+        expected.push_back(surface ? glm::dvec3(emission) : glm::dvec3(0.25, 0.5, 0.75));
+    }
+    check_hand_values(gbuffer_of(samples), inputs, expected, &expected);
+}
+
 TEST_CASE("A pixel with an unusable normal or position gets emission and global ambient only",
           "[reference][kernel]") {
     // e + A*ka = (0.125, 0.25, 0.375) + 0.25*0.5; with the depth cue, s0 at the far plane
