@@ -529,6 +529,14 @@ INLINE void store_uint16(__global uint* plane, uint base, uint count, uint16 val
     for (uint k = 0; k < count; ++k) plane[base + k] = lanes[k];
 }
 
+/* Three colour planes at once, for the outputs the request names. */
+INLINE void store_rgb(__global float* plane_r, __global float* plane_g, __global float* plane_b, uint base, uint count,
+                      float16 r, float16 g, float16 b) {
+    store_float16(plane_r, base, count, r);
+    store_float16(plane_g, base, count, g);
+    store_float16(plane_b, base, count, b);
+}
+
 /* The host's quantize_unorm8 (host/shading/shaded_image.h): c*255 rounded, plus 0.5 rounded,
  * truncated. Contraction into one fma would round once and differ on rare values, so it is
  * off here. */
@@ -536,6 +544,11 @@ INLINE uint16 quantize_unorm8(float16 c) {
 #pragma OPENCL FP_CONTRACT OFF
     const float16 scaled = c * 255.0f;
     return convert_uint16(scaled + 0.5f);
+}
+
+INLINE void store_rgba8(__global uint* plane, uint base, uint count, float16 r, float16 g, float16 b) {
+    store_uint16(plane, base, count,
+                 quantize_unorm8(r) | quantize_unorm8(g) << 8 | quantize_unorm8(b) << 16 | 0xFF000000u);
 }
 
 __kernel void shade_phong(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,
@@ -585,18 +598,13 @@ __kernel void shade_phong(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLAN
     if (all(is_background)) {
         const float16 r = background.x, g = background.y, b = background.z;
 #ifdef PHONGCL_WRITE_UNCLAMPED
-        store_float16(unclamped_r, base, count, r);
-        store_float16(unclamped_g, base, count, g);
-        store_float16(unclamped_b, base, count, b);
+        store_rgb(unclamped_r, unclamped_g, unclamped_b, base, count, r, g, b);
 #endif
 #ifdef PHONGCL_WRITE_COLOR
-        store_float16(out_r, base, count, r);
-        store_float16(out_g, base, count, g);
-        store_float16(out_b, base, count, b);
+        store_rgb(out_r, out_g, out_b, base, count, r, g, b);
 #endif
 #ifdef PHONGCL_WRITE_RGBA8
-        store_uint16(out_rgba8, base, count,
-                     quantize_unorm8(r) | quantize_unorm8(g) << 8 | quantize_unorm8(b) << 16 | 0xFF000000u);
+        store_rgba8(out_rgba8, base, count, r, g, b);
 #endif
         return;
     }
@@ -703,9 +711,10 @@ __kernel void shade_phong(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLAN
     const float16 intensity_b = select((float16)0.0f, fma(kd_b, sum.d_b, ks_b * sum.s_b), lit) + fma(ka_b, ambient_b, e_b);
 
 #ifdef PHONGCL_WRITE_UNCLAMPED
-    store_float16(unclamped_r, base, count, select(intensity_r, (float16)background.x, is_background));
-    store_float16(unclamped_g, base, count, select(intensity_g, (float16)background.y, is_background));
-    store_float16(unclamped_b, base, count, select(intensity_b, (float16)background.z, is_background));
+    store_rgb(unclamped_r, unclamped_g, unclamped_b, base, count,
+              select(intensity_r, (float16)background.x, is_background),
+              select(intensity_g, (float16)background.y, is_background),
+              select(intensity_b, (float16)background.z, is_background));
 #endif
 
     float16 color_r = clamp01(intensity_r), color_g = clamp01(intensity_g), color_b = clamp01(intensity_b);
@@ -724,13 +733,9 @@ __kernel void shade_phong(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLAN
     color_b = select(color_b, (float16)background.z, is_background);
 
 #ifdef PHONGCL_WRITE_COLOR
-    store_float16(out_r, base, count, color_r);
-    store_float16(out_g, base, count, color_g);
-    store_float16(out_b, base, count, color_b);
+    store_rgb(out_r, out_g, out_b, base, count, color_r, color_g, color_b);
 #endif
 #ifdef PHONGCL_WRITE_RGBA8
-    const uint16 rgba = quantize_unorm8(color_r) | quantize_unorm8(color_g) << 8 | quantize_unorm8(color_b) << 16 |
-                        0xFF000000u;
-    store_uint16(out_rgba8, base, count, rgba);
+    store_rgba8(out_rgba8, base, count, color_r, color_g, color_b);
 #endif
 }
