@@ -8,6 +8,7 @@
 #include "bench/progress.h"
 #include "bench/statistics.h"
 #include "bench/synthetic.h"
+#include "bench_test_support.h"
 #include "temp_folder.h"
 
 #include <catch2/catch.hpp>
@@ -22,6 +23,7 @@
 
 using namespace phongcl;
 using namespace phongcl::bench;
+using phongcl::test::made_up_point;
 
 TEST_CASE("the median of an odd count is the middle value, of an even count the mean of the middle two", "[bench]") {
     const Summary odd = summarize({5.0, 1.0, 3.0});
@@ -256,14 +258,7 @@ TEST_CASE("the machine description names this device's OpenCL versions", "[bench
 }
 
 TEST_CASE("a measurement row has one field per column, empty where nothing was measured", "[bench]") {
-    Measurement m;
-    m.scene = "synthetic";
-    m.method = "cpp_loop";
-    m.light_kind = "point";
-    m.lights = 64;
-    m.width = 100;
-    m.height = 10;
-    m.threads = 2;
+    Measurement m = made_up_point("synthetic", "cpp_loop", "point", 64, 100, 10, 2);
     m.shade_seconds = summarize({0.002, 0.001, 0.003});
     m.shininess = 96.078431;
     const std::vector<std::string> row = measurement_row(m);
@@ -312,14 +307,7 @@ TEST_CASE("a results file reads back as written, quoted notes and trailing entri
 }
 
 TEST_CASE("a point not measured has a row with its reason and no numbers", "[bench]") {
-    Measurement m;
-    m.scene = "synthetic";
-    m.method = "opencl-per-pixel";
-    m.light_kind = "point";
-    m.lights = 512;
-    m.width = 1920;
-    m.height = 1080;
-    m.threads = 2;
+    Measurement m = made_up_point("synthetic", "opencl-per-pixel", "point", 512, 1920, 1080, 2);
     m.part = "sweep";
     m.shininess = 32;
     m.note = "not measured: over the budget";

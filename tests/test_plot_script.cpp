@@ -4,6 +4,7 @@
 #include "bench/csv_writer.h"
 #include "bench/machine.h"
 #include "bench/measurement.h"
+#include "bench_test_support.h"
 #include "temp_folder.h"
 
 #include <catch2/catch.hpp>
@@ -18,6 +19,7 @@
 
 using namespace phongcl;
 using namespace phongcl::bench;
+using phongcl::test::made_up_point;
 namespace fs = std::filesystem;
 
 namespace {
@@ -38,14 +40,7 @@ std::string sample_results(const std::vector<std::string>& methods) {
     CsvWriter csv(out, header, measurement_columns());
     auto add = [&](const std::string& method, std::size_t index, const std::string& kind, int lights, int w, int h,
                    int threads) {
-        Measurement m;
-        m.scene = "synthetic";
-        m.method = method;
-        m.light_kind = kind;
-        m.lights = lights;
-        m.width = w;
-        m.height = h;
-        m.threads = threads;
+        Measurement m = made_up_point("synthetic", method, kind, lights, w, h, threads);
         const double seconds = 1e-3 * double(lights) * double(w * h) / (320.0 * 240.0) / double(index + 1) / threads;
         m.shade_seconds = summarize({seconds, seconds * 1.1, seconds * 0.95});
         if (index > 0) {
@@ -110,14 +105,7 @@ TEST_CASE("plot.py charts throughput and error against the shininess part's q, w
     std::ostringstream out;
     CsvWriter csv(out, header_entries(MachineDescription{}), measurement_columns());
     auto add = [&](const std::string& method, double q, const std::string& part) {
-        Measurement m;
-        m.scene = "synthetic";
-        m.method = method;
-        m.light_kind = "point";
-        m.lights = 64;
-        m.width = 320;
-        m.height = 240;
-        m.threads = method == "reference" ? 1 : 2;
+        Measurement m = made_up_point("synthetic", method, "point", 64, 320, 240, method == "reference" ? 1 : 2);
         m.shininess = q;
         m.part = part;
         // Made up: dearer with log2 q, and four times dearer where q is no whole number.
@@ -133,14 +121,8 @@ TEST_CASE("plot.py charts throughput and error against the shininess part's q, w
     for (const std::string method : {"reference", "opencl-exact", "cpp-loop"}) {
         for (double q : {0.0, 1.0, 32.0, 96.078431, 300.0}) add(method, q, "shininess");
         for (int lights : {1, 4}) {
-            Measurement m;  // a sweep row beside them, which the shininess charts leave out
-            m.scene = "synthetic";
-            m.method = method;
-            m.light_kind = "point";
-            m.lights = lights;
-            m.width = 320;
-            m.height = 240;
-            m.threads = 2;
+            // A sweep row beside them, which the shininess charts leave out.
+            Measurement m = made_up_point("synthetic", method, "point", lights, 320, 240, 2);
             m.shininess = 32;
             m.part = "sweep";
             m.shade_seconds = summarize({1e-3 * lights});
@@ -158,14 +140,7 @@ TEST_CASE("plot.py charts throughput and error against the shininess part's q, w
     std::ostringstream reference_only;
     CsvWriter one(reference_only, header_entries(MachineDescription{}), measurement_columns());
     for (double q : {8.0, 96.078431}) {
-        Measurement m;
-        m.scene = "synthetic";
-        m.method = "reference";
-        m.light_kind = "point";
-        m.lights = 64;
-        m.width = 320;
-        m.height = 240;
-        m.threads = 1;
+        Measurement m = made_up_point("synthetic", "reference", "point", 64, 320, 240, 1);
         m.shininess = q;
         m.part = "shininess";
         m.shade_seconds = summarize({0.5});
@@ -213,14 +188,7 @@ TEST_CASE("plot.py charts frame times where frames were timed, and only the erro
     CsvWriter csv(out, header_entries(MachineDescription{}), measurement_columns());
     for (const std::string method : {"opencl-exact", "gouraud"}) {
         for (int lights = 1; lights <= 64; lights *= 4) {
-            Measurement m;
-            m.scene = "bunny";
-            m.method = method;
-            m.light_kind = "point";
-            m.lights = lights;
-            m.width = 320;
-            m.height = 240;
-            m.threads = 2;
+            Measurement m = made_up_point("bunny", method, "point", lights, 320, 240, 2);
             m.part = "sweep";
             m.note = "made up, with a comma";
             const double seconds = 1e-4 * lights * (method == "gouraud" ? 0.1 : 1.0);
@@ -242,14 +210,7 @@ TEST_CASE("plot.py charts frame times where frames were timed, and only the erro
     }
     // One repetition: median, min and max are one number, and the rate recomputed from the
     // rounded time falls a hair below the rate in the file, which must not draw a negative bar.
-    Measurement once;
-    once.scene = "bunny";
-    once.method = "flat";
-    once.light_kind = "point";
-    once.lights = 16;
-    once.width = 320;
-    once.height = 240;
-    once.threads = 2;
+    Measurement once = made_up_point("bunny", "flat", "point", 16, 320, 240, 2);
     once.shade_seconds = summarize({0.00160160481444333});
     once.frame_seconds = summarize({0.0116016048144433});
     csv.write_row(measurement_row(once));
