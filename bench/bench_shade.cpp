@@ -194,17 +194,19 @@ int main(int argc, char** argv) {
             wrap(runtime, gbuffer.material, CL_MEM_READ_ONLY), wrap(runtime, image.red, CL_MEM_WRITE_ONLY),
             wrap(runtime, image.green, CL_MEM_WRITE_ONLY),     wrap(runtime, image.blue, CL_MEM_WRITE_ONLY),
             wrap(runtime, image.rgba8, CL_MEM_WRITE_ONLY)};
+        // One launch of a ceiling kernel, timed by its profiling event.
+        auto timed_launch = [&runtime](cl::Kernel& kernel, cl::NDRange global, cl::NDRange local) {
+            cl::Event e;
+            runtime.queue().enqueueNDRangeKernel(kernel, cl::NullRange, global, local, nullptr, &e);
+            e.wait();
+            return event_seconds(e);
+        };
+        const cl::NDRange copy_items(gbuffer.pixel_count() / 16);
         cl::Kernel copy(ceilings, "copy_gbuffer");
         for (cl_uint k = 0; k < planes.size(); ++k) copy.setArg(k, planes[k]);
         Case copy_case;
         copy_case.name = "copy kernel";
-        copy_case.run = [&]() {
-            cl::Event e;
-            runtime.queue().enqueueNDRangeKernel(copy, cl::NullRange, cl::NDRange(gbuffer.pixel_count() / 16),
-                                                 cl::NullRange, nullptr, &e);
-            e.wait();
-            return event_seconds(e);
-        };
+        copy_case.run = [&]() { return timed_launch(copy, copy_items, cl::NullRange); };
         cases.push_back(std::move(copy_case));
         cl::Kernel streaming(ceilings, "copy_gbuffer_streaming");
         for (cl_uint k = 0; k < planes.size(); ++k) streaming.setArg(k, planes[k]);
@@ -217,23 +219,11 @@ int main(int argc, char** argv) {
         peak.setArg(3, 0.001f);
         Case peak_case;
         peak_case.name = "FMA peak kernel";
-        peak_case.run = [&]() {
-            cl::Event e;
-            runtime.queue().enqueueNDRangeKernel(peak, cl::NullRange, cl::NDRange(peak_items), cl::NDRange(64), nullptr,
-                                                 &e);
-            e.wait();
-            return event_seconds(e);
-        };
+        peak_case.run = [&]() { return timed_launch(peak, cl::NDRange(peak_items), cl::NDRange(64)); };
         cases.push_back(std::move(peak_case));
         Case streaming_case;
         streaming_case.name = "copy kernel, non-temporal stores";
-        streaming_case.run = [&]() {
-            cl::Event e;
-            runtime.queue().enqueueNDRangeKernel(streaming, cl::NullRange, cl::NDRange(gbuffer.pixel_count() / 16),
-                                                 cl::NullRange, nullptr, &e);
-            e.wait();
-            return event_seconds(e);
-        };
+        streaming_case.run = [&]() { return timed_launch(streaming, copy_items, cl::NullRange); };
         streaming_case.baseline = 0;
         cases.push_back(std::move(streaming_case));
 
