@@ -16,7 +16,7 @@ std::function<std::unique_ptr<Shader>(ClRuntime&, int)> opencl(ClShaderOptions o
 
 std::vector<Method> make_methods() {
     std::vector<Method> methods;
-    for (KernelVariant variant : kKernelVariants) {
+    for (KernelVariant variant : all_kernel_variants()) {
         const std::string name = kernel_variant_name(variant);
         // The per-pixel baseline runs about 200 times slower than the float16 variants.
         const bool baseline = variant == KernelVariant::per_pixel;

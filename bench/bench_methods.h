@@ -1,7 +1,7 @@
 // Benchmarks, the methods: every way phongcl (or a peer) can light a frame, as the benchmark names them.
 //
-// Every KernelVariant of the shading stage is a method of its own ("opencl-" + its name), so a
-// variant added to kKernelVariants below is benchmarked, charted and checked by the --quick
+// Every KernelVariant of the shading stage (all_kernel_variants()) is a method of its own
+// ("opencl-" + its name), so a new variant is benchmarked, charted and checked by the --quick
 // test without another change.
 #pragma once
 
@@ -15,17 +15,6 @@
 #include <vector>
 
 namespace phongcl::bench {
-
-// The shading stage's kernel variants, each benchmarked as a method. One line per variant.
-inline const std::vector<KernelVariant> kKernelVariants = {
-    KernelVariant::exact,
-    KernelVariant::fast_math,
-    KernelVariant::power_table,
-    KernelVariant::power_exp2_log2,
-    KernelVariant::power_schlick,
-    KernelVariant::half_gbuffer,
-    KernelVariant::per_pixel,
-};
 
 enum class MethodKind {
     per_pixel,   // a Shader over the frame's G-buffer

@@ -51,7 +51,7 @@ TEST_CASE("the benchmark names every kernel variant once, and each name finds it
         CHECK(&method_named(m.name) == &m);
         CHECK((m.kind == MethodKind::reference) == !m.make_shader);
     }
-    for (KernelVariant v : kKernelVariants) {
+    for (KernelVariant v : all_kernel_variants()) {
         INFO(kernel_variant_name(v));
         CHECK(names.count("opencl-" + kernel_variant_name(v)) == 1);
         CHECK(kernel_variant_from_name(kernel_variant_name(v)) == v);
@@ -170,7 +170,7 @@ namespace {
 
 // The power a benchmark method's kernel variant uses; exact for every other method.
 PowerApproximation power_approximation_of_method(const std::string& method) {
-    for (KernelVariant variant : kKernelVariants)
+    for (KernelVariant variant : all_kernel_variants())
         if (method == "opencl-" + kernel_variant_name(variant)) return power_approximation_of(variant);
     return PowerApproximation::exact;
 }

@@ -16,7 +16,8 @@ namespace phongcl {
 
 // The ways the OpenCL shader can evaluate the equation, selected by ClShaderOptions::variant.
 // A method becomes a new entry here, a name in kernel_variant_name, and the kernel file and
-// -D options it selects in plan_shading_kernel; the benchmarks list it in bench/bench_methods.h.
+// -D options it selects in plan_shading_kernel, and a place in all_kernel_variants(), which the
+// benchmarks and tests enumerate.
 enum class KernelVariant {
     exact,            // kernels/shade_phong.cl: float, 16 pixels per work-item, exact integer powers
     fast_math,        // the same built with -cl-fast-relaxed-math
