@@ -29,7 +29,6 @@ foreach(_dir IN LISTS _oiio_includes)
 endforeach()
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
 find_package(nlohmann_json 3 REQUIRED)        # nlohmann-json3-dev
-find_package(tinyobjloader REQUIRED)          # libtinyobjloader-dev
 find_package(Threads REQUIRED)
 
 ######## Warnings, for every target of ours
@@ -61,6 +60,7 @@ add_library(phongcl_core STATIC
     host/scene/json_fields.cpp
     host/scene/scene_loader.cpp
     host/scene/obj_loader.cpp
+    host/input_file.cpp
     # geometry
     host/geometry/transforms.cpp
     host/geometry/vertex_normals.cpp
@@ -102,7 +102,7 @@ target_compile_definitions(phongcl_core PUBLIC
     PHONGCL_KERNEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}/kernels")
 target_link_libraries(phongcl_core
     PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp glm::glm OpenImageIO::OpenImageIO
-    PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader Threads::Threads phongcl_warnings)
+    PRIVATE nlohmann_json::nlohmann_json Threads::Threads phongcl_warnings)
 
 ######## The command-line program
 add_executable(phongcl host/main.cpp)
@@ -121,6 +121,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_render.cpp
         tests/test_scene.cpp
         tests/test_obj_loader.cpp
+        tests/test_obj_robustness.cpp
         tests/test_transforms.cpp
         tests/test_vertex_normals.cpp
         tests/test_primitives.cpp

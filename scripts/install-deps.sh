@@ -9,7 +9,7 @@ packages=(
     opencl-headers opencl-clhpp-headers clinfo    # C and C++ (CL/opencl.hpp) headers
     libglm-dev                                    # host math
     libopenimageio-dev openimageio-tools          # image I/O; idiff/oiiotool for comparisons
-    nlohmann-json3-dev libtinyobjloader-dev       # scene files, OBJ meshes
+    nlohmann-json3-dev                            # scene files
     catch2                                        # tests (2.13)
     python3-matplotlib                            # benchmark charts
 )

@@ -242,12 +242,50 @@ TEST_CASE("A malformed OBJ line is named by its number", "[obj]") {
     }
 }
 
-TEST_CASE("A negative MTL color is rejected, naming the material", "[obj]") {
+// The InputError that loading `obj` (beside `mtl`, as bad.mtl) throws: it names the MTL file.
+InputError mtl_error(const std::string& mtl, const std::string& obj) {
     TempFolder folder;
-    folder.write("bad.mtl", "newmtl dark\nKd 0.5 -0.5 0.5\n");
-    const InputError error = obj_error(folder, "mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl dark\nf 1 2 3\n");
+    const auto mtl_file = folder.write("bad.mtl", mtl);
+    const auto obj_file = folder.write("bad.obj", obj);
+    try {
+        load_obj(obj_file);
+    } catch (const InputError& e) {
+        CHECK(e.file() == mtl_file.string());
+        return e;
+    }
+    FAIL("no InputError for the MTL file: " << mtl);
+    throw std::logic_error("unreachable");
+}
+
+const std::string kUsesDark = "mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl dark\nf 1 2 3\n";
+
+TEST_CASE("A negative MTL color is rejected, naming the MTL file and the material", "[obj]") {
+    const InputError error = mtl_error("newmtl dark\nKd 0.5 -0.5 0.5\n", kUsesDark);
     CHECK(error.where() == "material \"dark\"");
     CHECK_THAT(error.reason(), Catch::Contains("Kd"));
+}
+
+TEST_CASE("An MTL color or shininess that is not a finite number is refused with its line", "[obj][robust]") {
+    // Read as 0 before, silently.
+    const InputError nan_kd = mtl_error("newmtl dark\n\nKd nan 0.5 0.5\n", kUsesDark);
+    CHECK(nan_kd.where() == "line 3");
+    CHECK_THAT(nan_kd.reason(), Catch::Contains("Kd: \"nan\" is not a finite number"));
+    const InputError word = mtl_error("newmtl dark\nNs shiny\n", kUsesDark);
+    CHECK(word.where() == "line 2");
+    CHECK_THAT(word.reason(), Catch::Contains("Ns: \"shiny\""));
+    const InputError huge = mtl_error("newmtl dark\nKs 1 1 1e39\n", kUsesDark);
+    CHECK(huge.where() == "line 2");
+    const InputError two = mtl_error("newmtl dark\nKa 1 1\n", kUsesDark);
+    CHECK_THAT(two.reason(), Catch::Contains("Ka needs r g b"));
+}
+
+TEST_CASE("An MTL grey given as one number applies to all three channels", "[obj][robust]") {
+    TempFolder folder;
+    folder.write("grey.mtl", "newmtl grey\nKd 0.25\n");
+    const Mesh mesh = load_obj(folder.write("grey.obj", "mtllib grey.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl grey\nf 1 2 3\n"));
+    REQUIRE(mesh.materials.size() == 1);
+    CHECK(mesh.materials[0].diffuse == glm::vec3(0.25f));
+    CHECK(mesh.materials[0].shininess == 1.0f);  // absent: 1, as MTL readers default it
 }
 
 TEST_CASE("The repository's meshes load with every face as a triangle", "[obj]") {

@@ -1,0 +1,34 @@
+// Reading input files safely: only regular files are read (a FIFO, /dev/zero or a directory
+// given as an input would hang the program or read forever), and only up to a size limit
+// checked before anything is allocated.
+#pragma once
+
+#include "errors.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace phongcl {
+
+// The most bytes a scene file (JSON) may have.
+inline constexpr std::uintmax_t kMaxSceneFileBytes = std::uintmax_t(64) << 20;
+// The most bytes an OBJ or MTL file may have.
+inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t(1) << 30;
+
+// Why `path` (symbolic links followed) cannot be read as an input file: "" for a regular file,
+// else "no such file", "is a directory", "is a FIFO (named pipe)", "is a character device", ...
+std::string not_a_regular_file(const std::filesystem::path& path);
+
+// Throws InputError(path, "", "cannot open the <what> file: <why>") unless `path` is a
+// regular file (images and G-buffers, which OpenImageIO opens, are checked with this first).
+void require_regular_file(const std::filesystem::path& path, const std::string& what);
+
+// The whole content of a regular file of at most `max_bytes` bytes. The file is opened
+// without blocking and checked on the open descriptor, so no FIFO or device is ever read.
+std::string read_input_file(const std::filesystem::path& path, const std::string& what, std::uintmax_t max_bytes);
+
+// "12.5 MiB", "3 GiB": a byte count as a message shows it.
+std::string format_bytes(double bytes);
+
+}  // namespace phongcl
