@@ -120,6 +120,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_image_io.cpp
         tests/test_render.cpp
         tests/test_scene.cpp
+        tests/test_scene_robustness.cpp
         tests/test_obj_loader.cpp
         tests/test_obj_robustness.cpp
         tests/test_transforms.cpp

@@ -16,10 +16,10 @@ namespace {
 std::string kind_of(const struct stat& info) {
     if (S_ISREG(info.st_mode)) return "";
     if (S_ISDIR(info.st_mode)) return "is a directory";
-    if (S_ISFIFO(info.st_mode)) return "is a FIFO (named pipe), not a regular file";
-    if (S_ISCHR(info.st_mode)) return "is a character device, not a regular file";
-    if (S_ISBLK(info.st_mode)) return "is a block device, not a regular file";
-    if (S_ISSOCK(info.st_mode)) return "is a socket, not a regular file";
+    if (S_ISFIFO(info.st_mode)) return "is a FIFO (named pipe)";
+    if (S_ISCHR(info.st_mode)) return "is a character device";
+    if (S_ISBLK(info.st_mode)) return "is a block device";
+    if (S_ISSOCK(info.st_mode)) return "is a socket";
     return "is not a regular file";
 }
 
@@ -39,29 +39,40 @@ std::string format_bytes(double bytes) {
 
 std::string not_a_regular_file(const std::filesystem::path& path) {
     struct stat info {};
-    if (::stat(path.c_str(), &info) != 0) return errno == ENOENT ? "no such file" : std::strerror(errno);
+    if (::stat(path.c_str(), &info) != 0) return errno == ENOENT ? "does not exist" : std::strerror(errno);
     return kind_of(info);
 }
 
+namespace {
+
+[[noreturn]] void refuse_kind(const std::filesystem::path& path, const std::string& what, const std::string& kind) {
+    throw InputError(path.string(), "", kind + ", not a regular " + what + " file");
+}
+
+[[noreturn]] void refuse_open(const std::filesystem::path& path, const std::string& what, int error) {
+    throw InputError(path.string(), "", error == ENOENT ? "no such " + what + " file"
+                                                        : "cannot open the " + what + " file: " + std::strerror(error));
+}
+
+}  // namespace
+
 void require_regular_file(const std::filesystem::path& path, const std::string& what) {
-    const std::string problem = not_a_regular_file(path);
-    if (!problem.empty()) throw InputError(path.string(), "", "cannot open the " + what + " file: " + problem);
+    struct stat info {};
+    if (::stat(path.c_str(), &info) != 0) refuse_open(path, what, errno);
+    if (const std::string kind = kind_of(info); !kind.empty()) refuse_kind(path, what, kind);
 }
 
 std::string read_input_file(const std::filesystem::path& path, const std::string& what, std::uintmax_t max_bytes) {
-    const auto refuse = [&](const std::string& why) {
-        throw InputError(path.string(), "", "cannot open the " + what + " file: " + why);
-    };
     // O_NONBLOCK: opening a FIFO with no writer would otherwise wait forever.
     const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0) refuse(errno == ENOENT ? "no such file" : std::strerror(errno));
+    if (fd < 0) refuse_open(path, what, errno);
     struct Closer {
         int fd;
         ~Closer() { ::close(fd); }
     } closer{fd};
     struct stat info {};
-    if (::fstat(fd, &info) != 0) refuse(std::strerror(errno));
-    if (const std::string kind = kind_of(info); !kind.empty()) refuse(kind);
+    if (::fstat(fd, &info) != 0) refuse_open(path, what, errno);
+    if (const std::string kind = kind_of(info); !kind.empty()) refuse_kind(path, what, kind);
     const auto size = static_cast<std::uintmax_t>(info.st_size);
     if (size > max_bytes)
         throw InputError(path.string(), "",
@@ -72,7 +83,7 @@ std::string read_input_file(const std::filesystem::path& path, const std::string
     while (done < text.size()) {
         const ssize_t n = ::read(fd, text.data() + done, text.size() - done);
         if (n < 0 && errno == EINTR) continue;
-        if (n < 0) refuse(std::strerror(errno));
+        if (n < 0) throw InputError(path.string(), "", "cannot read the " + what + " file: " + std::strerror(errno));
         if (n == 0) break;  // shrank while reading
         done += static_cast<std::size_t>(n);
     }

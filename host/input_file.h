@@ -17,11 +17,11 @@ inline constexpr std::uintmax_t kMaxSceneFileBytes = std::uintmax_t(64) << 20;
 inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t(1) << 30;
 
 // Why `path` (symbolic links followed) cannot be read as an input file: "" for a regular file,
-// else "no such file", "is a directory", "is a FIFO (named pipe)", "is a character device", ...
+// else "does not exist", "is a directory", "is a FIFO (named pipe)", "is a character device", ...
 std::string not_a_regular_file(const std::filesystem::path& path);
 
-// Throws InputError(path, "", "cannot open the <what> file: <why>") unless `path` is a
-// regular file (images and G-buffers, which OpenImageIO opens, are checked with this first).
+// Throws InputError(path, "", "no such <what> file" or "is a FIFO (named pipe), not a regular
+// <what> file", ...) unless `path` is a regular file (images and G-buffers, which OpenImageIO opens, are checked with this first).
 void require_regular_file(const std::filesystem::path& path, const std::string& what);
 
 // The whole content of a regular file of at most `max_bytes` bytes. The file is opened

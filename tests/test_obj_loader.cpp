@@ -203,7 +203,7 @@ TEST_CASE("A missing OBJ file is named", "[obj]") {
     } catch (const InputError& e) {
         CHECK(e.file() == missing.string());
         CHECK(e.where().empty());
-        CHECK_THAT(e.reason(), Catch::Contains("cannot open"));
+        CHECK_THAT(e.reason(), Catch::Contains("no such mesh file"));
     }
 }
 

@@ -146,5 +146,5 @@ TEST_CASE("A directory, a FIFO or a device given as a mesh is named as what it i
     const auto link = folder.path / "zero.obj";
     std::filesystem::create_symlink("/dev/zero", link);
     CHECK_THAT(refuse(link), Catch::Contains("is a character device"));
-    CHECK_THAT(refuse(folder.path / "absent.obj"), Catch::Contains("no such file"));
+    CHECK_THAT(refuse(folder.path / "absent.obj"), Catch::Contains("no such mesh file"));
 }

@@ -1,13 +1,14 @@
 // Stage 1, the scene: reads a scene file into a Scene, checking every value against what
 // OpenGL's fixed function allows, so the later stages can trust what they are given.
+#include "input_file.h"
 #include "scene/json_fields.h"
 #include "scene/scene.h"
 
 #include <glm/geometric.hpp>
 
-#include <fstream>
+#include <cmath>
 #include <map>
-#include <sstream>
+#include <set>
 
 namespace phongcl {
 
@@ -17,6 +18,8 @@ namespace {
 constexpr int kMaxImageSize = 16384;
 // A forced subdivision level; each level multiplies the triangle count by four.
 constexpr int kMaxTessellation = 1024;  // the finest level a primitive offers (geometry/primitives.h)
+// How deep objects and arrays may nest in a scene file (a valid scene nests 5 deep).
+constexpr std::size_t kMaxJsonDepth = 64;
 
 const std::vector<std::string> kPrimitives = {"sphere", "plane", "box"};
 
@@ -153,6 +156,7 @@ private:
             if (it.key().empty()) fields_.fail(path, "a material name must not be empty");
             scene.materials.push_back(read_material(it.value(), member_path(path, it.key())));
             scene.material_names.push_back(it.key());
+            material_index_.emplace(it.key(), static_cast<int>(scene.materials.size() - 1));
         }
     }
 
@@ -222,8 +226,8 @@ private:
     int read_object_material(const Json& node, const std::string& path, Scene& scene) const {
         if (node.is_string()) {
             const std::string name = node.get<std::string>();
-            for (std::size_t i = 0; i < scene.material_names.size(); ++i)
-                if (!name.empty() && scene.material_names[i] == name) return static_cast<int>(i);
+            if (const auto found = material_index_.find(name); !name.empty() && found != material_index_.end())
+                return found->second;
             std::vector<std::string> named;
             for (const auto& n : scene.material_names)
                 if (!n.empty()) named.push_back(n);
@@ -246,12 +250,13 @@ private:
         std::filesystem::path file = mesh;
         if (file.is_relative()) file = source_.parent_path() / file;
         file = file.lexically_normal();
-        std::error_code error;
-        if (!std::filesystem::is_regular_file(file, error)) {
+        if (const std::string problem = not_a_regular_file(file); problem == "does not exist") {
             std::string reason = "mesh file not found: " + file.string();
             const std::string suggestion = closest_name(mesh, kPrimitives);
             if (!suggestion.empty()) reason += " (did you mean the primitive " + suggestion + "?)";
             fields_.fail(path, reason);
+        } else if (!problem.empty()) {
+            fields_.fail(path, "the mesh " + file.string() + " " + problem + ", not an OBJ file");
         }
         return file;
     }
@@ -299,6 +304,8 @@ private:
     const Json& root_;
     std::filesystem::path source_;
     JsonFields fields_;
+    // Each named material's index: an object's lookup by name is not a scan of all of them.
+    mutable std::map<std::string, int> material_index_;
 };
 
 // Line and column (both from 1) of the character at byte offset `byte` (from 0).
@@ -326,40 +333,137 @@ std::string bare_reason(const std::string& what) {
     return reason;
 }
 
+// Builds the document from nlohmann's SAX events. nlohmann's own builder inserts each key of
+// an ordered object with a linear search for a duplicate, so an object of n keys took n²/2
+// string comparisons (300,000 keys: minutes); here each open object keeps its keys in an
+// ordered set, a duplicate key is an error rather than a silent overwrite, and nesting is
+// limited before it can exhaust the stack.
+class DocumentBuilder : public nlohmann::json_sax<Json> {
+public:
+    DocumentBuilder(const std::string& text, const std::filesystem::path& source) : text_(text), source_(source) {}
+
+    Json& root() { return root_; }
+
+    bool null() override { return add(Json(nullptr)); }
+    bool boolean(bool value) override { return add(Json(value)); }
+    bool number_integer(number_integer_t value) override { return add(Json(value)); }
+    bool number_unsigned(number_unsigned_t value) override { return add(Json(value)); }
+    bool number_float(number_float_t value, const string_t& literal) override {
+        if (!std::isfinite(value)) {
+            // A number too large for a double: find where the file spells it.
+            const auto at = text_.find(literal);
+            throw InputError(source_.string(), at == std::string::npos ? path() : line_and_column(text_, at),
+                             "the number " + literal + " is too large for a double");
+        }
+        return add(Json(value));
+    }
+    bool string(string_t& value) override { return add(Json(std::move(value))); }
+    bool binary(binary_t& value) override { return add(Json::binary(std::move(value))); }
+    bool start_object(std::size_t) override { return open(Json::object()); }
+    bool start_array(std::size_t) override { return open(Json::array()); }
+    bool end_object() override { return close(); }
+    bool end_array() override { return close(); }
+    bool key(string_t& key) override {
+        Frame& frame = stack_.back();
+        const bool first = frame.keys.insert(key).second;
+        frame.key = std::move(key);
+        if (!first) throw InputError(source_.string(), path(), "duplicate key (a JSON object names each key once)");
+        return true;
+    }
+    bool parse_error(std::size_t byte, const std::string&, const nlohmann::detail::exception& e) override {
+        // `byte` counts the characters read, the offending one included.
+        std::size_t at = byte == 0 ? 0 : byte - 1;
+        const std::string reason = bare_reason(e.what());
+        // A number too large for a double: point at where its literal starts.
+        const std::string overflow = "number overflow parsing '";
+        if (reason.rfind(overflow, 0) == 0 && reason.size() > overflow.size() + 1) {
+            const std::string literal = reason.substr(overflow.size(), reason.size() - overflow.size() - 1);
+            if (const auto start = text_.rfind(literal, at); start != std::string::npos) at = start;
+            throw InputError(source_.string(), line_and_column(text_, at), reason);
+        }
+        throw InputError(source_.string(), line_and_column(text_, at), "invalid JSON: " + reason);
+    }
+
+private:
+    struct Frame {
+        Json* value;
+        std::set<std::string> keys;  // of an object, so far
+        std::string key;             // of an object: the key of the value coming next
+    };
+
+    // The JSON path of the value being read, as the scene reader names keys.
+    std::string path() const {
+        std::string result;
+        for (std::size_t i = 0; i < stack_.size(); ++i) {
+            const Frame& frame = stack_[i];
+            // An open container below the top holds its open child last; the top's next
+            // element is yet to come.
+            const std::size_t elements = frame.value->size();
+            if (frame.value->is_object()) result = member_path(result, frame.key);
+            else result = element_path(result, i + 1 < stack_.size() ? elements - 1 : elements);
+        }
+        return result;
+    }
+
+    Json* place(Json&& value) {
+        if (stack_.empty()) {
+            root_ = std::move(value);
+            return &root_;
+        }
+        Json& parent = *stack_.back().value;
+        if (parent.is_array()) {
+            parent.get_ref<Json::array_t&>().push_back(std::move(value));
+            return &parent.get_ref<Json::array_t&>().back();
+        }
+        // ordered_map is a vector of pairs; key() has already refused a duplicate, so the
+        // pair is appended without ordered_map's linear search for one.
+        auto& members = static_cast<std::vector<std::pair<const std::string, Json>>&>(
+            parent.get_ref<Json::object_t&>());
+        members.emplace_back(stack_.back().key, std::move(value));
+        return &members.back().second;
+    }
+
+    bool add(Json&& value) {
+        place(std::move(value));
+        return true;
+    }
+
+    bool open(Json&& container) {
+        if (stack_.size() >= kMaxJsonDepth)
+            throw InputError(source_.string(), path(),
+                             "nested more than " + std::to_string(kMaxJsonDepth) +
+                                 " levels deep (a scene needs 5; the limit keeps the reader's stack bounded)");
+        Json* placed = place(std::move(container));
+        stack_.push_back(Frame{placed, {}, {}});
+        return true;
+    }
+
+    bool close() {
+        stack_.pop_back();
+        return true;
+    }
+
+    const std::string& text_;
+    std::filesystem::path source_;
+    Json root_;
+    std::vector<Frame> stack_;
+};
+
 }  // namespace
 
 Scene parse_scene(const std::string& json_text, const std::filesystem::path& source) {
-    Json root;
-    try {
-        root = Json::parse(json_text);
-    } catch (const Json::parse_error& e) {
-        // e.byte counts the characters read, the offending one included.
-        throw InputError(source.string(), line_and_column(json_text, e.byte == 0 ? 0 : e.byte - 1),
-                         "invalid JSON: " + bare_reason(e.what()));
-    } catch (const Json::exception& e) {
-        // A number too large for a double: nlohmann names the literal but not where it is.
-        std::string where;
-        const std::string message = e.what();
-        if (auto open = message.find('\''), close = message.rfind('\'');
-            open != std::string::npos && close > open + 1) {
-            if (auto at = json_text.find(message.substr(open + 1, close - open - 1)); at != std::string::npos)
-                where = line_and_column(json_text, at);
-        }
-        throw InputError(source.string(), where, bare_reason(message));
-    }
-    return SceneReader(root, source).read();
+    // nlohmann's reader takes a NUL byte for the end of the input, which would accept whatever
+    // follows it; a scene file is text, and nothing may follow its one JSON value.
+    if (const auto nul = json_text.find('\0'); nul != std::string::npos)
+        throw InputError(source.string(), line_and_column(json_text, nul),
+                         "not a text scene file: found a NUL byte (nothing may follow the JSON value)");
+    DocumentBuilder builder(json_text, source);
+    Json::sax_parse(json_text, &builder, nlohmann::detail::input_format_t::json, /*strict=*/true);
+    return SceneReader(builder.root(), source).read();
 }
 
 Scene load_scene(const std::filesystem::path& path) {
-    std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error))
-        throw InputError(path.string(), "", std::filesystem::exists(path, error) ? "not a regular file"
-                                                                                 : "no such scene file");
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in) throw InputError(path.string(), "", "cannot read the scene file");
-    return parse_scene(text.str(), path);
+    return parse_scene(read_input_file(path, "scene", kMaxSceneFileBytes), path);
 }
 
 }  // namespace phongcl

@@ -1,0 +1,116 @@
+// Stage 1, the scene: hostile scene files. Large objects read in O(n log n), nesting and file
+// size are bounded before anything is allocated, and nothing may follow the JSON value.
+#include "scene/scene.h"
+#include "temp_folder.h"
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <filesystem>
+
+#include <sys/stat.h>
+
+using namespace phongcl;
+using phongcl::testing::TempFolder;
+
+namespace {
+
+InputError scene_error(const std::string& text) {
+    try {
+        parse_scene(text, "hostile.json");
+    } catch (const InputError& e) {
+        CHECK(e.file() == "hostile.json");
+        return e;
+    }
+    FAIL("no InputError for a scene of " << text.size() << " bytes");
+    throw std::logic_error("unreachable");
+}
+
+InputError load_error(const std::filesystem::path& path) {
+    try {
+        load_scene(path);
+    } catch (const InputError& e) {
+        CHECK(e.file() == path.string());
+        return e;
+    }
+    FAIL("no InputError for " << path);
+    throw std::logic_error("unreachable");
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+TEST_CASE("A scene with 300,000 named materials reads in about a second, in file order", "[scene][robust]") {
+    // nlohmann's ordered objects searched every earlier key on each insert: 100,000 materials
+    // took 33 s, 300,000 would take minutes.
+    const int count = 300000;
+    std::string text = R"({"materials": {)";
+    for (int i = 0; i < count; ++i) text += (i ? ",\"m" : "\"m") + std::to_string(i) + "\":{\"shininess\":" + std::to_string(i % 128) + "}";
+    text += R"(}, "objects": [{"mesh": "sphere", "material": "m299999"}, {"mesh": "box", "material": "m7"}]})";
+    const auto start = std::chrono::steady_clock::now();
+    const Scene scene = parse_scene(text, "many.json");
+    const double seconds = seconds_since(start);
+    REQUIRE(scene.material_names.size() == std::size_t(count));
+    CHECK(scene.material_names[12345] == "m12345");
+    CHECK(scene.materials[12345].shininess == float(12345 % 128));
+    CHECK(scene.objects[0].material == count - 1);
+    CHECK(scene.objects[1].material == 7);
+    CHECK(seconds < 20.0);  // about 1 s on two cores; quadratic reading took minutes
+}
+
+TEST_CASE("A duplicate key is refused with its path, not silently overwritten", "[scene][robust]") {
+    const InputError error = scene_error(R"({"camera": {"fovy": 30, "near": 1, "fovy": 60}})");
+    CHECK(error.where() == "camera.fovy");
+    CHECK_THAT(error.reason(), Catch::Contains("duplicate key"));
+    CHECK(scene_error(R"({"materials": {"a": {}, "b": {}, "a": {}}})").where() == "materials.a");
+}
+
+TEST_CASE("Nesting deeper than the limit is refused before the reader recurses", "[scene][robust]") {
+    const std::string deep = "{\"objects\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+    const InputError error = scene_error(deep);
+    CHECK_THAT(error.reason(), Catch::Contains("nested more than 64 levels"));
+    CHECK_THAT(error.where(), Catch::StartsWith("objects[0][0][0]"));
+}
+
+TEST_CASE("Nothing may follow the scene's JSON value, not even after a NUL byte", "[scene][robust]") {
+    const InputError nul = scene_error(std::string("{}\n\0garbage{", 12));
+    CHECK(nul.where() == "line 2, column 1");
+    CHECK_THAT(nul.reason(), Catch::Contains("NUL byte"));
+    const InputError trailing = scene_error("{\"image\": {}}\n{\"image\": {}}\n");
+    CHECK(trailing.where() == "line 2, column 1");
+    CHECK_THAT(trailing.reason(), Catch::Contains("invalid JSON"));
+    CHECK_THAT(scene_error(R"({"image": {"width": 1e999}})").reason(), Catch::Contains("number overflow parsing '1e999'"));
+}
+
+TEST_CASE("Only a regular scene file of bounded size is read", "[scene][robust]") {
+    TempFolder folder;
+    CHECK_THAT(load_error("/dev/zero").reason(), Catch::Contains("is a character device, not a regular scene file"));
+    const auto link = folder.path / "zero.json";
+    std::filesystem::create_symlink("/dev/zero", link);
+    CHECK_THAT(load_error(link).reason(), Catch::Contains("is a character device"));
+    const auto fifo = folder.path / "pipe.json";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    CHECK_THAT(load_error(fifo).reason(), Catch::Contains("is a FIFO (named pipe)"));
+    CHECK_THAT(load_error(folder.path).reason(), Catch::Contains("is a directory"));
+    // A sparse file: 65 MiB long, nothing written.
+    const auto big = folder.write("big.json", "{}");
+    std::filesystem::resize_file(big, std::uintmax_t(65) << 20);
+    CHECK_THAT(load_error(big).reason(), Catch::Contains("65.0 MiB, more than the limit of 64.0 MiB"));
+}
+
+TEST_CASE("A directory or FIFO given as a mesh is named as what it is", "[scene][robust]") {
+    TempFolder folder;
+    std::filesystem::create_directories(folder.path / "dir.obj");
+    const auto fifo = folder.path / "pipe.obj";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const auto scene = folder.write("s.json", R"({"objects": [{"mesh": "dir.obj"}]})");
+    InputError error = load_error(scene);
+    CHECK(error.where() == "objects[0].mesh");
+    CHECK_THAT(error.reason(), Catch::Contains("dir.obj is a directory, not an OBJ file"));
+    folder.write("s.json", R"({"objects": [{"mesh": "pipe.obj"}]})");
+    error = load_error(scene);
+    CHECK_THAT(error.reason(), Catch::Contains("pipe.obj is a FIFO (named pipe), not an OBJ file"));
+}
