@@ -2,6 +2,8 @@
 #include "gbuffer/gbuffer_exr.h"
 
 #include "errors.h"
+#include "input_file.h"
+#include "temp_files.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -19,6 +21,10 @@ namespace oiio = OIIO;
 const char* const kChannels[] = {"P.X", "P.Y", "P.Z", "N.X", "N.Y", "N.Z", "material", "mask"};
 constexpr int kMaterialChannel = 6;
 constexpr int kMaskChannel = 7;
+// The largest G-buffer side a file may claim, as a scene's image (host/scene/scene_loader.cpp).
+constexpr int kMaxGBufferSide = 16384;
+// What loading and shading a G-buffer holds per pixel: its planes, the mask, the shaded planes.
+constexpr double kGBufferBytesPerPixel = 32.0 + 4.0 + 28.0;
 
 const char* const kViewFromWorld = "phongcl:view_from_world";
 const char* const kClipFromView = "phongcl:clip_from_view";
@@ -62,9 +68,13 @@ void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const
 
     std::filesystem::path temporary = path;
     temporary += ".tmp";
-    auto fail = [&](const std::string& why) {
+    const InFlightTemporary in_flight(temporary);
+    auto fail = [&](std::string why) {
         std::error_code ignored;
         std::filesystem::remove(temporary, ignored);
+        // OpenImageIO's messages name the file it opened: the user asked for the target.
+        for (std::size_t at; (at = why.find(temporary.string())) != std::string::npos;)
+            why.replace(at, temporary.string().size(), file);
         throw std::runtime_error(file + ": cannot write the G-buffer: " + why);
     };
     auto out = oiio::ImageOutput::create("openexr");
@@ -83,12 +93,25 @@ void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const
 
 GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {
     const std::string file = path.string();
+    require_regular_file(path, "G-buffer");
     auto in = oiio::ImageInput::open(file);
     if (!in) throw InputError(file, "", "cannot read as an image: " + oiio::geterror());
     const oiio::ImageSpec& spec = in->spec();
     if (std::strcmp(in->format_name(), "openexr") != 0)
         throw InputError(file, "", std::string("is a ") + in->format_name() + " file, not OpenEXR");
     if (spec.depth > 1) throw InputError(file, "", "is a volume image; a G-buffer is 2D");
+    // The header's size is checked before any plane is allocated: a small compressed file can
+    // claim 30000x30000 pixels (25 GiB of planes).
+    const double bytes = double(spec.width) * double(spec.height) * kGBufferBytesPerPixel;
+    if (spec.width <= 0 || spec.height <= 0 || spec.width > kMaxGBufferSide || spec.height > kMaxGBufferSide)
+        throw InputError(file, "data window",
+                         std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                             " pixels: a G-buffer may be at most " + std::to_string(kMaxGBufferSide) + "x" +
+                             std::to_string(kMaxGBufferSide) + " (this one would need " + format_bytes(bytes) +
+                             " of memory to load)");
+    require_memory(file, "data window",
+                   "loading and shading " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels",
+                   bytes);
 
     GBufferFile result;
     GBuffer& g = result.gbuffer;
@@ -117,18 +140,30 @@ GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {
     }
 
     CameraTransforms& camera = result.camera;
-    auto matrix = [&](const char* name, glm::mat4& m) {
-        if (!spec.getattribute(name, oiio::TypeMatrix44, &m[0][0]))
-            throw InputError(file, std::string("attribute ") + name, "missing or not a 4x4 float matrix");
+    // Each attribute must be there, of its type, and finite: a NaN here would shade every
+    // pixel NaN, or be blamed later on whatever the shading stage checks first.
+    auto attribute = [&](const char* name, oiio::TypeDesc type, const char* expected, float* values, int count) {
+        const std::string where = std::string("attribute ") + name;
+        const oiio::ParamValue* found = spec.find_attribute(name);
+        if (!found) throw InputError(file, where, "missing");
+        if (found->type() != type)
+            throw InputError(file, where, std::string("must be ") + expected + ", is " + found->type().c_str());
+        spec.getattribute(name, type, values);
+        for (int i = 0; i < count; ++i)
+            if (!std::isfinite(values[i]))
+                throw InputError(file, where, "is not finite (element " + std::to_string(i) + " is " +
+                                                  std::to_string(values[i]) + ")");
     };
-    auto number = [&](const char* name, float& value) {
-        if (!spec.getattribute(name, oiio::TypeFloat, &value))
-            throw InputError(file, std::string("attribute ") + name, "missing or not a float");
-    };
-    matrix(kViewFromWorld, camera.view_from_world);
-    matrix(kClipFromView, camera.clip_from_view);
-    number(kNear, camera.near);
-    number(kFar, camera.far);
+    attribute(kViewFromWorld, oiio::TypeMatrix44, "a 4x4 float matrix", &camera.view_from_world[0][0], 16);
+    attribute(kClipFromView, oiio::TypeMatrix44, "a 4x4 float matrix", &camera.clip_from_view[0][0], 16);
+    attribute(kNear, oiio::TypeFloat, "a float", &camera.near, 1);
+    attribute(kFar, oiio::TypeFloat, "a float", &camera.far, 1);
+    if (!(camera.near > 0.0f))
+        throw InputError(file, std::string("attribute ") + kNear, "must be > 0, is " + std::to_string(camera.near));
+    if (!(camera.far > camera.near))
+        throw InputError(file, std::string("attribute ") + kFar,
+                         "must be greater than near (" + std::to_string(camera.near) + "), is " +
+                             std::to_string(camera.far));
     camera.orthographic = camera.clip_from_view[3][3] == 1.0f && camera.clip_from_view[2][3] == 0.0f;
 
     for (std::size_t i = 0; i < mask.size(); ++i) {

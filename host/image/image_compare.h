@@ -13,6 +13,8 @@ struct ImageDifference {
     long long failing_pixels = 0;  // pixels with a channel differing by more than the threshold
     long long pixels = 0;
     int max_x = 0, max_y = 0;   // where the largest difference is
+    long long nan_pixels = 0;   // pixels with a NaN channel in either image, counted as failing
+    int first_nan_x = 0, first_nan_y = 0;
 };
 
 // Compares the RGB channels of two image files of the same size. Throws InputError naming
