@@ -61,6 +61,7 @@ add_library(phongcl_core STATIC
     host/scene/scene_loader.cpp
     host/scene/obj_loader.cpp
     host/input_file.cpp
+    host/temp_files.cpp
     # geometry
     host/geometry/transforms.cpp
     host/geometry/vertex_normals.cpp
@@ -117,6 +118,7 @@ if(PHONGCL_BUILD_TESTS)
     add_executable(phongcl_tests
         tests/test_main.cpp
         tests/test_cli.cpp
+        tests/test_cli_robustness.cpp
         tests/test_image_io.cpp
         tests/test_render.cpp
         tests/test_scene.cpp
@@ -134,6 +136,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_worker_pool.cpp
         tests/test_shading_points.cpp
         tests/test_gbuffer_exr.cpp
+        tests/test_gbuffer_robustness.cpp
         tests/shading_test_support.cpp
         tests/shading_conditioning.cpp
         tests/test_shading_conditioning.cpp

@@ -92,3 +92,31 @@ std::string read_input_file(const std::filesystem::path& path, const std::string
 }
 
 }  // namespace phongcl
+
+namespace phongcl {
+
+double physical_memory_bytes() {
+    const long pages = ::sysconf(_SC_PHYS_PAGES);
+    const long page_size = ::sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && page_size > 0 ? double(pages) * double(page_size) : 0.0;
+}
+
+void require_memory(const std::string& file, const std::string& where, const std::string& what, double bytes) {
+    const double memory = physical_memory_bytes();
+    if (memory > 0.0 && bytes > memory)
+        throw InputError(file, where,
+                         what + " would need about " + format_bytes(bytes) + ", more than this machine's " +
+                             format_bytes(memory) + " of memory");
+}
+
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+    struct stat info_a {}, info_b {};
+    if (::stat(a.c_str(), &info_a) == 0 && ::stat(b.c_str(), &info_b) == 0)
+        return info_a.st_dev == info_b.st_dev && info_a.st_ino == info_b.st_ino;
+    std::error_code error_a, error_b;
+    const auto canonical_a = std::filesystem::weakly_canonical(a, error_a);
+    const auto canonical_b = std::filesystem::weakly_canonical(b, error_b);
+    return !error_a && !error_b && canonical_a == canonical_b;
+}
+
+}  // namespace phongcl

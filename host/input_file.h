@@ -32,3 +32,18 @@ std::string read_input_file(const std::filesystem::path& path, const std::string
 std::string format_bytes(double bytes);
 
 }  // namespace phongcl
+
+namespace phongcl {
+
+// This machine's physical memory in bytes.
+double physical_memory_bytes();
+
+// Throws InputError(file, where, "<what> would need about <bytes>, more than this machine's
+// <memory> of memory") when `bytes` exceeds the physical memory: checked before allocating.
+void require_memory(const std::string& file, const std::string& where, const std::string& what, double bytes);
+
+// True when `a` and `b` name the same file: the same inode when both exist, else the same
+// path once symbolic links and `..` are resolved.
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
+}  // namespace phongcl

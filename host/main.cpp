@@ -5,11 +5,14 @@
 #include "gbuffer/gbuffer_exr.h"
 #include "image/image_compare.h"
 #include "image/image_io.h"
+#include "input_file.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
+#include "temp_files.h"
 
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,6 +26,18 @@ using namespace phongcl;
 constexpr int kExitDifferent = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitDevice = 3;
+
+// Refuses an output that is one of the program's inputs (or another output): writing it
+// would destroy the input, or the first output, before the user sees any result.
+void refuse_overwriting(const std::string& output, const char* option, const std::string& other,
+                        const std::string& other_name) {
+    if (!output.empty() && !other.empty() && same_file(output, other))
+        throw UsageError(std::string(option) + " " + output + " is " + other_name +
+                         ": refusing to overwrite it (name another file)");
+}
+
+// The memory a render holds per pixel: G-buffer, depth, shaded planes, the file's copy.
+constexpr double kRenderBytesPerPixel = 128.0;
 
 RenderOptions render_options(const CliOptions& options) {
     const std::optional<ShadingMethod> method = shading_method_from_name(options.method);
@@ -49,6 +64,12 @@ int run_render(const CliOptions& options) {
     Scene scene = load_scene(options.input);
     if (options.width) scene.image.width = *options.width;
     if (options.height) scene.image.height = *options.height;
+    refuse_overwriting(options.output, "-o", options.input, "the scene file");
+    refuse_overwriting(options.gbuffer_output, "--gbuffer", options.input, "the scene file");
+    refuse_overwriting(options.gbuffer_output, "--gbuffer", options.output, "the -o image as well");
+    require_memory(options.input, "image",
+                   "a " + std::to_string(scene.image.width) + "x" + std::to_string(scene.image.height) + " render",
+                   double(scene.image.width) * double(scene.image.height) * kRenderBytesPerPixel);
     // Refuses an unwritable format before any work is done.
     const ShadeRequest request = request_for(options.output, options.hdr);
     const RenderOptions render = render_options(options);
@@ -65,6 +86,8 @@ int run_render(const CliOptions& options) {
 }
 
 int run_shade(const CliOptions& options) {
+    refuse_overwriting(options.output, "-o", options.input, "the G-buffer file");
+    refuse_overwriting(options.output, "-o", options.scene, "the scene file");
     const Scene scene = load_scene(options.scene);
     const GBufferFile file = load_gbuffer_exr(options.input);
     const ShadeRequest request = request_for(options.output, options.hdr);
@@ -93,6 +116,8 @@ int run_compare(const CliOptions& options) {
     std::printf("mean error  %.6g\n", d.mean_error);
     std::printf("RMS error   %.6g\n", d.rms_error);
     std::printf("PSNR        %.2f dB\n", d.psnr);
+    if (d.nan_pixels > 0)
+        std::printf("NaN pixels  %lld, the first at (%d, %d)\n", d.nan_pixels, d.first_nan_x, d.first_nan_y);
     std::printf("pixels over %.6g: %lld of %lld\n", options.fail_threshold, d.failing_pixels, d.pixels);
     return d.failing_pixels == 0 ? 0 : kExitDifferent;
 }
@@ -101,6 +126,7 @@ int run_compare(const CliOptions& options) {
 
 int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 1, argv + argc);
+    install_interrupt_cleanup();
     try {
         const CliOptions options = parse_command_line(args);
         if (options.subcommand == Subcommand::help || options.help) {
@@ -129,6 +155,10 @@ int main(int argc, char** argv) {
     } catch (const cl::Error& e) {
         std::fprintf(stderr, "phongcl: OpenCL error %d in %s\n", e.err(), e.what());
         return kExitDevice;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "phongcl: out of memory: the input needs more memory than this machine has "
+                             "(README.md, \"Robustness\", lists the limits)\n");
+        return kExitBadInput;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "phongcl: %s\n", e.what());
         return kExitBadInput;

@@ -2,6 +2,8 @@
 #include "image/image_io.h"
 
 #include "errors.h"
+#include "input_file.h"
+#include "temp_files.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -74,9 +76,13 @@ void write_image(const fs::path& path, const ShadedImage& image, bool hdr) {
         throw InputError(path.string(), "", "--hdr needs a float format such as .exr");
 
     const fs::path temporary = temporary_sibling(path);
-    auto fail = [&](const std::string& reason) {
+    const InFlightTemporary in_flight(temporary);
+    auto fail = [&](std::string reason) {
         std::error_code ignored;
         fs::remove(temporary, ignored);
+        // OpenImageIO's messages name the file it opened: the user asked for the target.
+        for (std::size_t at; (at = reason.find(temporary.string())) != std::string::npos;)
+            reason.replace(at, temporary.string().size(), path.string());
         throw InputError(path.string(), "", reason);
     };
 
@@ -106,6 +112,7 @@ void write_image(const fs::path& path, const ShadedImage& image, bool hdr) {
 }
 
 RgbImage read_rgb_image(const fs::path& path) {
+    require_regular_file(path, "image");
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) throw InputError(path.string(), "", "cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();

@@ -1,0 +1,28 @@
+// Temporary files a write has in flight, removed if SIGINT or SIGTERM ends the program first.
+//
+// Images and G-buffers are written to a temporary sibling and renamed into place, so the
+// target is never half-written; an interrupt used to leave the temporary behind. The CLI
+// installs the handler once; every writer registers its temporary for as long as it exists.
+#pragma once
+
+#include <filesystem>
+
+namespace phongcl {
+
+// SIGINT and SIGTERM remove every registered temporary and exit 128 + the signal's number
+// (130, 143), as a shell reports a program killed by it; the earlier target stays intact.
+void install_interrupt_cleanup();
+
+// Registers `path` for removal on an interrupt while this object lives.
+class InFlightTemporary {
+public:
+    explicit InFlightTemporary(const std::filesystem::path& path);
+    ~InFlightTemporary();
+    InFlightTemporary(const InFlightTemporary&) = delete;
+    InFlightTemporary& operator=(const InFlightTemporary&) = delete;
+
+private:
+    int slot_ = -1;
+};
+
+}  // namespace phongcl

@@ -1,0 +1,197 @@
+// The command line with hostile inputs: devices and FIFOs, outputs that are inputs, NaN images,
+// failed writes and interrupts. Renders here use the reference method on tiny frames, so no
+// kernel program is built.
+#include "cli_runner.h"
+#include "temp_files.h"
+#include "temp_folder.h"
+
+#include <catch2/catch.hpp>
+
+#include <OpenImageIO/imageio.h>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <limits>
+#include <thread>
+
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+using phongcl::test::run_cli;
+using phongcl::testing::TempFolder;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kScene = R"({"image": {"width": 16, "height": 12}, "objects": [{"mesh": "sphere"}]})";
+
+std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+
+std::string file_text(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void write_exr(const fs::path& path, const std::vector<float>& rgb, int width, int height) {
+    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::FLOAT);
+    auto out = OIIO::ImageOutput::create(path.string());
+    REQUIRE(out);
+    REQUIRE(out->open(path.string(), spec));
+    REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, rgb.data()));
+    REQUIRE(out->close());
+}
+
+// Everything in `folder` whose name holds ".tmp".
+std::vector<std::string> temporaries(const fs::path& folder) {
+    std::vector<std::string> found;
+    for (const auto& entry : fs::recursive_directory_iterator(folder))
+        if (entry.path().filename().string().find(".tmp") != std::string::npos) found.push_back(entry.path());
+    return found;
+}
+
+}  // namespace
+
+TEST_CASE("compare counts a NaN pixel as a difference", "[cli][robust]") {
+    TempFolder folder;
+    std::vector<float> clean(4 * 3 * 3, 0.5f);
+    std::vector<float> with_nan = clean;
+    with_nan[3 * 5 + 1] = std::numeric_limits<float>::quiet_NaN();  // pixel (1, 1), green
+    write_exr(folder.path / "a.exr", clean, 4, 3);
+    write_exr(folder.path / "b.exr", with_nan, 4, 3);
+    const auto differ = run_cli("compare " + quoted(folder.path / "a.exr") + " " + quoted(folder.path / "b.exr"));
+    CHECK(differ.exit_code == 1);  // was 0: ImageBufAlgo::compare skips NaN
+    CHECK_THAT(differ.output, Catch::Contains("NaN pixels  1, the first at (1, 1)"));
+    CHECK_THAT(differ.output, Catch::Contains("pixels over 0.00392157: 1 of 12"));
+    const auto same = run_cli("compare " + quoted(folder.path / "a.exr") + " " + quoted(folder.path / "a.exr"));
+    CHECK(same.exit_code == 0);
+    CHECK_THAT(same.output, !Catch::Contains("NaN"));
+}
+
+TEST_CASE("Devices, FIFOs and directories are refused as inputs instead of read forever", "[cli][robust]") {
+    TempFolder folder;
+    const auto scene = folder.write("s.json", kScene);
+    const auto fifo = folder.path / "pipe.exr";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    fs::create_symlink("/dev/zero", folder.path / "zero.exr");
+    struct Case {
+        std::string arguments;
+        std::string message;
+    };
+    const std::vector<Case> cases = {
+        {"shade /dev/zero --scene " + quoted(scene) + " -o " + quoted(folder.path / "o.png"),
+         "/dev/zero: is a character device, not a regular G-buffer file"},
+        {"shade " + quoted(folder.path / "zero.exr") + " --scene " + quoted(scene) + " -o " +
+             quoted(folder.path / "o.png"),
+         "is a character device"},
+        {"shade " + quoted(fifo) + " --scene " + quoted(scene) + " -o " + quoted(folder.path / "o.png"),
+         "is a FIFO (named pipe), not a regular G-buffer file"},
+        {"compare /dev/zero " + quoted(fifo), "/dev/zero: is a character device, not a regular image file"},
+        {"compare " + quoted(folder.path) + " /dev/zero", "is a directory, not a regular image file"},
+        {"render /dev/zero -o " + quoted(folder.path / "o.png"), "not a regular scene file"},
+        {"render " + quoted(fifo) + " -o " + quoted(folder.path / "o.png"), "is a FIFO"},
+    };
+    for (const auto& c : cases) {
+        INFO(c.arguments);
+        const auto result = run_cli(c.arguments);
+        CHECK(result.exit_code == 2);
+        CHECK_THAT(result.output, Catch::Contains(c.message));
+    }
+    CHECK_FALSE(fs::exists(folder.path / "o.png"));
+}
+
+TEST_CASE("An output that names an input, or the other output, is refused and the input kept", "[cli][robust]") {
+    TempFolder folder;
+    const auto scene = folder.write("s.json", kScene);
+    fs::create_symlink(scene, folder.path / "link.json");
+    const std::string s = quoted(scene);
+
+    auto result = run_cli("render " + s + " -o " + s + " --method reference");
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Catch::Contains("-o " + scene.string() + " is the scene file: refusing to overwrite"));
+    result = run_cli("render " + s + " -o " + quoted(folder.path / "link.json") + " --method reference");
+    CHECK(result.exit_code == 2);
+    result = run_cli("render " + s + " -o " + quoted(folder.path / "./x.exr") + " --gbuffer " +
+                     quoted(folder.path / "x.exr") + " --method reference");
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Catch::Contains("is the -o image as well"));
+    CHECK(file_text(scene) == kScene);
+    CHECK_FALSE(fs::exists(folder.path / "x.exr"));
+
+    // A real G-buffer, then shade asked to write over it.
+    const auto gbuffer = folder.path / "g.exr";
+    REQUIRE(run_cli("render " + s + " -o " + quoted(folder.path / "a.exr") + " --gbuffer " + quoted(gbuffer) +
+                    " --method reference")
+                .exit_code == 0);
+    const std::string before = file_text(gbuffer);
+    result = run_cli("shade " + quoted(gbuffer) + " --scene " + s + " -o " + quoted(gbuffer) + " --method reference");
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Catch::Contains("is the G-buffer file: refusing to overwrite"));
+    CHECK(file_text(gbuffer) == before);
+}
+
+TEST_CASE("A failed write names the target file, not its temporary", "[cli][robust]") {
+    TempFolder folder;
+    const auto scene = folder.write("s.json", kScene);
+    const auto target = folder.path / "missing" / "out.png";
+    const auto result = run_cli("render " + quoted(scene) + " -o " + quoted(target) + " --method reference");
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Catch::Contains(target.string()));
+    CHECK_THAT(result.output, !Catch::Contains(".tmp"));
+    const auto gbuffer = folder.path / "missing" / "g.exr";
+    const auto g = run_cli("render " + quoted(scene) + " -o " + quoted(folder.path / "ok.png") + " --gbuffer " +
+                           quoted(gbuffer) + " --method reference");
+    CHECK(g.exit_code == 2);
+    CHECK_THAT(g.output, Catch::Contains(gbuffer.string() + ": cannot write the G-buffer"));
+    CHECK_THAT(g.output, !Catch::Contains(".tmp"));
+}
+
+TEST_CASE("An interrupt removes the temporary file in flight and exits 128 + the signal", "[cli][robust]") {
+    TempFolder folder;
+    for (const int signal_number : {SIGINT, SIGTERM}) {
+        const auto temporary = folder.write(".out.tmp1_0.png", "half an image");
+        const pid_t child = ::fork();
+        REQUIRE(child >= 0);
+        if (child == 0) {
+            phongcl::install_interrupt_cleanup();
+            const phongcl::InFlightTemporary in_flight(temporary);
+            ::raise(signal_number);
+            ::_exit(0);  // not reached
+        }
+        int status = 0;
+        REQUIRE(::waitpid(child, &status, 0) == child);
+        REQUIRE(WIFEXITED(status));
+        CHECK(WEXITSTATUS(status) == 128 + signal_number);
+        CHECK_FALSE(fs::exists(temporary));
+    }
+}
+
+TEST_CASE("phongcl interrupted during a render exits 130 and leaves the earlier image intact", "[cli][robust]") {
+    TempFolder folder;
+    // 200 lights on a frame-filling sphere, by the single-threaded reference shader: seconds,
+    // long enough to interrupt.
+    std::string lights;
+    for (int i = 0; i < 200; ++i) lights += std::string(i ? "," : "") + R"({"position": [1, 1, 1, 0]})";
+    const auto scene = folder.write("slow.json", R"({"image": {"width": 1024, "height": 1024}, "lights": [)" + lights +
+                                                     R"(], "objects": [{"mesh": "sphere", "transform": {"scale": [3, 3, 3]}}]})");
+    const auto target = folder.write("out.png", "the earlier image");
+    const std::string program = PHONGCL_CLI;
+    std::vector<std::string> words = {program, "render", scene.string(), "-o", target.string(), "--method", "reference"};
+    std::vector<char*> argv;
+    for (auto& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    pid_t child = 0;
+    REQUIRE(::posix_spawn(&child, program.c_str(), nullptr, nullptr, argv.data(), environ) == 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    ::kill(child, SIGINT);
+    int status = 0;
+    REQUIRE(::waitpid(child, &status, 0) == child);
+    REQUIRE(WIFEXITED(status));  // by the handler, not killed by the signal
+    CHECK(WEXITSTATUS(status) == 130);
+    CHECK(file_text(target) == "the earlier image");
+    CHECK(temporaries(folder.path).empty());
+}
