@@ -1,5 +1,7 @@
 // Stage 1, the scene: hostile scene files. Large objects read in O(n log n), nesting and file
 // size are bounded before anything is allocated, and nothing may follow the JSON value.
+#include "geometry/scene_meshes.h"
+#include "scene/obj_loader.h"
 #include "scene/scene.h"
 #include "temp_folder.h"
 
@@ -113,4 +115,47 @@ TEST_CASE("A directory or FIFO given as a mesh is named as what it is", "[scene]
     folder.write("s.json", R"({"objects": [{"mesh": "pipe.obj"}]})");
     error = load_error(scene);
     CHECK_THAT(error.reason(), Catch::Contains("pipe.obj is a FIFO (named pipe), not an OBJ file"));
+}
+
+TEST_CASE("Primitives whose triangles would pass the limit are refused before they are built", "[scene][robust]") {
+    // 20 boxes at tessellation 1024 reached 6 GB before.
+    std::string objects;
+    for (int i = 0; i < 20; ++i) objects += std::string(i ? "," : "") + R"({"mesh": "box", "tessellation": 1024})";
+    const Scene scene = parse_scene(R"({"objects": [)" + objects + "]}", "boxes.json");
+    try {
+        build_scene_meshes(scene, load_obj);
+        FAIL("no error for 20 boxes at tessellation 1024");
+    } catch (const InputError& e) {
+        CHECK(e.where() == "objects[2].tessellation");  // 3 x 12,582,912 > 33,554,432
+        CHECK_THAT(e.reason(), Catch::Contains("37748736 triangles, pass the limit of 33554432"));
+        CHECK_THAT(e.reason(), Catch::Contains("GiB"));
+    }
+    // Two of them fit.
+    const Scene two = parse_scene(R"({"objects": [{"mesh": "box", "tessellation": 4}, {"mesh": "plane", "tessellation": 3}]})",
+                                  "two.json");
+    const auto meshes = build_scene_meshes(two, load_obj);
+    CHECK(meshes[0].triangles.size() == 6 * 2 * 16);
+    CHECK(meshes[1].triangles.size() == 2 * 9);
+}
+
+TEST_CASE("A camera whose float math overflows or loses all depth precision is refused by its key", "[scene][robust]") {
+    InputError e = scene_error(R"({"camera": {"near": 1e-8}})");  // rendered only background
+    CHECK(e.where() == "camera.near");
+    CHECK_THAT(e.reason(), Catch::Contains("far / near = 1e+10 leaves a float depth no precision"));
+    CHECK_NOTHROW(parse_scene(R"({"camera": {"near": 1e-4}})", "fine.json"));
+
+    e = scene_error(R"({"camera": {"eye": [3e38, 0, 0], "target": [-3e38, 0, 0]}})");  // was "parallel"
+    CHECK(e.where() == "camera.target");
+    CHECK_THAT(e.reason(), Catch::Contains("target - eye overflows float math"));
+
+    e = scene_error(R"({"camera": {"up": [1e-30, 1e-30, 0]}})");  // was "zero"
+    CHECK(e.where() == "camera.up");
+    CHECK_THAT(e.reason(), Catch::Contains("too small or too large for float math"));
+
+    e = scene_error(R"({"camera": {"ortho": [-3e38, 3e38, -1, 1]}})");
+    CHECK(e.where() == "camera.ortho");
+    CHECK_THAT(e.reason(), Catch::Contains("projection matrix overflows"));
+    // Parallel and zero still say so.
+    CHECK_THAT(scene_error(R"({"camera": {"up": [0, 0, 1]}})").reason(), Catch::Contains("parallel"));
+    CHECK_THAT(scene_error(R"({"camera": {"up": [0, 0, 0]}})").reason(), Catch::Contains("zero vector"));
 }

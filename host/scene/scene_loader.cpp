@@ -1,5 +1,6 @@
 // Stage 1, the scene: reads a scene file into a Scene, checking every value against what
 // OpenGL's fixed function allows, so the later stages can trust what they are given.
+#include "geometry/transforms.h"
 #include "input_file.h"
 #include "scene/json_fields.h"
 #include "scene/scene.h"
@@ -34,6 +35,8 @@ public:
         fields_.expect_object(root_, "",
                               {"image", "camera", "lightModel", "depthCue", "materials", "lights", "objects"});
         if (auto* v = find_member(root_, "image")) scene.image = read_image(*v, "image");
+        scene_width_ = scene.image.width;
+        scene_height_ = scene.image.height;
         if (auto* v = find_member(root_, "camera")) scene.camera = read_camera(*v, "camera");
         if (auto* v = find_member(root_, "lightModel")) scene.light_model = read_light_model(*v, "lightModel");
         if (auto* v = find_member(root_, "depthCue")) scene.depth_cue = read_depth_cue(*v, "depthCue");
@@ -93,16 +96,49 @@ private:
             if ((*camera.ortho)[0] == (*camera.ortho)[1]) fields_.fail(ortho_path, "left and right must differ");
             if ((*camera.ortho)[2] == (*camera.ortho)[3]) fields_.fail(ortho_path, "bottom and top must differ");
         }
-        const glm::vec3 view = camera.target - camera.eye;
-        if (glm::length(view) == 0.0f)
-            fields_.fail(member_path(path, find_member(node, "target") ? "target" : "eye"),
-                         "eye and target must differ");
-        if (glm::length(camera.up) == 0.0f) fields_.fail(member_path(path, "up"), "must not be the zero vector");
+        // Decided in double, so that a float overflow or underflow is not mistaken for a zero
+        // or parallel vector; then the float matrices the renderer builds must be finite.
+        const glm::dvec3 view_d = glm::dvec3(camera.target) - glm::dvec3(camera.eye);
+        const glm::dvec3 up_d(camera.up);
+        const std::string eye_or_target = member_path(path, find_member(node, "target") ? "target" : "eye");
+        if (glm::length(view_d) == 0.0) fields_.fail(eye_or_target, "eye and target must differ");
+        if (glm::length(up_d) == 0.0) fields_.fail(member_path(path, "up"), "must not be the zero vector");
         // sin of the angle between up and the view direction; below this look-at has no
         // well-defined right vector.
-        const float sine = glm::length(glm::cross(glm::normalize(view), glm::normalize(camera.up)));
-        if (!(sine > 1e-4f))
+        const double sine = glm::length(glm::cross(glm::normalize(view_d), glm::normalize(up_d)));
+        if (!(sine > 1e-4))
             fields_.fail(member_path(path, "up"), "must not be parallel to the view direction (target - eye)");
+        const auto finite = [](const glm::mat4& m) {
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r)
+                    if (!std::isfinite(m[c][r])) return false;
+            return true;
+        };
+        const glm::vec3 view = camera.target - camera.eye;
+        if (!std::isfinite(glm::dot(view, view)))
+            fields_.fail(eye_or_target, "target - eye overflows float math (its length is " +
+                                            format_number(glm::length(view_d)) + "): move eye and target closer");
+        if (!finite(view_from_world(camera)))
+            fields_.fail(member_path(path, "up"), "too small or too large for float math (its length is " +
+                                                      format_number(glm::length(up_d)) + "): the view matrix is not finite");
+        const float aspect = float(scene_width_) / float(scene_height_);
+        const glm::mat4 clip = clip_from_view(camera, aspect);
+        if (!finite(clip) || !(std::abs(glm::determinant(clip)) > 0.0f))
+            fields_.fail(member_path(path, camera.ortho ? "ortho" : "near"),
+                         "the projection matrix overflows or underflows float math (it is not finite or not invertible)");
+        if (!camera.ortho) {
+            // Window depth of the far plane and of half its distance: equal in float, the depth
+            // test cannot order anything in the far half of the view (near 1e-8 drew nothing).
+            const auto depth = [&](float distance) {
+                const glm::vec4 p = clip * glm::vec4(0.0f, 0.0f, -distance, 1.0f);
+                return p.z / p.w;
+            };
+            if (!(depth(camera.far * 0.5f) < depth(camera.far)))
+                fields_.fail(member_path(path, find_member(node, "near") ? "near" : "far"),
+                             "far / near = " + format_number(float(double(camera.far) / camera.near)) +
+                                 " leaves a float depth no precision (it cannot order depths between far/2 and "
+                                 "far); keep far / near below about 1e7");
+        }
         return camera;
     }
 
@@ -306,6 +342,7 @@ private:
     JsonFields fields_;
     // Each named material's index: an object's lookup by name is not a scan of all of them.
     mutable std::map<std::string, int> material_index_;
+    int scene_width_ = 640, scene_height_ = 480;  // the camera's projection needs the aspect
 };
 
 // Line and column (both from 1) of the character at byte offset `byte` (from 0).
