@@ -93,6 +93,7 @@ std::vector<double> parse_shininess_list(const std::string& text, const std::str
 BenchOptions parse_bench_options(const std::vector<std::string>& args, const std::filesystem::path& default_out_dir) {
     BenchOptions o;
     o.out_dir = default_out_dir;
+    bool out_given = false;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& arg = args[i];
         auto value = [&]() -> const std::string& {
@@ -176,6 +177,7 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
                 throw UsageError("--repetitions wants MIN-MAX with MIN ≤ MAX, not '" + text + "'");
         } else if (arg == "--out") {
             o.out_dir = value();
+            out_given = true;
         } else if (arg == "--csv") {
             o.csv_name = value();
             if (o.csv_name.find('/') != std::string::npos)
@@ -190,6 +192,8 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
             throw UsageError("unknown option " + arg + " (see phongcl_bench --help)");
         }
     }
+    // A quick run's numbers are no results to keep: they must not replace the committed ones.
+    if (o.quick && !out_given) o.out_dir = std::filesystem::temp_directory_path() / "phongcl-bench-quick";
     return o;
 }
 
@@ -224,7 +228,8 @@ std::string bench_usage() {
            "  --point-budget S  seconds one measurement may take, warm-up and repetitions (default 9)\n"
            "  --reference-budget S  seconds the double reference may take per point (default 0.4)\n"
            "  --repetitions N[-M]  timed repetitions per point (default 3-7, fewer when slow)\n"
-           "  --out DIR         results folder (default the source tree's bench/results)\n"
+           "  --out DIR         results folder (default the source tree's bench/results; with --quick\n"
+           "                    $TMPDIR/phongcl-bench-quick, so a quick run never replaces the results)\n"
            "  --csv NAME        results file name inside DIR (default results.csv)\n"
            "  --no-plot, --plot  whether to run bench/plot.py at the end (default: plot, not with --quick)\n"
            "  --list-methods    print the methods and exit\n"

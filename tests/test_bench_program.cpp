@@ -84,6 +84,9 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(defaults.shininess == std::vector<double>{1, 8, 32, 96.078431, 128, 300});
     CHECK(std::count(defaults.parts.begin(), defaults.parts.end(), BenchPart::shininess) == 1);
 
+    // Without --out, a quick run writes to a temporary folder, not over the committed results.
+    CHECK(parse({"--quick"}).out_dir == std::filesystem::temp_directory_path() / "phongcl-bench-quick");
+    CHECK(parse({"--out", "/tmp/r", "--quick"}).out_dir == "/tmp/r");
     const BenchOptions quick = parse({"--quick", "--lights", "spot", "--size", "32x16", "--out", "/tmp/q"});
     CHECK(quick.quick);
     CHECK(quick.lights == std::vector<int>{1, 8});

@@ -5,6 +5,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
+#include <cmath>
+
 #include <cmath>
 #include <limits>
 
@@ -140,4 +143,23 @@ TEST_CASE("Degenerate faces contribute nothing and never produce NaN", "[normals
             }
         REQUIRE(b.normals[b.triangles[6].x] == kFallbackNormal);
     }
+}
+
+TEST_CASE("A 300,000-triangle fan with a crease angle gets its normals in n log n", "[normals][robust]") {
+    // Every corner at the hub used to sum over all 300,000 corners there: 9·10^10 steps.
+    const int triangles = 300000;
+    Mesh fan;
+    fan.positions.emplace_back(0.0f, 0.0f, 0.0f);
+    for (int i = 0; i <= triangles; ++i) {
+        const double angle = 6.283185307179586 * i / (triangles + 1);
+        fan.positions.emplace_back(float(std::cos(angle)), float(std::sin(angle)), 0.0f);
+    }
+    for (int i = 1; i <= triangles; ++i) fan.triangles.emplace_back(0u, std::uint32_t(i), std::uint32_t(i + 1));
+    const auto start = std::chrono::steady_clock::now();
+    compute_vertex_normals(fan, 30.0f);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    REQUIRE(fan.normals.size() == fan.positions.size());
+    CHECK(fan.positions.size() == std::size_t(triangles) + 2);  // one plane: no vertex splits
+    for (const glm::vec3& n : fan.normals) REQUIRE(n == glm::vec3(0, 0, 1));
+    CHECK(seconds < 20.0);  // well under a second on two cores
 }

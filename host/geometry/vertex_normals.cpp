@@ -3,8 +3,10 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <map>
 #include <vector>
 
 namespace phongcl {
@@ -78,9 +80,13 @@ void creased_normals(Mesh& mesh, const FaceNormals& faces, double cos_crease) {
         for (int k = 0; k < 3; ++k) corners[fill[mesh.triangles[f][k]]++] = f * 3 + std::size_t(k);
 
     std::vector<glm::vec3> normals(vertex_count, kFallbackNormal);
-    std::vector<glm::vec3> corner_normal;
     std::vector<std::size_t> corner_vertex;  // the vertex each distinct normal of this vertex became
-    std::vector<glm::vec3> distinct;
+    // Ordered maps, so a vertex shared by many faces costs n log n, not n², in these lookups:
+    // the distinct normals found so far (to their index), and each distinct face normal's
+    // creased sum, which every corner of a face with that same normal shares bit for bit
+    // (the sum runs over the same corners in the same order).
+    std::map<std::array<float, 3>, std::size_t> distinct;
+    std::map<std::array<double, 3>, glm::vec3> creased_of_face_normal;
     for (std::size_t v = 0; v < vertex_count; ++v) {
         const std::size_t begin = first[v], end = first[v + 1];
         glm::dvec3 smooth_sum(0.0);
@@ -91,23 +97,28 @@ void creased_normals(Mesh& mesh, const FaceNormals& faces, double cos_crease) {
         const glm::vec3 smooth = unit_or_fallback(smooth_sum);
 
         distinct.clear();
+        creased_of_face_normal.clear();
         corner_vertex.clear();
         for (std::size_t c = begin; c < end; ++c) {
             const std::size_t f = corners[c] / 3;
             glm::vec3 n = smooth;  // a degenerate face's corner has no normal of its own
             if (!faces.degenerate[f]) {
-                glm::dvec3 sum(0.0);
-                for (std::size_t d = begin; d < end; ++d) {
-                    const std::size_t g = corners[d] / 3;
-                    if (!faces.degenerate[g] && glm::dot(faces.unit[f], faces.unit[g]) >= cos_crease)
-                        sum += faces.angles[g][corners[d] % 3] * faces.unit[g];
+                const glm::dvec3& unit = faces.unit[f];
+                auto [known, inserted] = creased_of_face_normal.try_emplace({unit.x, unit.y, unit.z});
+                if (inserted) {
+                    glm::dvec3 sum(0.0);
+                    for (std::size_t d = begin; d < end; ++d) {
+                        const std::size_t g = corners[d] / 3;
+                        if (!faces.degenerate[g] && glm::dot(unit, faces.unit[g]) >= cos_crease)
+                            sum += faces.angles[g][corners[d] % 3] * faces.unit[g];
+                    }
+                    known->second = unit_or_fallback(sum);
                 }
-                n = unit_or_fallback(sum);
+                n = known->second;
             }
-            std::size_t which = 0;
-            while (which < distinct.size() && distinct[which] != n) ++which;
-            if (which == distinct.size()) {
-                distinct.push_back(n);
+            const auto [found, is_new] = distinct.try_emplace({n.x, n.y, n.z}, distinct.size());
+            const std::size_t which = found->second;
+            if (is_new) {
                 if (which == 0) {
                     corner_vertex.push_back(v);
                     normals[v] = n;
