@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Refactoring check: renders every committed scene with every method and kernel variant into
-# OUT, as float EXR (the clamped colour and, with --hdr, the sum before the clamp) and PNG, so
+# OUT, as float EXR (the clamped colour and, per pixel, with --hdr the sum before the clamp) and PNG, so
 # that two trees can be compared bit for bit:
 #
 #   scripts/render-fingerprint.sh OUT [EXTRA phongcl render OPTIONS...]
@@ -18,12 +18,14 @@ shift
 mkdir -p "$out"
 
 kernels=(exact fast-math power-table power-exp2-log2 power-schlick half-gbuffer per-pixel)
-render() {  # render SCENE NAME [options...]
+render() {  # render SCENE NAME [options...]; --hdr only per pixel (gouraud and flat have no sum before the clamp)
     local scene=$1 name=$2
     shift 2
     "$phongcl" render "$scene" -o "$out/$name.exr" "$@" "${extra[@]}" >/dev/null
-    "$phongcl" render "$scene" -o "$out/$name.hdr.exr" --hdr "$@" "${extra[@]}" >/dev/null
     "$phongcl" render "$scene" -o "$out/$name.png" "$@" "${extra[@]}" >/dev/null
+    if [[ " $* " != *" --method "* ]]; then
+        "$phongcl" render "$scene" -o "$out/$name.hdr.exr" --hdr "$@" "${extra[@]}" >/dev/null
+    fi
 }
 extra=("$@")
 
