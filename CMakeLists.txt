@@ -39,6 +39,7 @@ target_compile_options(phongcl_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 ######## Kernels, embedded in the binary at build time
 set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/phongcl_shared.h
+    ${CMAKE_SOURCE_DIR}/kernels/lanes.cl
     ${CMAKE_SOURCE_DIR}/kernels/bench_ceilings.cl
     ${CMAKE_SOURCE_DIR}/kernels/shade_phong.cl
     ${CMAKE_SOURCE_DIR}/kernels/shade_per_pixel.cl
@@ -77,6 +78,7 @@ add_library(phongcl_core STATIC
     # shading
     host/shading/shading_inputs.cpp
     host/shading/reference_shader.cpp
+    host/shading/kernel_variants.cpp
     host/shading/kernel_plan.cpp
     host/shading/power_approximation.cpp
     host/shading/cl_shader.cpp
@@ -142,6 +144,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_kernel_robustness.cpp
         tests/test_half_gbuffer.cpp
         tests/test_kernel_specialization.cpp
+        tests/test_kernel_rewrites.cpp
         tests/test_approximate_kernels.cpp
         tests/test_lecture_scenes.cpp
         tests/test_gallery_scenes.cpp

@@ -17,14 +17,7 @@
  * with n.n formed by two fma, is the same float on the host, and tests can repeat it.
  */
 
-#define PIXELS_PER_ITEM 16
-
-inline float16 load_lanes(__global const float* plane, uint base, uint count) {
-    if (count == PIXELS_PER_ITEM) return vload16(0, plane + base);
-    float lanes[PIXELS_PER_ITEM];
-    for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? plane[base + k] : 0.0f;
-    return vload16(0, lanes);
-}
+/* PIXELS_PER_ITEM and load_float16 come from kernels/lanes.cl, which the host prepends. */
 
 inline void store_half_lanes(__global half* plane, uint base, uint count, float16 value) {
     if (count == PIXELS_PER_ITEM) {
@@ -46,9 +39,9 @@ __kernel void pack_half_gbuffer(__global const float* pos_x, __global const floa
     if (base >= pixel_count) return;
     const uint count = min((uint)PIXELS_PER_ITEM, pixel_count - base);
 
-    const float16 nx = load_lanes(normal_x, base, count);
-    const float16 ny = load_lanes(normal_y, base, count);
-    const float16 nz = load_lanes(normal_z, base, count);
+    const float16 nx = load_float16(normal_x, base, count, 0.0f);
+    const float16 ny = load_float16(normal_y, base, count, 0.0f);
+    const float16 nz = load_float16(normal_z, base, count, 0.0f);
     const int16 normal_usable = (fabs(nx) <= PHONGCL_NORMAL_MAX) & (fabs(ny) <= PHONGCL_NORMAL_MAX) &
                                 (fabs(nz) <= PHONGCL_NORMAL_MAX) &
                                 (fmax(fabs(nx), fmax(fabs(ny), fabs(nz))) >= PHONGCL_NORMAL_MIN);
@@ -58,7 +51,7 @@ __kernel void pack_half_gbuffer(__global const float* pos_x, __global const floa
     store_half_lanes(half_normal_y, base, count, select((float16)0.0f, ny / length, normal_usable));
     store_half_lanes(half_normal_z, base, count, select((float16)0.0f, nz / length, normal_usable));
 
-    store_half_lanes(half_pos_x, base, count, load_lanes(pos_x, base, count));
-    store_half_lanes(half_pos_y, base, count, load_lanes(pos_y, base, count));
-    store_half_lanes(half_pos_z, base, count, load_lanes(pos_z, base, count));
+    store_half_lanes(half_pos_x, base, count, load_float16(pos_x, base, count, 0.0f));
+    store_half_lanes(half_pos_y, base, count, load_float16(pos_y, base, count, 0.0f));
+    store_half_lanes(half_pos_z, base, count, load_float16(pos_z, base, count, 0.0f));
 }

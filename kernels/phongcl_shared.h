@@ -10,12 +10,20 @@
 
 #ifdef __OPENCL_C_VERSION__
 typedef float4 phongcl_float4;
+typedef uint4 phongcl_uint4;
 typedef uint phongcl_uint;
 #else
 #include <CL/cl_platform.h>
 typedef cl_float4 phongcl_float4;
+typedef cl_uint4 phongcl_uint4;
 typedef cl_uint phongcl_uint;
 #endif
+
+/* How the shading and packing kernels cut the frame: each work-item takes this many
+ * neighbouring pixels (of the row-major planes), one per vector lane, and the host launches
+ * groups of PHONGCL_WORK_GROUP_SIZE work-items unless told otherwise. */
+#define PHONGCL_PIXELS_PER_ITEM 16u
+#define PHONGCL_WORK_GROUP_SIZE 64u
 
 /* The material index of a pixel no surface covers. */
 #define PHONGCL_BACKGROUND 0xFFFFFFFFu
@@ -55,6 +63,34 @@ typedef struct {
     phongcl_float4 specular;       /* rgb ks; a: shininess q */
     phongcl_float4 emission;       /* rgb e; a unused */
 } PhongclMaterial;
+
+/* The scalars of one shading launch, passed by value as one kernel argument. The host
+ * fills them in host/shading/kernel_plan.cpp; the comments say which rewrite of the equation
+ * each field carries (each is a named, unit-tested function there). */
+typedef struct {
+    phongcl_float4 global_ambient;   /* rgb: the light model's ambient */
+    phongcl_float4 folded_ambient;   /* rgb: global ambient + the ambient of every light whose att*spot the kernel treats as 1 */
+    phongcl_float4 background;       /* rgb: where no surface covers the pixel */
+    phongcl_float4 depth_cue;        /* s0 = x + y*pos_z held to [z, w]: the depth cue rewritten as one fma */
+    phongcl_float4 depth_cue_color;  /* rgb: C_atm */
+    phongcl_float4 distances;        /* x: the far plane's eye-space distance (unusable pixels are cued there) */
+    phongcl_uint4 light_counts;      /* x directional, y point, z spot: the lights array holds them in that order */
+    phongcl_uint4 sizes;             /* x pixels, y materials */
+} PhongclShadingParameters;
+
+/* The argument list every shading kernel takes, in this order (the host sets them by these
+ * indices; kernels/lanes.cl spells the same list as SHADING_KERNEL_PARAMETERS). */
+enum PhongclShadingArgument {
+    PHONGCL_ARG_POS_X, PHONGCL_ARG_POS_Y, PHONGCL_ARG_POS_Z,
+    PHONGCL_ARG_NORMAL_X, PHONGCL_ARG_NORMAL_Y, PHONGCL_ARG_NORMAL_Z,
+    PHONGCL_ARG_MATERIAL_INDEX,
+    PHONGCL_ARG_LIGHTS, PHONGCL_ARG_MATERIALS, PHONGCL_ARG_POWER_TABLES,
+    PHONGCL_ARG_PARAMETERS,
+    PHONGCL_ARG_OUT_R, PHONGCL_ARG_OUT_G, PHONGCL_ARG_OUT_B,
+    PHONGCL_ARG_UNCLAMPED_R, PHONGCL_ARG_UNCLAMPED_G, PHONGCL_ARG_UNCLAMPED_B,
+    PHONGCL_ARG_OUT_RGBA8,
+    PHONGCL_ARG_COUNT
+};
 
 /* The approximate powers of the highlight, x^q for x in [0, 1] (host/shading/power_approximation.h
  * models them in double for the tests and the error bounds; kernels/shade_phong.cl computes them).

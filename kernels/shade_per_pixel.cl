@@ -5,30 +5,19 @@
  * does not vectorize across work-items when a kernel has a loop, so this runs one pixel at a
  * time; it is kept because it is correct (the tests check it against the reference) and
  * because its speed is the honest starting point of every ratio in bench/NOTES.md. It takes
- * the same arguments and lights (sorted by kind) as shade_phong.cl, and honours only the
- * options for memory spaces, outputs, specular model and viewer.
+ * the same arguments (SHADING_KERNEL_PARAMETERS of kernels/lanes.cl, power tables unused) and
+ * lights (sorted by kind) as shade_phong.cl, and honours only the options for memory
+ * spaces, outputs, specular model and viewer.
  */
 
-#ifdef PHONGCL_LIGHTS_IN_CONSTANT
-#define LIGHT_SPACE __constant
-#else
-#define LIGHT_SPACE __global
-#endif
-#ifdef PHONGCL_MATERIALS_IN_CONSTANT
-#define MATERIAL_SPACE __constant
-#else
-#define MATERIAL_SPACE __global
-#endif
-
-__kernel void shade_per_pixel(__global const float* pos_x, __global const float* pos_y, __global const float* pos_z,
-                              __global const float* normal_x, __global const float* normal_y,
-                              __global const float* normal_z, __global const uint* material_index,
-                              uint pixel_count, LIGHT_SPACE const PhongclLight* lights, uint directional_count,
-                              uint point_count, uint spot_count, MATERIAL_SPACE const PhongclMaterial* materials,
-                              uint material_count, float4 global_ambient, float4 folded_ambient, float4 background,
-                              float4 depth_cue, float4 depth_cue_color, float far_distance, __global float* out_r,
-                              __global float* out_g, __global float* out_b, __global float* unclamped_r,
-                              __global float* unclamped_g, __global float* unclamped_b, __global uint* out_rgba8) {
+__kernel void shade_per_pixel(SHADING_KERNEL_PARAMETERS) {
+    const uint pixel_count = parameters.sizes.x, material_count = parameters.sizes.y;
+    const uint directional_count = parameters.light_counts.x, point_count = parameters.light_counts.y,
+               spot_count = parameters.light_counts.z;
+    const float4 global_ambient = parameters.global_ambient, folded_ambient = parameters.folded_ambient;
+    const float4 background = parameters.background;
+    const float4 depth_cue = parameters.depth_cue, depth_cue_color = parameters.depth_cue_color;
+    const float far_distance = parameters.distances.x;
     const uint i = get_global_id(0);
     if (i >= pixel_count) return;
     const uint index = material_index[i];

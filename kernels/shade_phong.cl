@@ -37,37 +37,18 @@
  *   PHONGCL_POWER_TABLE | PHONGCL_POWER_EXP2_LOG2 | PHONGCL_POWER_SCHLICK
  *                                                      an approximate highlight power instead
  *                                                      (see "Approximate powers" below)
- *   PHONGCL_LIBRARY_POW                                pow even for integers (benchmarks only)
- *   PHONGCL_ONE_LIGHT_PER_ITERATION                    no interleaving of lights (benchmarks only)
- *   PHONGCL_NO_UNROLL_HINT                             unrolling left to LLVM (benchmarks only)
  *   PHONGCL_HALF_GBUFFER                               positions and normals stored as half
+ *
+ * The memory spaces, the lane loads and stores and the argument list come from
+ * kernels/lanes.cl, prepended by the host. bench/NOTES.md ("Kernel ablations") records what
+ * three removed switches measured: library pow for integer powers (15x slower), no unroll
+ * hint on the power loops (1.55x), one light per iteration (1.06x).
  */
 
-#ifdef PHONGCL_LIGHTS_IN_CONSTANT
-#define LIGHT_SPACE __constant
-#else
-#define LIGHT_SPACE __global
-#endif
-#ifdef PHONGCL_MATERIALS_IN_CONSTANT
-#define MATERIAL_SPACE __constant
-#else
-#define MATERIAL_SPACE __global
-#endif
-
-#define PIXELS_PER_ITEM 16
 #define PREFETCH_ITEMS 8u  /* 512 bytes ahead in each plane */
 
-/* Every helper is inlined: LLVM's own limit left add_light and the exponent loops as calls
- * in the larger programs, passing float16 values through the stack (3x slower). */
-#define INLINE inline __attribute__((always_inline))
-
-/* LLVM leaves the power loops counted loops with branches unless told to unroll them.
- * PHONGCL_NO_UNROLL_HINT leaves it to LLVM, for benchmarks only. */
-#ifdef PHONGCL_NO_UNROLL_HINT
-#define UNROLL
-#else
+/* LLVM leaves the power loops counted loops with branches unless told to unroll them. */
 #define UNROLL _Pragma("unroll")
-#endif
 #define EXPONENT_BITS_MAX 10  /* kMaxShininess = 1000 < 2^10; spot exponents are at most 128 */
 
 /* ---- Powers x^q, directly ------------------------------------------------------------ */
@@ -276,9 +257,7 @@ INLINE float16 specular_power(float16 b, const Shininess* q) {
 #elif defined(PHONGCL_POWER_SCHLICK)
     return schlick_power(b, q->real);
 #elif defined(PHONGCL_SPECULAR_T)
-#if defined(PHONGCL_LIBRARY_POW)
-    return pow(1.0f - b, q->real);
-#elif defined(PHONGCL_SHININESS)
+#if defined(PHONGCL_SHININESS)
     return 1.0f - t_power_uniform(b, PHONGCL_SHININESS);
 #elif defined(PHONGCL_SHININESS_BITS)
     return 1.0f - (q->same ? t_power_uniform(b, q->uniform) : t_power_lanes(b, q->lanes));
@@ -286,9 +265,7 @@ INLINE float16 specular_power(float16 b, const Shininess* q) {
     return t_power_real(b, q->real);  /* some shininess is not an integer: correct, and slow */
 #endif
 #else
-#if defined(PHONGCL_LIBRARY_POW)
-    return pow(b, q->real);
-#elif defined(PHONGCL_SHININESS)
+#if defined(PHONGCL_SHININESS)
     return power_uniform(b, PHONGCL_SHININESS);
 #elif defined(PHONGCL_SHININESS_BITS)
     return q->same ? power_uniform(b, q->uniform) : power_lanes(b, q->lanes);
@@ -350,9 +327,7 @@ INLINE float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const
     const float exponent = light->attenuation.w;
 #if defined(PHONGCL_SPOT_T)
     const float16 t = one_minus_cos(lx, ly, lz, sx, sy, sz, c);
-#if defined(PHONGCL_LIBRARY_POW)
-    const float16 power = pow(1.0f - t, (float16)exponent);
-#elif defined(PHONGCL_SPOT_EXPONENT)
+#if defined(PHONGCL_SPOT_EXPONENT)
     const float16 power = 1.0f - t_power_uniform(t, PHONGCL_SPOT_EXPONENT);
 #elif defined(PHONGCL_SPOT_EXPONENT_BITS)
     const float16 power = 1.0f - t_power_bits(t, (uint)exponent);
@@ -361,9 +336,7 @@ INLINE float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const
 #endif
 #else
     const float16 x = clamp01(c);
-#if defined(PHONGCL_LIBRARY_POW)
-    const float16 power = pow(x, (float16)exponent);
-#elif defined(PHONGCL_SPOT_EXPONENT)
+#if defined(PHONGCL_SPOT_EXPONENT)
     const float16 power = power_uniform(x, PHONGCL_SPOT_EXPONENT);
 #elif defined(PHONGCL_SPOT_EXPONENT_BITS)
     const float16 power = power_bits(x, (uint)exponent);
@@ -453,13 +426,8 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
 }
 
 /* Sums `count` lights of one kind starting at `first`, two per iteration so that their
- * independent chains overlap (see the top of this file). PHONGCL_ONE_LIGHT_PER_ITERATION
- * turns that off, for benchmarks only. */
-#ifdef PHONGCL_ONE_LIGHT_PER_ITERATION
-#define LIGHTS_PER_ITERATION 1u
-#else
+ * independent chains overlap (see the top of this file). */
 #define LIGHTS_PER_ITERATION 2u
-#endif
 #define SUM_LIGHTS(term_of, first, count, ambient_varies)                                     \
     {                                                                                         \
         LIGHT_SPACE const PhongclLight* light = (first);                                      \
@@ -475,92 +443,14 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
         }                                                                                     \
     }
 
-INLINE float16 load_float16(__global const float* plane, uint base, uint count, float pad) {
-    if (count == PIXELS_PER_ITEM) return vload16(0, plane + base);
-    float lanes[PIXELS_PER_ITEM];
-    for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? plane[base + k] : pad;
-    return vload16(0, lanes);
-}
-
-/* The six position and normal planes: float, or under PHONGCL_HALF_GBUFFER half, converted
- * to float on load (vload_half needs no cl_khr_fp16), which halves their bytes. The half
- * planes come from kernels/pack_half_gbuffer.cl: normals normalized, positions rounded to
- * nearest, those beyond half's range Inf and so unusable below. */
-#ifdef PHONGCL_HALF_GBUFFER
-#define GBUFFER_PLANE __global const half*
-INLINE float16 load_plane16(GBUFFER_PLANE plane, uint base, uint count, float pad) {
-    if (count == PIXELS_PER_ITEM) return vload_half16(0, plane + base);
-    float lanes[PIXELS_PER_ITEM];
-    for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? vload_half(base + k, plane) : pad;
-    return vload16(0, lanes);
-}
-#else
-#define GBUFFER_PLANE __global const float*
-#define load_plane16 load_float16
-#endif
-
-INLINE uint16 load_uint16(__global const uint* plane, uint base, uint count, uint pad) {
-    if (count == PIXELS_PER_ITEM) return vload16(0, plane + base);
-    uint lanes[PIXELS_PER_ITEM];
-    for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? plane[base + k] : pad;
-    return vload16(0, lanes);
-}
-
-/* A full work-item stores its 64 bytes with one aligned store: the planes are 64-byte
- * aligned (ClShader checks) and base is a multiple of 16, while PoCL's vstore16 writes the
- * same bytes as three partial stores. */
-INLINE void store_float16(__global float* plane, uint base, uint count, float16 value) {
-    if (count == PIXELS_PER_ITEM) {
-        *(__global float16*)(plane + base) = value;
-        return;
-    }
-    float lanes[PIXELS_PER_ITEM];
-    vstore16(value, 0, lanes);
-    for (uint k = 0; k < count; ++k) plane[base + k] = lanes[k];
-}
-
-INLINE void store_uint16(__global uint* plane, uint base, uint count, uint16 value) {
-    if (count == PIXELS_PER_ITEM) {
-        *(__global uint16*)(plane + base) = value;
-        return;
-    }
-    uint lanes[PIXELS_PER_ITEM];
-    vstore16(value, 0, lanes);
-    for (uint k = 0; k < count; ++k) plane[base + k] = lanes[k];
-}
-
-/* Three colour planes at once, for the outputs the request names. */
-INLINE void store_rgb(__global float* plane_r, __global float* plane_g, __global float* plane_b, uint base, uint count,
-                      float16 r, float16 g, float16 b) {
-    store_float16(plane_r, base, count, r);
-    store_float16(plane_g, base, count, g);
-    store_float16(plane_b, base, count, b);
-}
-
-/* The host's quantize_unorm8 (host/shading/shaded_image.h): c*255 rounded, plus 0.5 rounded,
- * truncated. Contraction into one fma would round once and differ on rare values, so it is
- * off here. */
-INLINE uint16 quantize_unorm8(float16 c) {
-#pragma OPENCL FP_CONTRACT OFF
-    const float16 scaled = c * 255.0f;
-    return convert_uint16(scaled + 0.5f);
-}
-
-INLINE void store_rgba8(__global uint* plane, uint base, uint count, float16 r, float16 g, float16 b) {
-    store_uint16(plane, base, count,
-                 quantize_unorm8(r) | quantize_unorm8(g) << 8 | quantize_unorm8(b) << 16 | 0xFF000000u);
-}
-
-__kernel void shade_phong(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,
-                          GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y,
-                          GBUFFER_PLANE normal_z, __global const uint* material_index, uint pixel_count,
-                          LIGHT_SPACE const PhongclLight* lights, uint directional_count, uint point_count,
-                          uint spot_count, MATERIAL_SPACE const PhongclMaterial* materials, uint material_count,
-                          float4 global_ambient, float4 folded_ambient, float4 background,
-                          float4 depth_cue, float4 depth_cue_color, float far_distance,
-                          __global float* out_r, __global float* out_g, __global float* out_b,
-                          __global float* unclamped_r, __global float* unclamped_g, __global float* unclamped_b,
-                          __global uint* out_rgba8, __global const float2* power_tables) {
+__kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
+    const uint pixel_count = parameters.sizes.x, material_count = parameters.sizes.y;
+    const uint directional_count = parameters.light_counts.x, point_count = parameters.light_counts.y,
+               spot_count = parameters.light_counts.z;
+    const float4 global_ambient = parameters.global_ambient, folded_ambient = parameters.folded_ambient;
+    const float4 background = parameters.background;
+    const float4 depth_cue = parameters.depth_cue, depth_cue_color = parameters.depth_cue_color;
+    const float far_distance = parameters.distances.x;
     const uint base = (uint)get_global_id(0) * PIXELS_PER_ITEM;
     if (base >= pixel_count) return;
     const uint count = min((uint)PIXELS_PER_ITEM, pixel_count - base);

@@ -175,8 +175,8 @@ TEST_CASE("The host sorts lights by kind and folds the ambient of lights whose a
     CHECK(plan.lights[0].position.s[3] == 0.0f);  // directional first
     CHECK(plan.lights[2].spot.s[3] == Approx(std::cos(M_PI / 4)));
     // A + directional + unattenuated point; the spot's ambient varies with its cone.
-    CHECK(plan.folded_ambient.r == Approx(0.125f + 0.25f + 0.25f));
-    CHECK(plan.global_ambient.r == Approx(0.125f));
+    CHECK(plan.parameters.folded_ambient.s[0] == Approx(0.125f + 0.25f + 0.25f));
+    CHECK(plan.parameters.global_ambient.s[0] == Approx(0.125f));
 }
 
 TEST_CASE("A second shade with the same options builds no new program", "[kernel]") {

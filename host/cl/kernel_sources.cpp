@@ -24,8 +24,9 @@ std::string kernel_source(const std::string& name) {
 }
 
 std::string program_source(const std::string& name) {
-    // The #line directive keeps the build log's line numbers true to the .cl file.
-    return kernel_source("phongcl_shared.h") + "\n#line 1 \"" + name + "\"\n" + kernel_source(name);
+    // The #line directives keep the build log's line numbers true to each file.
+    return "#line 1 \"phongcl_shared.h\"\n" + kernel_source("phongcl_shared.h") + "\n#line 1 \"lanes.cl\"\n" +
+           kernel_source("lanes.cl") + "\n#line 1 \"" + name + "\"\n" + kernel_source(name);
 }
 
 }  // namespace phongcl

@@ -19,8 +19,9 @@ const std::vector<EmbeddedKernel>& embedded_kernels();
 // Throws DeviceError when neither has it.
 std::string kernel_source(const std::string& name);
 
-// A program's full source: phongcl_shared.h, then kernels/<name>, so both compilers see
-// one definition of the shared structs.
+// A program's full source: phongcl_shared.h (so both compilers see one definition of the
+// shared structs), lanes.cl (the lane loads and stores and the shading kernels' argument
+// list), then kernels/<name>.
 std::string program_source(const std::string& name);
 
 }  // namespace phongcl

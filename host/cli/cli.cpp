@@ -1,6 +1,8 @@
 // The command line: argument parsing and the help texts.
 #include "cli/cli.h"
 
+#include "shading/kernel_variants.h"
+
 #include <cstdlib>
 #include <limits>
 
@@ -21,11 +23,12 @@ const char* kOverview =
     "`phongcl <command> --help` describes a command's options.\n";
 
 const char* kMethods = "phong (per pixel, default), gouraud (per vertex), flat (per face), reference (scalar double)";
-const char* kKernels =
-    "  --kernel K          the OpenCL kernel that lights the phong, gouraud and flat methods:\n"
-    "                      exact (default), fast-math, power-table, power-exp2-log2, power-schlick\n"
-    "                      (cheaper highlight powers), half-gbuffer, per-pixel (the plain baseline);\n"
-    "                      README.md, \"Cheaper methods\", charts what each costs and errs\n";
+// The variants' lines come from their table, so a new variant appears here by itself.
+std::string kernel_help() {
+    return "  --kernel K          the OpenCL kernel that lights the phong, gouraud and flat methods\n"
+           "                      (README.md, \"Cheaper methods\", charts what each costs and errs):\n" +
+           kernel_variant_help();
+}
 
 int parse_int(const std::string& option, const std::string& text) {
     char* end = nullptr;
@@ -53,7 +56,7 @@ std::string usage(std::optional<Subcommand> subcommand) {
                            "  -o OUT              the image; its extension picks the format (.png 8-bit, .exr float)\n"
                            "  --width W           override the scene's image width\n"
                            "  --height H          override the scene's image height\n"
-                           "  --method M          ") + kMethods + "\n" + kKernels +
+                           "  --method M          ") + kMethods + "\n" + kernel_help() +
                "  --device D          OpenCL device: P:D indices or part of its name (see `phongcl info`)\n"
                "  --hdr               float formats store the sum before the clamp\n"
                "  --gbuffer FILE.exr  also save the G-buffer\n";
@@ -61,7 +64,7 @@ std::string usage(std::optional<Subcommand> subcommand) {
         return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
                "  --scene SCENE       the scene whose lights and materials shade the G-buffer\n"
                "  -o OUT              the image; its extension picks the format\n"
-               "  --method M          phong (default) or reference\n" + std::string(kKernels) +
+               "  --method M          phong (default) or reference\n" + kernel_help() +
                "  --device D          OpenCL device (see `phongcl info`)\n"
                "  --hdr               float formats store the sum before the clamp\n";
     case Subcommand::compare:

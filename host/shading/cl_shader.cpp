@@ -1,6 +1,8 @@
 // Stage 4, shading: running the planned kernel over the G-buffer, zero-copy.
 #include "shading/cl_shader.h"
 
+#include "kernels/phongcl_shared.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -9,8 +11,6 @@
 namespace phongcl {
 
 namespace {
-
-cl_float4 to_cl(const glm::vec4& v) { return cl_float4{{v.x, v.y, v.z, v.w}}; }
 
 // Wraps a plane in place: PoCL's device is the host, so USE_HOST_PTR on 64-byte aligned
 // memory means no copy in either direction. The kernel stores 64 bytes at a time with
@@ -27,6 +27,19 @@ template <class T>
 cl::Buffer wrap_output(cl::Context& context, AlignedVector<T>& plane) {
     if (plane.empty()) return cl::Buffer();  // not requested: the kernel receives NULL and never writes
     return wrap_plane(context, CL_MEM_WRITE_ONLY, plane);
+}
+
+// The one argument list of every shading kernel, by the indices of phongcl_shared.h's
+// PhongclShadingArgument (kernels/lanes.cl declares the same list).
+void set_shading_arguments(cl::Kernel& kernel, std::vector<cl::Buffer>& gbuffer_planes, cl::Buffer& lights,
+                           cl::Buffer& materials, cl::Buffer& power_tables,
+                           const PhongclShadingParameters& parameters, std::vector<cl::Buffer>& outputs) {
+    for (cl_uint k = 0; k < 7; ++k) kernel.setArg(PHONGCL_ARG_POS_X + k, gbuffer_planes[k]);
+    kernel.setArg(PHONGCL_ARG_LIGHTS, lights);
+    kernel.setArg(PHONGCL_ARG_MATERIALS, materials);
+    kernel.setArg(PHONGCL_ARG_POWER_TABLES, power_tables);
+    kernel.setArg(PHONGCL_ARG_PARAMETERS, sizeof(parameters), &parameters);
+    for (cl_uint k = 0; k < 7; ++k) kernel.setArg(PHONGCL_ARG_OUT_R + k, outputs[k]);
 }
 
 }  // namespace
@@ -78,23 +91,9 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         std::copy(packer_->planes().begin(), packer_->planes().end(), inputs_wrapped.begin());
     }
 
-    cl_uint arg = 0;
-    for (cl::Buffer& b : inputs_wrapped) kernel.setArg(arg++, b);
-    kernel.setArg(arg++, cl_uint(pixels));
-    kernel.setArg(arg++, lights);
-    kernel.setArg(arg++, plan.directional_count);
-    kernel.setArg(arg++, plan.point_count);
-    kernel.setArg(arg++, plan.spot_count);
-    kernel.setArg(arg++, materials);
-    kernel.setArg(arg++, cl_uint(plan.materials.size()));
-    kernel.setArg(arg++, to_cl(plan.global_ambient));
-    kernel.setArg(arg++, to_cl(plan.folded_ambient));
-    kernel.setArg(arg++, to_cl(plan.background));
-    kernel.setArg(arg++, to_cl(plan.depth_cue));
-    kernel.setArg(arg++, to_cl(plan.depth_cue_color));
-    kernel.setArg(arg++, plan.far_distance);
-    for (cl::Buffer& b : outputs) kernel.setArg(arg++, b);
-    if (plan.kernel_name == "shade_phong") kernel.setArg(arg++, power_tables);  // the baseline has no table
+    PhongclShadingParameters parameters = plan.parameters;
+    parameters.sizes.s[0] = cl_uint(pixels);
+    set_shading_arguments(kernel, inputs_wrapped, lights, materials, power_tables, parameters, outputs);
 
     const std::size_t group = options_.work_group_size ? options_.work_group_size : kDefaultWorkGroupSize;
     const std::size_t items = (pixels + plan.pixels_per_item - 1) / plan.pixels_per_item;

@@ -1,14 +1,16 @@
 // Stage 4, shading: packing a G-buffer's positions and normals to half on the device.
 #include "shading/half_gbuffer_packer.h"
 
+#include "kernels/phongcl_shared.h"
+
 #include <stdexcept>
 
 namespace phongcl {
 
 namespace {
 
-constexpr std::size_t kPixelsPerItem = 16;
-constexpr std::size_t kWorkGroupSize = 64;
+constexpr std::size_t kPixelsPerItem = PHONGCL_PIXELS_PER_ITEM;
+constexpr std::size_t kWorkGroupSize = PHONGCL_WORK_GROUP_SIZE;
 
 }  // namespace
 

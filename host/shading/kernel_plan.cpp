@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 namespace phongcl {
 
@@ -62,17 +61,6 @@ PhongclLight pack_light(const Light& light, glm::vec3 color_scale, bool as_spot)
     return out;
 }
 
-// A directional light's spot factor is the same at every pixel, so the host applies it to
-// the light's colours once.
-double directional_spot_factor(const Light& light) {
-    if (!light.is_spot()) return 1.0;
-    const glm::dvec3 l = glm::normalize(glm::dvec3(light.position));
-    const glm::dvec3 s = glm::normalize(glm::dvec3(light.spot_direction));
-    const double c = -glm::dot(l, s);
-    const double cos_cutoff = std::cos(double(light.spot_cutoff) * M_PI / 180.0);
-    return c >= cos_cutoff ? std::pow(std::max(c, 0.0), double(light.spot_exponent)) : 0.0;
-}
-
 bool has_attenuation(const Light& light) {
     return light.constant_attenuation != 1.0f || light.linear_attenuation != 0.0f ||
            light.quadratic_attenuation != 0.0f;
@@ -102,101 +90,52 @@ void define_power(std::string& options, const std::vector<float>& exponents, con
         define(options, bits_name, specialize ? bucketed_bits(unsigned(top)) : std::max(bits_for(unsigned(top)), generic_bits));
 }
 
-}  // namespace
-
-const std::vector<KernelVariant>& all_kernel_variants() {
-    static const std::vector<KernelVariant> variants = {
-        KernelVariant::exact,           KernelVariant::fast_math,     KernelVariant::power_table,
-        KernelVariant::power_exp2_log2, KernelVariant::power_schlick, KernelVariant::half_gbuffer,
-        KernelVariant::per_pixel};
-    return variants;
-}
-
-std::string kernel_variant_name(KernelVariant variant) {
-    switch (variant) {
-        case KernelVariant::exact: return "exact";
-        case KernelVariant::fast_math: return "fast-math";
-        case KernelVariant::power_table: return "power-table";
-        case KernelVariant::power_exp2_log2: return "power-exp2-log2";
-        case KernelVariant::power_schlick: return "power-schlick";
-        case KernelVariant::half_gbuffer: return "half-gbuffer";
-        case KernelVariant::per_pixel: return "per-pixel";
-    }
-    return "unknown";
-}
-
-KernelVariant kernel_variant_from_name(const std::string& name) {
-    std::string known;
-    for (KernelVariant v : all_kernel_variants()) {
-        if (kernel_variant_name(v) == name) return v;
-        known += (known.empty() ? "" : ", ") + kernel_variant_name(v);
-    }
-    throw std::invalid_argument("unknown kernel variant '" + name + "' (known: " + known + ")");
-}
-
-PowerApproximation power_approximation_of(KernelVariant variant) {
-    switch (variant) {
-        case KernelVariant::power_table: return PowerApproximation::table;
-        case KernelVariant::power_exp2_log2: return PowerApproximation::exp2_log2;
-        case KernelVariant::power_schlick: return PowerApproximation::schlick;
-        default: return PowerApproximation::exact;
-    }
-}
-
-KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& request,
-                               const ClShaderOptions& options, std::size_t max_constant_bytes) {
-    KernelPlan plan;
-    const bool vector16 = options.variant != KernelVariant::per_pixel;
-    const PowerApproximation approximation = power_approximation_of(options.variant);
-    plan.half_gbuffer = options.variant == KernelVariant::half_gbuffer;
-    plan.file = vector16 ? "shade_phong.cl" : "shade_per_pixel.cl";
-    plan.kernel_name = vector16 ? "shade_phong" : "shade_per_pixel";
-    plan.pixels_per_item = vector16 ? 16 : 1;
-    const bool specialize = options.specialize && vector16;
-
+// The scene's lights as the kernel loops over them, and what they ask of the program.
+struct LightPlan {
     std::vector<PhongclLight> directional, point, spot;
     std::vector<float> spot_exponents;
-    bool any_attenuation = !specialize, any_linear = !specialize, any_light_specular = !specialize;
-    glm::dvec3 folded(inputs.light_model.ambient);
+    bool any_attenuation = false, any_linear = false, any_light_specular = false;
+};
+
+LightPlan plan_lights(const ShadingInputs& inputs, bool specialize) {
+    LightPlan plan;
+    plan.any_attenuation = plan.any_linear = plan.any_light_specular = !specialize;
     for (const Light& light : inputs.lights) {
         if (light.is_directional()) {
             const double factor = directional_spot_factor(light);
-            directional.push_back(pack_light(light, glm::vec3(float(factor)), false));
-            folded += factor * glm::dvec3(light.ambient);
-            any_light_specular |= nonzero(light.specular) && factor != 0.0;
+            plan.directional.push_back(pack_light(light, glm::vec3(float(factor)), false));
+            plan.any_light_specular |= nonzero(light.specular) && factor != 0.0;
             continue;
         }
-        any_light_specular |= nonzero(light.specular);
-        any_attenuation |= has_attenuation(light);
-        any_linear |= light.linear_attenuation != 0.0f;
+        plan.any_light_specular |= nonzero(light.specular);
+        plan.any_attenuation |= has_attenuation(light);
+        plan.any_linear |= light.linear_attenuation != 0.0f;
         if (light.is_spot() || !specialize) {
-            spot.push_back(pack_light(light, glm::vec3(1.0f), true));
-            spot_exponents.push_back(spot.back().attenuation.s[3]);
+            plan.spot.push_back(pack_light(light, glm::vec3(1.0f), true));
+            plan.spot_exponents.push_back(plan.spot.back().attenuation.s[3]);
         } else {
-            point.push_back(pack_light(light, glm::vec3(1.0f), false));
+            plan.point.push_back(pack_light(light, glm::vec3(1.0f), false));
         }
     }
-    // The float16 kernel skips the ambient sum of point lights when it skips attenuation, so
-    // their att·spot is 1 and their ambient is folded here; every other light's ambient the
-    // kernels sum per pixel.
-    if (vector16 && !any_attenuation)
-        for (const Light& light : inputs.lights)
-            if (!light.is_directional() && !light.is_spot()) folded += glm::dvec3(light.ambient);
-    plan.directional_count = cl_uint(directional.size());
-    plan.point_count = cl_uint(point.size());
-    plan.spot_count = cl_uint(spot.size());
-    plan.lights = directional;
-    plan.lights.insert(plan.lights.end(), point.begin(), point.end());
-    plan.lights.insert(plan.lights.end(), spot.begin(), spot.end());
-    if (plan.lights.empty()) plan.lights.push_back(PhongclLight{});
+    return plan;
+}
 
+// The material table as the kernel reads it, and what it asks of the program.
+struct MaterialPlan {
+    std::vector<PhongclMaterial> materials;  // never empty
     std::vector<float> shininess;
-    bool any_material_specular = !specialize;
+    std::vector<float> power_tables;
+    bool any_material_specular = false;
+};
+
+MaterialPlan plan_materials(const ShadingInputs& inputs, bool specialize, PowerApproximation approximation) {
+    MaterialPlan plan;
+    plan.any_material_specular = !specialize;
     for (const Material& m : inputs.materials) {
         plan.materials.push_back(PhongclMaterial{to_cl(m.ambient), to_cl(m.diffuse), to_cl(m.specular, m.shininess),
                                                  to_cl(m.emission)});
-        shininess.push_back(m.shininess);
-        any_material_specular |= nonzero(m.specular);
+        plan.shininess.push_back(m.shininess);
+        plan.any_material_specular |= nonzero(m.specular);
     }
     if (plan.materials.empty()) plan.materials.push_back(PhongclMaterial{});
     if (approximation == PowerApproximation::table)
@@ -206,29 +145,16 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
         }
     else
         plan.power_tables = {0.0f, 0.0f};
+    return plan;
+}
 
-    plan.lights_in_constant = plan.lights.size() * sizeof(PhongclLight) <= max_constant_bytes / 2;
-    plan.materials_in_constant = plan.materials.size() * sizeof(PhongclMaterial) <= max_constant_bytes / 2;
-
-    plan.global_ambient = glm::vec4(inputs.light_model.ambient, 0.0f);
-    plan.folded_ambient = glm::vec4(glm::vec3(folded), 0.0f);
-    plan.background = glm::vec4(inputs.background, 0.0f);
-    plan.far_distance = inputs.far;
-    if (const auto& cue = inputs.depth_cue) {
-        // s0 = sb + (z0 − zb)·k with k = (sf − sb)/(zf − zb) and z0 = (far + pos_z)/(far − near),
-        // rewritten as a + b·pos_z so the kernel spends one fma on it.
-        const double far = inputs.far, near = inputs.near;
-        const double k = (double(cue->sf) - cue->sb) / (double(cue->zf) - cue->zb);
-        const double a = cue->sb + (far / (far - near) - cue->zb) * k;
-        const double b = k / (far - near);
-        plan.depth_cue = glm::vec4(float(a), float(b), std::min(cue->sb, cue->sf), std::max(cue->sb, cue->sf));
-        plan.depth_cue_color = glm::vec4(cue->color, 0.0f);
-    }
-
-    std::string& o = plan.build_options;
-    o = "-cl-std=CL1.2";
+// The -D options: what the scene uses, where lights and materials live, what is written.
+std::string plan_build_options(const ShadingInputs& inputs, const ShadeRequest& request,
+                               const ClShaderOptions& options, const KernelVariantRow& row, bool specialize,
+                               const LightPlan& lights, const MaterialPlan& materials, const KernelPlan& plan) {
+    std::string o = "-cl-std=CL1.2";
     if (options.flush_denormals) o += " -cl-denorms-are-zero";
-    if (options.variant == KernelVariant::fast_math) o += " -cl-fast-relaxed-math";
+    if (*row.build_options) o += std::string(" ") + row.build_options;
     if (plan.lights_in_constant) define(o, "PHONGCL_LIGHTS_IN_CONSTANT");
     if (plan.materials_in_constant) define(o, "PHONGCL_MATERIALS_IN_CONSTANT");
     if (request.color) define(o, "PHONGCL_WRITE_COLOR");
@@ -237,33 +163,115 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
     if (inputs.light_model.specular_model == SpecularModel::blinn) define(o, "PHONGCL_BLINN");
     if (inputs.light_model.local_viewer) define(o, "PHONGCL_LOCAL_VIEWER");
     if (inputs.depth_cue || !specialize) define(o, "PHONGCL_DEPTH_CUE");
-    if (vector16) {
+    if (row.specializable) {
         // Unspecialized, both loops exist whatever the scene holds: one program per model,
         // viewer and request.
-        if (!directional.empty() || !specialize) define(o, "PHONGCL_DIRECTIONAL");
-        if (!point.empty()) define(o, "PHONGCL_POINT");
-        if (!spot.empty() || !specialize) define(o, "PHONGCL_SPOT");
-        const bool positional = !point.empty() || !spot.empty() || !specialize;
-        if (any_attenuation && positional) define(o, "PHONGCL_ATTENUATION");
-        if (any_linear && positional) define(o, "PHONGCL_LINEAR_ATTENUATION");
-        if (!spot.empty() || !specialize) {
-            define_power(o, spot_exponents, "PHONGCL_SPOT_EXPONENT", "PHONGCL_SPOT_EXPONENT_BITS", specialize, 8, true);
-            if (!specialize || largest(spot_exponents) > kDirectPowerMaxExponent) define(o, "PHONGCL_SPOT_T");
+        if (!lights.directional.empty() || !specialize) define(o, "PHONGCL_DIRECTIONAL");
+        if (!lights.point.empty()) define(o, "PHONGCL_POINT");
+        if (!lights.spot.empty() || !specialize) define(o, "PHONGCL_SPOT");
+        const bool positional = !lights.point.empty() || !lights.spot.empty() || !specialize;
+        if (lights.any_attenuation && positional) define(o, "PHONGCL_ATTENUATION");
+        if (lights.any_linear && positional) define(o, "PHONGCL_LINEAR_ATTENUATION");
+        if (!lights.spot.empty() || !specialize) {
+            define_power(o, lights.spot_exponents, "PHONGCL_SPOT_EXPONENT", "PHONGCL_SPOT_EXPONENT_BITS", specialize,
+                         8, true);
+            if (!specialize || largest(lights.spot_exponents) > kDirectPowerMaxExponent) define(o, "PHONGCL_SPOT_T");
         }
-        if (any_light_specular && any_material_specular && approximation != PowerApproximation::exact) {
+        const bool specular = lights.any_light_specular && materials.any_material_specular;
+        if (specular && row.power != PowerApproximation::exact) {
             define(o, "PHONGCL_SPECULAR");
-            define(o, approximation == PowerApproximation::table       ? "PHONGCL_POWER_TABLE"
-                      : approximation == PowerApproximation::exp2_log2 ? "PHONGCL_POWER_EXP2_LOG2"
-                                                                       : "PHONGCL_POWER_SCHLICK");
-        } else if (any_light_specular && any_material_specular) {
+            define(o, row.power == PowerApproximation::table       ? "PHONGCL_POWER_TABLE"
+                      : row.power == PowerApproximation::exp2_log2 ? "PHONGCL_POWER_EXP2_LOG2"
+                                                                   : "PHONGCL_POWER_SCHLICK");
+        } else if (specular) {
             define(o, "PHONGCL_SPECULAR");
-            define_power(o, shininess, "PHONGCL_SHININESS", "PHONGCL_SHININESS_BITS", specialize, 10, false);
-            if (!specialize || largest(shininess) > kDirectPowerMaxExponent) define(o, "PHONGCL_SPECULAR_T");
+            define_power(o, materials.shininess, "PHONGCL_SHININESS", "PHONGCL_SHININESS_BITS", specialize, 10,
+                         false);
+            if (!specialize || largest(materials.shininess) > kDirectPowerMaxExponent)
+                define(o, "PHONGCL_SPECULAR_T");
         }
     }
     if (plan.half_gbuffer) define(o, "PHONGCL_HALF_GBUFFER");
-
     if (!options.extra_build_options.empty()) o += " " + options.extra_build_options;
+    return o;
+}
+
+phongcl_float4 to_cl4(const glm::dvec4& v) {
+    return phongcl_float4{{float(v.x), float(v.y), float(v.z), float(v.w)}};
+}
+
+}  // namespace
+
+double directional_spot_factor(const Light& light) {
+    if (!light.is_spot()) return 1.0;
+    const glm::dvec3 l = glm::normalize(glm::dvec3(light.position));
+    const glm::dvec3 s = glm::normalize(glm::dvec3(light.spot_direction));
+    const double c = -glm::dot(l, s);
+    const double cos_cutoff = std::cos(double(light.spot_cutoff) * M_PI / 180.0);
+    return c >= cos_cutoff ? std::pow(std::max(c, 0.0), double(light.spot_exponent)) : 0.0;
+}
+
+glm::dvec3 folded_ambient(const ShadingInputs& inputs, bool folds_point_lights) {
+    glm::dvec3 folded(inputs.light_model.ambient);
+    for (const Light& light : inputs.lights)
+        if (light.is_directional()) folded += directional_spot_factor(light) * glm::dvec3(light.ambient);
+    if (folds_point_lights)
+        for (const Light& light : inputs.lights)
+            if (!light.is_directional() && !light.is_spot()) folded += glm::dvec3(light.ambient);
+    return folded;
+}
+
+glm::dvec4 depth_cue_as_affine(const std::optional<DepthCue>& cue, double near, double far) {
+    if (!cue) return {1.0, 0.0, 1.0, 1.0};
+    // s0 = sb + (z0 − zb)·k with k = (sf − sb)/(zf − zb) and z0 = (far + pos_z)/(far − near):
+    // a + b·pos_z, one fma in the kernel.
+    const double k = (double(cue->sf) - cue->sb) / (double(cue->zf) - cue->zb);
+    const double a = cue->sb + (far / (far - near) - cue->zb) * k;
+    const double b = k / (far - near);
+    return {a, b, std::min(cue->sb, cue->sf), std::max(cue->sb, cue->sf)};
+}
+
+KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& request,
+                               const ClShaderOptions& options, std::size_t max_constant_bytes) {
+    const KernelVariantRow& row = kernel_variant_row(options.variant);
+    KernelPlan plan;
+    plan.half_gbuffer = row.precision == GBufferPrecision::half16;
+    plan.file = row.kernel_file;
+    plan.kernel_name = row.kernel_name;
+    plan.pixels_per_item = row.pixels_per_item;
+    const bool specialize = options.specialize && row.specializable;
+
+    const LightPlan lights = plan_lights(inputs, specialize);
+    plan.directional_count = cl_uint(lights.directional.size());
+    plan.point_count = cl_uint(lights.point.size());
+    plan.spot_count = cl_uint(lights.spot.size());
+    plan.lights = lights.directional;
+    plan.lights.insert(plan.lights.end(), lights.point.begin(), lights.point.end());
+    plan.lights.insert(plan.lights.end(), lights.spot.begin(), lights.spot.end());
+    if (plan.lights.empty()) plan.lights.push_back(PhongclLight{});
+
+    MaterialPlan materials = plan_materials(inputs, specialize, row.power);
+    plan.materials = materials.materials;
+    plan.power_tables = std::move(materials.power_tables);
+
+    plan.lights_in_constant = plan.lights.size() * sizeof(PhongclLight) <= max_constant_bytes / 2;
+    plan.materials_in_constant = plan.materials.size() * sizeof(PhongclMaterial) <= max_constant_bytes / 2;
+
+    // The float16 kernel skips the ambient sum of point lights when it skips attenuation, so
+    // their att·spot is 1 and their ambient is folded; every other light's ambient the
+    // kernels sum per pixel.
+    const bool folds_point_lights = row.specializable && !lights.any_attenuation;
+    PhongclShadingParameters& p = plan.parameters;
+    p.global_ambient = to_cl(inputs.light_model.ambient);
+    p.folded_ambient = to_cl(glm::vec3(folded_ambient(inputs, folds_point_lights)));
+    p.background = to_cl(inputs.background);
+    p.depth_cue = to_cl4(depth_cue_as_affine(inputs.depth_cue, inputs.near, inputs.far));
+    if (inputs.depth_cue) p.depth_cue_color = to_cl(inputs.depth_cue->color);
+    p.distances = phongcl_float4{{inputs.far, 0.0f, 0.0f, 0.0f}};
+    p.light_counts = phongcl_uint4{{plan.directional_count, plan.point_count, plan.spot_count, 0u}};
+    p.sizes = phongcl_uint4{{0u, cl_uint(plan.materials.size()), 0u, 0u}};
+
+    plan.build_options = plan_build_options(inputs, request, options, row, specialize, lights, materials, plan);
     return plan;
 }
 

@@ -1,7 +1,13 @@
 // Stage 4, shading: deciding which kernel program a scene needs and what it is passed.
+//
+// plan_shading_kernel() composes four parts: the lights (sorted by kind, packed, their
+// constant ambient folded), the materials, the depth cue, and the build options. Where the
+// kernel evaluates a rewritten form of the equation, the rewrite is a named function below,
+// tested on its own against the form it replaces (tests/test_kernel_rewrites.cpp).
 #pragma once
 
 #include "kernels/phongcl_shared.h"
+#include "shading/kernel_variants.h"
 #include "shading/power_approximation.h"
 #include "shading/shaded_image.h"
 #include "shading/shading_inputs.h"
@@ -9,33 +15,11 @@
 #include <glm/glm.hpp>
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace phongcl {
-
-// The ways the OpenCL shader can evaluate the equation, selected by ClShaderOptions::variant.
-// A method becomes a new entry here, a name in kernel_variant_name, and the kernel file and
-// -D options it selects in plan_shading_kernel, and a place in all_kernel_variants(), which the
-// benchmarks and tests enumerate.
-enum class KernelVariant {
-    exact,            // kernels/shade_phong.cl: float, 16 pixels per work-item, exact integer powers
-    fast_math,        // the same built with -cl-fast-relaxed-math
-    power_table,      // the exact kernel with Mesa's shine table for the highlight's power
-    power_exp2_log2,  // ... with 2^(q log2 x) by short polynomials
-    power_schlick,    // ... with Schlick's rational approximation
-    half_gbuffer,     // the exact kernel reading positions and normals stored as half (16 of 28 bytes a pixel)
-    per_pixel,        // kernels/shade_per_pixel.cl: one pixel per work-item, library pow (the baseline)
-};
-
-// Every variant, in the order above.
-const std::vector<KernelVariant>& all_kernel_variants();
-
-std::string kernel_variant_name(KernelVariant variant);
-// Throws std::invalid_argument listing the known names.
-KernelVariant kernel_variant_from_name(const std::string& name);
-// How the variant raises the highlight's base to the shininess.
-PowerApproximation power_approximation_of(KernelVariant variant);
 
 struct ClShaderOptions {
     KernelVariant variant = KernelVariant::exact;
@@ -53,7 +37,7 @@ inline ClShaderOptions options_for_variant(KernelVariant variant) {
     return options;
 }
 
-inline constexpr std::size_t kDefaultWorkGroupSize = 64;
+inline constexpr std::size_t kDefaultWorkGroupSize = PHONGCL_WORK_GROUP_SIZE;
 
 // Everything one kernel launch needs, worked out on the host.
 struct KernelPlan {
@@ -71,13 +55,8 @@ struct KernelPlan {
     std::vector<float> power_tables;
     bool lights_in_constant = false;
     bool materials_in_constant = false;
-    glm::vec4 global_ambient{0.0f};
-    // Global ambient plus the ambient of every light whose att·spot the kernel treats as 1.
-    glm::vec4 folded_ambient{0.0f};
-    glm::vec4 background{0.0f};
-    glm::vec4 depth_cue{1.0f, 0.0f, 1.0f, 1.0f};  // s0 = x + y·pos_z held to [z, w]
-    glm::vec4 depth_cue_color{0.0f};
-    float far_distance = 100.0f;
+    // The launch's scalars as the kernel receives them (counts and sizes filled by the shader).
+    PhongclShadingParameters parameters{};
     // The six position and normal planes are half, packed by kernels/pack_half_gbuffer.cl.
     bool half_gbuffer = false;
 };
@@ -85,5 +64,23 @@ struct KernelPlan {
 // max_constant_bytes is the device's CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE.
 KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& request,
                                const ClShaderOptions& options, std::size_t max_constant_bytes);
+
+// ---- The rewrites of the equation the kernels rely on --------------------------------------
+
+// A directional light's spot factor is the same at every pixel (L is constant), so the host
+// multiplies the light's colours by it once: max(−L·S, 0)^exponent inside the cone, 0 outside,
+// 1 for a light that is no spot.
+double directional_spot_factor(const Light& light);
+
+// The ambient the kernel adds without summing it per pixel: the light model's, plus
+// factor·Ia of each directional light (its att·spot is that constant), plus Ia of each point
+// light when the program has no attenuation (att·spot = 1). `folds_point_lights` says
+// whether the program folds point lights (plan_shading_kernel decides).
+glm::dvec3 folded_ambient(const ShadingInputs& inputs, bool folds_point_lights);
+
+// The depth cue s0 = clamp(sb + (z0 − zb)(sf − sb)/(zf − zb)) with z0 = (far + pos_z)/(far − near),
+// as the kernel evaluates it: s0 = clamp(a + b·pos_z, lo, hi), returned as (a, b, lo, hi).
+// Without a depth cue: s0 = 1 everywhere, (1, 0, 1, 1).
+glm::dvec4 depth_cue_as_affine(const std::optional<DepthCue>& cue, double near, double far);
 
 }  // namespace phongcl
