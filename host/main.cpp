@@ -35,6 +35,9 @@ RenderOptions render_options(const CliOptions& options) {
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--kernel: ") + e.what());
     }
+    render.error_budget = options.error_budget;
+    if (options.error_budget > 0.0 && render.method != ShadingMethod::phong)
+        throw UsageError("--error-budget applies to --method phong only (the kernels' per-pixel lighting)");
     if (render.method == ShadingMethod::reference && options.kernel != "exact")
         throw UsageError("--kernel " + options.kernel + ": --method reference runs no kernel");
     if (!options.device.empty()) {

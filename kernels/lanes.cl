@@ -106,8 +106,9 @@ INLINE void store_rgba8(__global uint* plane, uint base, uint count, float16 r, 
 }
 
 /* The one argument list of every shading kernel (shade_phong.cl, shade_per_pixel.cl): the
- * G-buffer planes, the lights, materials and power tables, the scalars, and the outputs; an
- * output the request leaves out is NULL and never written. */
+ * G-buffer planes, the lights, materials and power tables, the scalars, the outputs (an
+ * output the request leaves out is NULL and never written), and the tiles' light lists
+ * (read only under PHONGCL_LIGHT_LISTS; placeholders otherwise). */
 #define SHADING_KERNEL_PARAMETERS                                                                         \
     GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,                                        \
     GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y, GBUFFER_PLANE normal_z,                               \
@@ -117,4 +118,5 @@ INLINE void store_rgba8(__global uint* plane, uint base, uint count, float16 r, 
     const PhongclShadingParameters parameters,                                                            \
     __global float* out_r, __global float* out_g, __global float* out_b,                                  \
     __global float* unclamped_r, __global float* unclamped_g, __global float* unclamped_b,                \
-    __global uint* out_rgba8
+    __global uint* out_rgba8,                                                                             \
+    __global const uint4* tile_ranges, __global const uint* tile_lights

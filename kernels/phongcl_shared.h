@@ -76,6 +76,7 @@ typedef struct {
     phongcl_float4 distances;        /* x: the far plane's eye-space distance (unusable pixels are cued there) */
     phongcl_uint4 light_counts;      /* x directional, y point, z spot: the lights array holds them in that order */
     phongcl_uint4 sizes;             /* x pixels, y materials */
+    phongcl_uint4 tiles;             /* light lists: x frame width, y tile width, z tile height (pixels), w tiles across */
 } PhongclShadingParameters;
 
 /* The argument list every shading kernel takes, in this order (the host sets them by these
@@ -89,7 +90,34 @@ enum PhongclShadingArgument {
     PHONGCL_ARG_OUT_R, PHONGCL_ARG_OUT_G, PHONGCL_ARG_OUT_B,
     PHONGCL_ARG_UNCLAMPED_R, PHONGCL_ARG_UNCLAMPED_G, PHONGCL_ARG_UNCLAMPED_B,
     PHONGCL_ARG_OUT_RGBA8,
+    PHONGCL_ARG_TILE_RANGES, PHONGCL_ARG_TILE_LIGHTS,
     PHONGCL_ARG_COUNT
+};
+
+/* Light culling (host/shading/light_culling.h). A work-item belongs to the tile of its first
+ * pixel; under PHONGCL_LIGHT_LISTS it sums only its tile's lights: tile_ranges[tile] =
+ * (start, directional, point, spot counts) into tile_lights, which holds indices into the
+ * lights array, ascending within each kind, so the sums keep the dense kernel's order. */
+#define PHONGCL_TILE_SIZE 16u
+
+/* What bound_work_items (kernels/shade_phong.cl) records of one work-item's lit pixels, the
+ * pixels the kernel lights rather than giving them emission and global ambient only. */
+typedef struct {
+    phongcl_float4 position_min;  /* xyz eye space; w: 1 when some pixel is lit, 0 when none is */
+    phongcl_float4 position_max;  /* xyz */
+    phongcl_float4 normal_min;    /* xyz of the normals as the kernel normalizes them */
+    phongcl_float4 normal_max;
+    phongcl_float4 ambient_max;   /* rgb: the largest ka of the pixels' materials */
+    phongcl_float4 diffuse_max;   /* rgb: kd */
+    phongcl_float4 specular_max;  /* rgb: ks; w: the smallest shininess */
+} PhongclItemBounds;
+
+enum PhongclBoundsArgument {
+    PHONGCL_BOUNDS_ARG_POS_X, PHONGCL_BOUNDS_ARG_POS_Y, PHONGCL_BOUNDS_ARG_POS_Z,
+    PHONGCL_BOUNDS_ARG_NORMAL_X, PHONGCL_BOUNDS_ARG_NORMAL_Y, PHONGCL_BOUNDS_ARG_NORMAL_Z,
+    PHONGCL_BOUNDS_ARG_MATERIAL_INDEX, PHONGCL_BOUNDS_ARG_MATERIALS, PHONGCL_BOUNDS_ARG_PARAMETERS,
+    PHONGCL_BOUNDS_ARG_OUT,
+    PHONGCL_BOUNDS_ARG_COUNT
 };
 
 /* The approximate powers of the highlight, x^q for x in [0, 1] (host/shading/power_approximation.h

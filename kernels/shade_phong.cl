@@ -428,6 +428,25 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
 /* Sums `count` lights of one kind starting at `first`, two per iteration so that their
  * independent chains overlap (see the top of this file). */
 #define LIGHTS_PER_ITERATION 2u
+/* The same over a tile's list of light indices (PHONGCL_LIGHT_LISTS): one index load per
+ * light more, in the dense loop's order and pairing. */
+#define SUM_LISTED_LIGHTS(term_of, list, count, ambient_varies)                               \
+    {                                                                                         \
+        uint m = 0;                                                                           \
+        for (; m + 2u <= (count); m += 2u) {                                                  \
+            LIGHT_SPACE const PhongclLight* la = lights + (list)[m];                          \
+            LIGHT_SPACE const PhongclLight* lb = lights + (list)[m + 1u];                     \
+            const LightTerm a = term_of(&s, la), b = term_of(&s, lb);                         \
+            add_light(&sum, &s, &q, la, &a, (ambient_varies));                                \
+            add_light(&sum, &s, &q, lb, &b, (ambient_varies));                                \
+        }                                                                                     \
+        for (; m < (count); ++m) {                                                            \
+            LIGHT_SPACE const PhongclLight* la = lights + (list)[m];                          \
+            const LightTerm a = term_of(&s, la);                                              \
+            add_light(&sum, &s, &q, la, &a, (ambient_varies));                                \
+        }                                                                                     \
+    }
+
 #define SUM_LIGHTS(term_of, first, count, ambient_varies)                                     \
     {                                                                                         \
         LIGHT_SPACE const PhongclLight* light = (first);                                      \
@@ -442,6 +461,23 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
             add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
         }                                                                                     \
     }
+
+/* The usable-pixel rule of kernels/phongcl_shared.h, on the raw values: the lanes the
+ * kernel lights (the others get emission and global ambient only). */
+INLINE int16 lit_lanes(float16 px, float16 py, float16 pz, float16 nx, float16 ny, float16 nz, int16 is_background) {
+    const int16 normal_usable = (fabs(nx) <= PHONGCL_NORMAL_MAX) & (fabs(ny) <= PHONGCL_NORMAL_MAX) &
+                                (fabs(nz) <= PHONGCL_NORMAL_MAX) &
+                                (fmax(fabs(nx), fmax(fabs(ny), fabs(nz))) >= PHONGCL_NORMAL_MIN);
+    const int16 position_usable = (fabs(px) <= PHONGCL_POSITION_MAX) & (fabs(py) <= PHONGCL_POSITION_MAX) &
+                                  (fabs(pz) <= PHONGCL_POSITION_MAX);
+    return normal_usable & position_usable & ~is_background;
+}
+
+/* The tile of the work-item whose first pixel is `base` (see PHONGCL_TILE_SIZE). */
+INLINE uint tile_of(uint base, uint4 tiles) {
+    const uint row = base / tiles.x, column = base - row * tiles.x;
+    return (row / tiles.z) * tiles.w + column / tiles.y;
+}
 
 __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
     const uint pixel_count = parameters.sizes.x, material_count = parameters.sizes.y;
@@ -498,12 +534,7 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
 #endif
         return;
     }
-    const int16 normal_usable = (fabs(nx) <= PHONGCL_NORMAL_MAX) & (fabs(ny) <= PHONGCL_NORMAL_MAX) &
-                                (fabs(nz) <= PHONGCL_NORMAL_MAX) &
-                                (fmax(fabs(nx), fmax(fabs(ny), fabs(nz))) >= PHONGCL_NORMAL_MIN);
-    const int16 position_usable = (fabs(px) <= PHONGCL_POSITION_MAX) & (fabs(py) <= PHONGCL_POSITION_MAX) &
-                                  (fabs(pz) <= PHONGCL_POSITION_MAX);
-    const int16 lit = normal_usable & position_usable & ~is_background;
+    const int16 lit = lit_lanes(px, py, pz, nx, ny, nz, is_background);
 
     Surface s;
     const float16 inv_n = rsqrt(fma(nx, nx, fma(ny, ny, nz * nz)));
@@ -578,18 +609,34 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
     sum.a_r = sum.a_g = sum.a_b = 0.0f;
     sum.d_r = sum.d_g = sum.d_b = 0.0f;
     sum.s_r = sum.s_g = sum.s_b = 0.0f;
+#ifdef PHONGCL_ATTENUATION
+#define POINT_AMBIENT_VARIES 1
+#else
+#define POINT_AMBIENT_VARIES 0  /* ambient folded by the host */
+#endif
+#ifdef PHONGCL_LIGHT_LISTS
+    /* Only the lights the host kept for this work-item's tile (host/shading/light_culling.h). */
+    const uint4 range = tile_ranges[tile_of(base, parameters.tiles)];
+    __global const uint* listed = tile_lights + range.x;
+#ifdef PHONGCL_DIRECTIONAL
+    SUM_LISTED_LIGHTS(directional_term, listed, range.y, 0)
+#endif
+#ifdef PHONGCL_POINT
+    SUM_LISTED_LIGHTS(point_term, listed + range.y, range.z, POINT_AMBIENT_VARIES)
+#endif
+#ifdef PHONGCL_SPOT
+    SUM_LISTED_LIGHTS(spot_term, listed + range.y + range.z, range.w, 1)
+#endif
+#else
 #ifdef PHONGCL_DIRECTIONAL
     SUM_LIGHTS(directional_term, lights, directional_count, 0)
 #endif
 #ifdef PHONGCL_POINT
-#ifdef PHONGCL_ATTENUATION
-    SUM_LIGHTS(point_term, lights + directional_count, point_count, 1)
-#else
-    SUM_LIGHTS(point_term, lights + directional_count, point_count, 0)  /* ambient folded by the host */
-#endif
+    SUM_LIGHTS(point_term, lights + directional_count, point_count, POINT_AMBIENT_VARIES)
 #endif
 #ifdef PHONGCL_SPOT
     SUM_LIGHTS(spot_term, lights + directional_count + point_count, spot_count, 1)
+#endif
 #endif
 
     /* Unusable lanes keep emission and global ambient only. */
@@ -628,4 +675,72 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
 #ifdef PHONGCL_WRITE_RGBA8
     store_rgba8(out_rgba8, base, count, color_r, color_g, color_b);
 #endif
+}
+
+
+/* ---- Light culling's first step ---------------------------------------------------------
+ * What the host needs to bound every light's contribution to a tile (light_culling.cpp):
+ * per work-item, the box of its lit pixels' positions, the box of their normals as
+ * shade_phong normalizes them (the same expression under the same build options, so the
+ * same floats), and its materials' largest coefficients and smallest shininess. It lives
+ * in this file so that it is built, and reads the G-buffer, exactly as the shading does. */
+INLINE float min16(float16 v) {
+    const float8 a = fmin(v.lo, v.hi);
+    const float4 b = fmin(a.lo, a.hi);
+    const float2 c = fmin(b.lo, b.hi);
+    return fmin(c.x, c.y);
+}
+INLINE float max16(float16 v) { return -min16(-v); }
+
+__kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,
+                               GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y, GBUFFER_PLANE normal_z,
+                               __global const uint* material_index, MATERIAL_SPACE const PhongclMaterial* materials,
+                               const PhongclShadingParameters parameters, __global PhongclItemBounds* bounds) {
+    const uint item = (uint)get_global_id(0);
+    const uint pixel_count = parameters.sizes.x, material_count = parameters.sizes.y;
+    const uint base = item * PIXELS_PER_ITEM;
+    if (base >= pixel_count) return;
+    const uint count = min((uint)PIXELS_PER_ITEM, pixel_count - base);
+    const float16 px = load_plane16(pos_x, base, count, 0.0f);
+    const float16 py = load_plane16(pos_y, base, count, 0.0f);
+    const float16 pz = load_plane16(pos_z, base, count, 0.0f);
+    const float16 nx = load_plane16(normal_x, base, count, 0.0f);
+    const float16 ny = load_plane16(normal_y, base, count, 0.0f);
+    const float16 nz = load_plane16(normal_z, base, count, 1.0f);
+    const uint16 index = load_uint16(material_index, base, count, PHONGCL_BACKGROUND);
+    const int16 lit = lit_lanes(px, py, pz, nx, ny, nz, index == PHONGCL_BACKGROUND);
+
+    PhongclItemBounds out;
+    if (!any(lit)) {
+        out.position_min = (float4)(0.0f);  /* w = 0: nothing here is lit */
+        bounds[item] = out;
+        return;
+    }
+    const float16 inv_n = rsqrt(fma(nx, nx, fma(ny, ny, nz * nz)));
+    const float16 ux = nx * inv_n, uy = ny * inv_n, uz = nz * inv_n;
+    const float16 inf = INFINITY;
+    out.position_min = (float4)(min16(select(inf, px, lit)), min16(select(inf, py, lit)), min16(select(inf, pz, lit)), 1.0f);
+    out.position_max = (float4)(max16(select(-inf, px, lit)), max16(select(-inf, py, lit)), max16(select(-inf, pz, lit)), 0.0f);
+    out.normal_min = (float4)(min16(select(inf, ux, lit)), min16(select(inf, uy, lit)), min16(select(inf, uz, lit)), 0.0f);
+    out.normal_max = (float4)(max16(select(-inf, ux, lit)), max16(select(-inf, uy, lit)), max16(select(-inf, uz, lit)), 0.0f);
+
+    /* Neighbouring pixels usually share one material: then one read, else one per lit lane. */
+    uint lane_index[PIXELS_PER_ITEM];
+    int lane_lit[PIXELS_PER_ITEM];
+    vstore16(min(index, material_count - 1u), 0, lane_index);
+    vstore16(lit, 0, lane_lit);
+    float4 ka = (float4)(0.0f), kd = (float4)(0.0f), ks = (float4)(0.0f, 0.0f, 0.0f, INFINITY);
+    uint previous = 0xFFFFFFFFu;
+    for (uint k = 0; k < PIXELS_PER_ITEM; ++k) {
+        if (!lane_lit[k] || lane_index[k] == previous) continue;
+        previous = lane_index[k];
+        MATERIAL_SPACE const PhongclMaterial* m = materials + previous;
+        ka = fmax(ka, m->ambient);
+        kd = fmax(kd, m->diffuse);
+        ks = (float4)(fmax(ks.xyz, m->specular.xyz), fmin(ks.w, m->specular.w));
+    }
+    out.ambient_max = ka;
+    out.diffuse_max = kd;
+    out.specular_max = ks;
+    bounds[item] = out;
 }

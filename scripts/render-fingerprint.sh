@@ -4,7 +4,10 @@
 # that two trees can be compared bit for bit:
 #
 #   scripts/render-fingerprint.sh OUT [EXTRA phongcl render OPTIONS...]
-#   cmp -s / diff -r BEFORE AFTER          (every file identical: the images did not change)
+#   scripts/render-fingerprint.sh --compare BEFORE AFTER
+#
+# --compare holds every PNG byte for byte and every EXR pixel for pixel (idiff with a zero
+# threshold: EXR headers carry the time they were written), and exits 1 on any difference.
 #
 # Lecture scenes at their own size; mesh scenes at 320x240 to keep it under a few minutes.
 # PHONGCL=path overrides the program.
@@ -12,7 +15,22 @@ set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 phongcl=${PHONGCL:-$root/build/phongcl}
-if (($# < 1)); then sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; fi
+if (($# < 1)); then sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; fi
+if [[ $1 == --compare ]]; then
+    before=$2 after=$3 differing=0 compared=0
+    for a in "$before"/*; do
+        name=$(basename "$a") b=$after/$name
+        compared=$((compared + 1))
+        if [[ ! -f $b ]]; then echo "missing: $name"; differing=$((differing + 1)); continue; fi
+        case $name in
+            *.exr) idiff -q -a -fail 0 -warn 0 "$a" "$b" >/dev/null 2>&1 || { echo "differs: $name"; differing=$((differing + 1)); } ;;
+            *) cmp -s "$a" "$b" || { echo "differs: $name"; differing=$((differing + 1)); } ;;
+        esac
+    done
+    echo "render-fingerprint: $compared files compared, $differing differ"
+    ((differing == 0))
+    exit
+fi
 out=$1
 shift
 mkdir -p "$out"

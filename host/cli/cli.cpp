@@ -30,6 +30,11 @@ std::string kernel_help() {
            kernel_variant_help();
 }
 
+const std::string kErrorBudget =
+    "  --error-budget E    light culling: the largest error per pixel and RGB channel, in [0,1] units,\n"
+    "                      that dropping far lights may add (0.00196 = 1/510, half an 8-bit step);\n"
+    "                      default 0: only lights that add exactly nothing are skipped (phong only)\n";
+
 int parse_int(const std::string& option, const std::string& text) {
     char* end = nullptr;
     const long value = std::strtol(text.c_str(), &end, 10);
@@ -59,14 +64,14 @@ std::string usage(std::optional<Subcommand> subcommand) {
                            "  --method M          ") + kMethods + "\n" + kernel_help() +
                "  --device D          OpenCL device: P:D indices or part of its name (see `phongcl info`)\n"
                "  --hdr               float formats store the sum before the clamp\n"
-               "  --gbuffer FILE.exr  also save the G-buffer\n";
+               "  --gbuffer FILE.exr  also save the G-buffer\n" + kErrorBudget;
     case Subcommand::shade:
         return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
                "  --scene SCENE       the scene whose lights and materials shade the G-buffer\n"
                "  -o OUT              the image; its extension picks the format\n"
                "  --method M          phong (default) or reference\n" + kernel_help() +
                "  --device D          OpenCL device (see `phongcl info`)\n"
-               "  --hdr               float formats store the sum before the clamp\n";
+               "  --hdr               float formats store the sum before the clamp\n" + kErrorBudget;
     case Subcommand::compare:
         return "usage: phongcl compare A B [--fail T]\n"
                "  prints the largest and mean absolute difference, RMS, PSNR and the pixels that\n"
@@ -110,6 +115,11 @@ CliOptions parse_command_line(const std::vector<std::string>& args) {
         else if (arg == "--kernel") options.kernel = value();
         else if (arg == "--hdr") options.hdr = true;
         else if (arg == "--fail") options.fail_threshold = parse_double(arg, value());
+        else if (arg == "--error-budget") {
+            options.error_budget = parse_double(arg, value());
+            if (options.error_budget > 1.0)
+                throw UsageError("--error-budget wants a number in [0, 1] (1/510 is half an 8-bit step)" + help_hint);
+        }
         else if (!arg.empty() && arg[0] == '-') throw UsageError("unknown option " + arg + help_hint);
         else positional.push_back(arg);
     }

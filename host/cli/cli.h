@@ -30,6 +30,7 @@ struct CliOptions {
     std::string kernel = "exact";       // --kernel: the OpenCL kernel variant (shading/kernel_plan.h)
     bool hdr = false;                   // --hdr: float formats get the sum before the clamp
     double fail_threshold = 1.0 / 255;  // compare --fail
+    double error_budget = 0.0;          // render/shade --error-budget: light culling's error per pixel and channel
 };
 
 // Throws UsageError on anything it does not understand.

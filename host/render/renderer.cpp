@@ -23,7 +23,9 @@ ClRuntime& runtime_of(const RenderOptions& options) {
 
 std::unique_ptr<Shader> per_pixel_shader(const RenderOptions& options) {
     if (options.method == ShadingMethod::reference) return std::make_unique<ReferenceShader>();
-    return std::make_unique<ClShader>(runtime_of(options), options_for_variant(options.kernel));
+    ClShaderOptions shader = options_for_variant(options.kernel);
+    shader.error_budget = options.error_budget;
+    return std::make_unique<ClShader>(runtime_of(options), shader);
 }
 
 // Gouraud and flat shading end in a ColorFrame; the image takes its colors (the lighting was
@@ -49,7 +51,11 @@ void colors_to_image(const ColorFrame& frame, const ShadeRequest& request, Shade
 // the rasterizer wants each point's clamped float color, whatever the image needs.
 ShadedImage light_points(const GBuffer& points, const ShadingInputs& inputs, const RenderOptions& options) {
     ShadedImage colors;
-    ClShader(runtime_of(options), options_for_variant(options.kernel))
+    // The points of a one-row G-buffer lie anywhere in the scene: a tile's bounds would hold
+    // nearly everything, so they are lit densely.
+    ClShaderOptions shader = options_for_variant(options.kernel);
+    shader.culling = LightCulling::off;
+    ClShader(runtime_of(options), shader)
         .shade(points, inputs, ShadeRequest{true, false, false}, colors);
     return colors;
 }

@@ -28,6 +28,9 @@ struct RenderOptions {
     ShadingMethod method = ShadingMethod::phong;
     // The kernel that lights phong's pixels and gouraud's and flat's points.
     KernelVariant kernel = KernelVariant::exact;
+    // Light culling's error budget for phong's pixels (see ClShaderOptions::error_budget);
+    // Gouraud's and flat's points are lit densely.
+    double error_budget = 0.0;
     ClRuntime* runtime = nullptr;  // nullptr: default_runtime(), created on first use
 };
 

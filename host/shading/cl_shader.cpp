@@ -3,8 +3,13 @@
 
 #include "kernels/phongcl_shared.h"
 
+#include "geometry/worker_pool.h"
+
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdint>
+#include <thread>
 #include <limits>
 #include <stdexcept>
 
@@ -33,37 +38,66 @@ cl::Buffer wrap_output(cl::Context& context, AlignedVector<T>& plane) {
 // PhongclShadingArgument (kernels/lanes.cl declares the same list).
 void set_shading_arguments(cl::Kernel& kernel, std::vector<cl::Buffer>& gbuffer_planes, cl::Buffer& lights,
                            cl::Buffer& materials, cl::Buffer& power_tables,
-                           const PhongclShadingParameters& parameters, std::vector<cl::Buffer>& outputs) {
+                           const PhongclShadingParameters& parameters, std::vector<cl::Buffer>& outputs,
+                           cl::Buffer& tile_ranges, cl::Buffer& tile_lights) {
     for (cl_uint k = 0; k < 7; ++k) kernel.setArg(PHONGCL_ARG_POS_X + k, gbuffer_planes[k]);
     kernel.setArg(PHONGCL_ARG_LIGHTS, lights);
     kernel.setArg(PHONGCL_ARG_MATERIALS, materials);
     kernel.setArg(PHONGCL_ARG_POWER_TABLES, power_tables);
     kernel.setArg(PHONGCL_ARG_PARAMETERS, sizeof(parameters), &parameters);
     for (cl_uint k = 0; k < 7; ++k) kernel.setArg(PHONGCL_ARG_OUT_R + k, outputs[k]);
+    kernel.setArg(PHONGCL_ARG_TILE_RANGES, tile_ranges);
+    kernel.setArg(PHONGCL_ARG_TILE_LIGHTS, tile_lights);
+}
+
+// Culling pays only with many positional lights, and only when something can be cut: a
+// budget, or spot cones (at E = 0 a point light is dropped only behind every surface).
+constexpr cl_uint kMinCulledLights = 16;
+// The tiles keep more than this share of the lights: the dense kernel, with no list reads.
+constexpr double kDenseAboveKeptFraction = 0.9;
+
+bool should_cull(const KernelPlan& plan, const ClShaderOptions& options) {
+    if (!plan.specializable || options.culling == LightCulling::off) return false;
+    if (options.culling == LightCulling::always) return true;
+    const cl_uint positional = plan.point_count + plan.spot_count;
+    return positional >= kMinCulledLights && (options.error_budget > 0.0 || plan.spot_count >= kMinCulledLights);
+}
+
+template <class T>
+cl::Buffer copy_to_device(cl::Context& context, const std::vector<T>& data) {
+    return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, data.size() * sizeof(T),
+                      const_cast<T*>(data.data()));
 }
 
 }  // namespace
 
-ClShader::ClShader(ClRuntime& runtime, ClShaderOptions options) : runtime_(runtime), options_(std::move(options)) {}
+ClShader::ClShader(ClRuntime& runtime, ClShaderOptions options) : runtime_(runtime), options_(std::move(options)) {
+    if (!(options_.error_budget >= 0.0) || !std::isfinite(options_.error_budget))
+        throw std::invalid_argument("ClShader: the error budget must be finite and >= 0");
+}
+
+ClShader::~ClShader() = default;
 
 void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const ShadeRequest& request,
                      ShadedImage& out) {
     out.allocate(gbuffer.width, gbuffer.height, request);
     last_kernel_seconds_ = 0.0;
     last_packing_seconds_ = 0.0;
+    last_culling_ = CullingReport{};
     const std::size_t pixels = gbuffer.pixel_count();
     if (pixels > std::numeric_limits<cl_uint>::max() - 64)
         throw std::invalid_argument("ClShader: a G-buffer of more than 2^32 - 64 pixels is not supported");
 
     const std::size_t max_constant = runtime_.device().getInfo<CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE>();
     const KernelPlan plan = plan_shading_kernel(inputs, request, options_, max_constant);
-    last_build_options_ = plan.build_options;
-    cl::Program& program = runtime_.program(plan.file, plan.build_options);
+    const bool try_culling = should_cull(plan, options_);
+    const std::string list_options = plan.build_options + " -DPHONGCL_LIGHT_LISTS";
+    last_build_options_ = try_culling ? list_options : plan.build_options;
+    runtime_.program(plan.file, last_build_options_);
     if (pixels == 0) return;
 
     cl::Context& context = runtime_.context();
     cl::CommandQueue& queue = runtime_.queue();
-    cl::Kernel kernel(program, plan.kernel_name.c_str());
 
     // Lights and materials are small and prepared here, so they are copied.
     cl::Buffer lights(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, plan.lights.size() * sizeof(PhongclLight),
@@ -93,11 +127,69 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
 
     PhongclShadingParameters parameters = plan.parameters;
     parameters.sizes.s[0] = cl_uint(pixels);
-    set_shading_arguments(kernel, inputs_wrapped, lights, materials, power_tables, parameters, outputs);
 
     const std::size_t group = options_.work_group_size ? options_.work_group_size : kDefaultWorkGroupSize;
     const std::size_t items = (pixels + plan.pixels_per_item - 1) / plan.pixels_per_item;
     const std::size_t global = (items + group - 1) / group * group;
+
+    std::vector<cl_uint4> ranges = {cl_uint4{{0, 0, 0, 0}}};
+    std::vector<cl_uint> listed = {0};
+    bool culled = false;
+    if (try_culling) {
+        const auto start = std::chrono::steady_clock::now();
+        const TileGrid grid = make_tile_grid(gbuffer.width, gbuffer.height);
+        // The bounds kernel lives in the shading program, so it reads the planes as the
+        // shading does (half ones included) under the same options.
+        AlignedVector<PhongclItemBounds> item_bounds(items);
+        cl::Buffer bounds_buffer = wrap_output(context, item_bounds);
+        cl::Kernel bounds(runtime_.program(plan.file, list_options), "bound_work_items");
+        for (cl_uint k = 0; k < 7; ++k) bounds.setArg(PHONGCL_BOUNDS_ARG_POS_X + k, inputs_wrapped[k]);
+        bounds.setArg(PHONGCL_BOUNDS_ARG_MATERIALS, materials);
+        bounds.setArg(PHONGCL_BOUNDS_ARG_PARAMETERS, sizeof(parameters), &parameters);
+        bounds.setArg(PHONGCL_BOUNDS_ARG_OUT, bounds_buffer);
+        queue.enqueueNDRangeKernel(bounds, cl::NullRange, cl::NDRange(global), cl::NDRange(group));
+        void* mapped = queue.enqueueMapBuffer(bounds_buffer, CL_TRUE, CL_MAP_READ, 0, items * sizeof(PhongclItemBounds));
+        queue.enqueueUnmapMemObject(bounds_buffer, mapped);
+        queue.finish();
+        const std::vector<TileBounds> tiles =
+            merge_item_bounds(std::vector<PhongclItemBounds>(item_bounds.begin(), item_bounds.end()), grid);
+
+        CullingModel model;
+        model.local_viewer = inputs.light_model.local_viewer;
+        model.blinn = inputs.light_model.specular_model == SpecularModel::blinn;
+        model.point_ambient_in_loop = plan.point_ambient_in_loop;
+        model.power = power_approximation_of(options_.variant);
+        if (model.power != PowerApproximation::exact)
+            for (const PhongclMaterial& m : plan.materials)
+                model.power_error = std::max(model.power_error, largest_power_error(model.power, m.specular.s[3]));
+        LightArray array{&plan.lights, plan.directional_count, plan.point_count, plan.spot_count};
+        if (!culling_pool_) culling_pool_ = std::make_unique<WorkerPool>(int(std::thread::hardware_concurrency()) - 1);
+        const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;
+        TileLightLists lists = cull_lights(array, tiles, grid, model, options_.error_budget, culling_pool_.get(), give_up);
+
+        culled = !lists.gave_up &&
+                 (options_.culling == LightCulling::always || lists.mean_kept_fraction <= kDenseAboveKeptFraction);
+        if (culled) {
+            ranges = std::move(lists.ranges);
+            listed = std::move(lists.indices);
+            parameters.tiles = cl_uint4{{cl_uint(grid.width), grid.tile_size, grid.tile_size, grid.tiles_x}};
+        }
+        last_culling_.tried = true;
+        last_culling_.culled = culled;
+        last_culling_.mean_kept = lists.mean_kept;
+        last_culling_.mean_kept_fraction = lists.mean_kept_fraction;
+        last_culling_.largest_dropped_bound = lists.largest_dropped_bound;
+        last_culling_.lit_tiles = lists.lit_tiles;
+        last_culling_.binning_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    last_build_options_ = culled ? list_options : plan.build_options;
+    cl::Kernel kernel(runtime_.program(plan.file, last_build_options_), plan.kernel_name.c_str());
+    cl::Buffer tile_ranges = copy_to_device(context, ranges);
+    cl::Buffer tile_lights = copy_to_device(context, listed);
+    set_shading_arguments(kernel, inputs_wrapped, lights, materials, power_tables, parameters, outputs, tile_ranges,
+                          tile_lights);
+
     cl::Event done;
     queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(global), cl::NDRange(group), nullptr, &done);
     // Mapping is what makes the kernel's writes visible to the host under the OpenCL memory

@@ -4,11 +4,25 @@
 #include "cl/runtime.h"
 #include "shading/kernel_plan.h"
 #include "shading/half_gbuffer_packer.h"
+#include "shading/light_culling.h"
 #include "shading/shader.h"
 
 #include <memory>
 
 namespace phongcl {
+
+class WorkerPool;
+
+// What the last shade() did about light culling.
+struct CullingReport {
+    bool tried = false;        // bounds were computed (the options and the scene asked for it)
+    bool culled = false;       // the kernel read per-tile lists; else it ran dense
+    double binning_seconds = 0.0;  // bounding, merging and culling, wall time
+    double mean_kept = 0.0;        // lights a lit tile kept, on average
+    double mean_kept_fraction = 0.0;
+    double largest_dropped_bound = 0.0;  // at most the error budget
+    std::size_t lit_tiles = 0;
+};
 
 // Shades on the OpenCL device with the kernel variant its options name, compiled for what
 // each scene uses (see plan_shading_kernel). The G-buffer and the image are wrapped with
@@ -16,6 +30,7 @@ namespace phongcl {
 class ClShader : public Shader {
 public:
     explicit ClShader(ClRuntime& runtime = default_runtime(), ClShaderOptions options = {});
+    ~ClShader() override;
 
     std::string name() const override { return "opencl-" + kernel_variant_name(options_.variant); }
     void shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const ShadeRequest& request,
@@ -32,6 +47,7 @@ public:
     // 0 for the other variants. last_kernel_seconds() leaves it out, since a rasterizer could
     // write half itself; shade()'s wall time includes it.
     double last_packing_seconds() const { return last_packing_seconds_; }
+    const CullingReport& last_culling() const { return last_culling_; }
 
 private:
     ClRuntime& runtime_;
@@ -39,7 +55,9 @@ private:
     std::string last_build_options_;
     double last_kernel_seconds_ = 0.0;
     double last_packing_seconds_ = 0.0;
+    CullingReport last_culling_;
     std::unique_ptr<HalfGBufferPacker> packer_;  // made on the first half_gbuffer shade()
+    std::unique_ptr<WorkerPool> culling_pool_;   // made on the first culled shade()
 };
 
 }  // namespace phongcl

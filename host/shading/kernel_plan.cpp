@@ -261,6 +261,8 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
     // their att·spot is 1 and their ambient is folded; every other light's ambient the
     // kernels sum per pixel.
     const bool folds_point_lights = row.specializable && !lights.any_attenuation;
+    plan.point_ambient_in_loop = !folds_point_lights;
+    plan.specializable = row.specializable;
     PhongclShadingParameters& p = plan.parameters;
     p.global_ambient = to_cl(inputs.light_model.ambient);
     p.folded_ambient = to_cl(glm::vec3(folded_ambient(inputs, folds_point_lights)));

@@ -21,8 +21,21 @@
 
 namespace phongcl {
 
+// When ClShader culls lights per tile (shading/light_culling.h).
+enum class LightCulling {
+    off,        // every light at every pixel: the dense kernel
+    automatic,  // when it should pay: enough positional lights, and a budget or spot lights to cut with;
+                // falls back to the dense kernel when the tiles keep nearly every light
+    always,     // whenever the variant can (for tests and benchmarks)
+};
+
 struct ClShaderOptions {
     KernelVariant variant = KernelVariant::exact;
+    // The largest error, per pixel and RGB channel in the [0,1] units of the clamped colour,
+    // that dropping lights may add. 0: only lights that add exactly nothing to a tile go,
+    // and the image is the dense image bit for bit.
+    double error_budget = 0.0;
+    LightCulling culling = LightCulling::automatic;
     // Compile only what the scene uses. Off: one generic program with every feature, which
     // exists so benchmarks can measure what specialization buys.
     bool specialize = true;
@@ -59,6 +72,10 @@ struct KernelPlan {
     PhongclShadingParameters parameters{};
     // The six position and normal planes are half, packed by kernels/pack_half_gbuffer.cl.
     bool half_gbuffer = false;
+    // The program sums point lights' ambient per pixel (PHONGCL_ATTENUATION); else the host
+    // folded it into parameters.folded_ambient.
+    bool point_ambient_in_loop = true;
+    bool specializable = true;  // the kernel file honours the PHONGCL_* options, light lists among them
 };
 
 // max_constant_bytes is the device's CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE.

@@ -1,0 +1,114 @@
+// Stage 4, shading: tiled light culling with a certified per-pixel error bound.
+//
+// OpenGL's attenuation never reaches zero, so dropping a light is always an approximation.
+// Here the error of the whole pixel is bounded, not that of one light:
+//  1. the kernel bound_work_items records, per work-item of 16 pixels, the box of its lit
+//     pixels' eye-space positions, the box of their unit normals, and their materials'
+//     largest coefficients; the host merges them into tiles (TileBounds);
+//  2. light_bound() gives, per RGB channel, an upper bound of what one light can add to any
+//     lit pixel of a tile: attenuation at the box's nearest point, N·L over the normal cone
+//     and the directions from the box to the light (so a light above a floor far away falls
+//     off as 1/d³), the spot cone (exactly zero outside it), the highlight over the cone of
+//     mirrored view directions, and the light's ambient where the kernel sums it per pixel;
+//  3. cull_lights() drops, per tile, lights in increasing order of their bound while the
+//     dropped bounds sum to at most the budget E in every channel. Every term of the
+//     equation is ≥ 0 and the clamp to [0, 1] and the depth cue (s0 ≤ 1) can only shrink a
+//     difference, so every channel of every pixel is within E of the dense sum: a guarantee,
+//     not an estimate. With E = 0 only lights whose bound is exactly 0 go (outside a spot
+//     cone, behind every surface of the tile with no ambient), and the kept lights are
+//     summed in the dense order, so the image is the dense image bit for bit.
+// Tiles are grouped by 8×8 into coarse tiles, culled first with half the budget, so a fine
+// tile only bounds the lights its coarse tile kept.
+#pragma once
+
+#include "kernels/phongcl_shared.h"
+#include "shading/power_approximation.h"
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+#include <vector>
+
+namespace phongcl {
+
+class WorkerPool;
+
+// The frame cut into square tiles; a work-item of 16 pixels belongs to the tile of its first
+// pixel, so when the width is not a multiple of 16 a tile's bounds also cover the few pixels
+// its last work-items take from the next row.
+struct TileGrid {
+    int width = 0, height = 0;
+    unsigned tile_size = PHONGCL_TILE_SIZE;
+    unsigned tiles_x = 0, tiles_y = 0;
+    std::size_t items = 0;  // work-items of PHONGCL_PIXELS_PER_ITEM pixels
+
+    std::size_t tile_count() const { return std::size_t(tiles_x) * tiles_y; }
+    std::size_t tile_of_item(std::size_t item) const;
+};
+
+TileGrid make_tile_grid(int width, int height, unsigned tile_size = PHONGCL_TILE_SIZE);
+
+// What the lit pixels of a tile span.
+struct TileBounds {
+    bool lit = false;  // some pixel is lit; a tile without one needs no lights at all
+    glm::dvec3 position_min{0.0}, position_max{0.0};
+    glm::dvec3 normal_min{0.0}, normal_max{0.0};  // of the unit normals
+    glm::dvec3 ambient_max{0.0}, diffuse_max{0.0}, specular_max{0.0};
+    double shininess_min = 0.0;
+
+    void merge(const TileBounds& other);
+};
+
+// The tiles' bounds from bound_work_items's records, one per work-item.
+std::vector<TileBounds> merge_item_bounds(const std::vector<PhongclItemBounds>& items, const TileGrid& grid);
+
+// How the equation is evaluated, as far as the bounds need to know.
+struct CullingModel {
+    bool local_viewer = false;
+    bool blinn = false;
+    // Whether the kernel sums point lights' ambient per pixel (else the host folded it, and
+    // dropping a point light does not drop its ambient).
+    bool point_ambient_in_loop = true;
+    PowerApproximation power = PowerApproximation::exact;
+    // For an approximate power: its largest error over the scene's shininess values, added
+    // to the highlight's bound.
+    double power_error = 0.0;
+};
+
+enum class LightKind { directional, point, spot };
+
+// An upper bound, per channel, of what `light` (packed as the kernel reads it) adds to the
+// unclamped sum at any lit pixel of `tile`: 0 exactly when it adds nothing there.
+glm::dvec3 light_bound(const PhongclLight& light, LightKind kind, const TileBounds& tile, const CullingModel& model);
+
+// The lights of the kernel's array, first `directional` directional ones, then `point`
+// point lights, then the spot lights.
+struct LightArray {
+    const std::vector<PhongclLight>* lights = nullptr;
+    unsigned directional = 0, point = 0, spot = 0;
+    LightKind kind_of(std::size_t index) const;
+};
+
+// Every tile's list, as the kernel reads it (PHONGCL_LIGHT_LISTS), and what it took.
+struct TileLightLists {
+    std::vector<cl_uint4> ranges;  // per tile: start in indices, directional, point, spot counts
+    std::vector<cl_uint> indices;  // ascending within each tile and kind
+    std::size_t lit_tiles = 0;
+    double mean_kept = 0.0;        // lights kept per lit tile, on average
+    double mean_kept_fraction = 0.0;
+    // The largest sum of dropped bounds in any channel of any tile: at most the budget.
+    double largest_dropped_bound = 0.0;
+    // The coarse tiles kept more than give_up_fraction of the lights: culling would not pay,
+    // and no lists were made.
+    bool gave_up = false;
+};
+
+// Culls `lights` for every tile within `error_budget` (≥ 0, in the [0,1] units of the
+// clamped colour, per channel). `pool` shares the coarse tiles among threads (may be null).
+// When the coarse tiles keep more than `give_up_fraction` of the lights on average, stops
+// before the fine tiles, which would cost the most, and says so (gave_up).
+TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBounds>& tiles, const TileGrid& grid,
+                           const CullingModel& model, double error_budget, WorkerPool* pool,
+                           double give_up_fraction = 1.0);
+
+}  // namespace phongcl
