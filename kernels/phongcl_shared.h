@@ -105,11 +105,11 @@ enum PhongclShadingArgument {
 typedef struct {
     phongcl_float4 position_min;  /* xyz eye space; w: 1 when some pixel is lit, 0 when none is */
     phongcl_float4 position_max;  /* xyz */
-    phongcl_float4 normal_min;    /* xyz of the normals as the kernel normalizes them */
-    phongcl_float4 normal_max;
+    phongcl_float4 normal_min;    /* xyz of the normals as the kernel normalizes them; w: the least N·P (P the position) */
+    phongcl_float4 normal_max;    /* xyz; w: the largest N·P */
     phongcl_float4 ambient_max;   /* rgb: the largest ka of the pixels' materials */
     phongcl_float4 diffuse_max;   /* rgb: kd */
-    phongcl_float4 specular_max;  /* rgb: ks; w: the smallest shininess */
+    phongcl_float4 specular_max;  /* rgb: ks; w: the smallest shininess of a material with ks != 0 (Inf if none) */
 } PhongclItemBounds;
 
 enum PhongclBoundsArgument {

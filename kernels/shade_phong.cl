@@ -721,8 +721,13 @@ __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER
     const float16 inf = INFINITY;
     out.position_min = (float4)(min16(select(inf, px, lit)), min16(select(inf, py, lit)), min16(select(inf, pz, lit)), 1.0f);
     out.position_max = (float4)(max16(select(-inf, px, lit)), max16(select(-inf, py, lit)), max16(select(-inf, pz, lit)), 0.0f);
-    out.normal_min = (float4)(min16(select(inf, ux, lit)), min16(select(inf, uy, lit)), min16(select(inf, uz, lit)), 0.0f);
-    out.normal_max = (float4)(max16(select(-inf, ux, lit)), max16(select(-inf, uy, lit)), max16(select(-inf, uz, lit)), 0.0f);
+    /* N.P, the offset of each pixel's tangent plane: over a floor, however it is tilted,
+     * N.(P_light - P) is the light's height, which an axis-aligned box cannot tell. */
+    const float16 offset = fma(ux, px, fma(uy, py, uz * pz));
+    out.normal_min = (float4)(min16(select(inf, ux, lit)), min16(select(inf, uy, lit)), min16(select(inf, uz, lit)),
+                              min16(select(inf, offset, lit)));
+    out.normal_max = (float4)(max16(select(-inf, ux, lit)), max16(select(-inf, uy, lit)), max16(select(-inf, uz, lit)),
+                              max16(select(-inf, offset, lit)));
 
     /* Neighbouring pixels usually share one material: then one read, else one per lit lane. */
     uint lane_index[PIXELS_PER_ITEM];
@@ -737,7 +742,10 @@ __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER
         MATERIAL_SPACE const PhongclMaterial* m = materials + previous;
         ka = fmax(ka, m->ambient);
         kd = fmax(kd, m->diffuse);
-        ks = (float4)(fmax(ks.xyz, m->specular.xyz), fmin(ks.w, m->specular.w));
+        /* Only a material with a highlight bounds the shininess: a matte one's q = 0 would
+         * otherwise make every tile's highlight bound 1. */
+        const int shiny = any(m->specular.xyz != (float3)(0.0f));
+        ks = (float4)(fmax(ks.xyz, m->specular.xyz), shiny ? fmin(ks.w, m->specular.w) : ks.w);
     }
     out.ambient_max = ka;
     out.diffuse_max = kd;

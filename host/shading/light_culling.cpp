@@ -143,6 +143,7 @@ void TileBounds::merge(const TileBounds& other) {
     diffuse_max = glm::max(diffuse_max, other.diffuse_max);
     specular_max = glm::max(specular_max, other.specular_max);
     shininess_min = std::min(shininess_min, other.shininess_min);
+    plane_offset_min = std::min(plane_offset_min, other.plane_offset_min);
 }
 
 std::vector<TileBounds> merge_item_bounds(const std::vector<PhongclItemBounds>& items, const TileGrid& grid) {
@@ -160,12 +161,13 @@ std::vector<TileBounds> merge_item_bounds(const std::vector<PhongclItemBounds>& 
         t.diffuse_max = to_d(b.diffuse_max);
         t.specular_max = to_d(b.specular_max);
         t.shininess_min = b.specular_max.s[3];
+        t.plane_offset_min = b.normal_min.s[3];
         tiles[grid.tile_of_item(item)].merge(t);
     }
     return tiles;
 }
 
-glm::dvec3 light_bound(const PhongclLight& light, LightKind kind, const TileBounds& tile, const CullingModel& model) {
+glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const TileBounds& tile, const CullingModel& model) {
     if (!tile.lit) return glm::dvec3(0.0);
     const glm::dvec3 center = 0.5 * (tile.position_min + tile.position_max);
     const double radius = 0.5 * glm::length(tile.position_max - tile.position_min);
@@ -175,17 +177,17 @@ glm::dvec3 light_bound(const PhongclLight& light, LightKind kind, const TileBoun
     double weight = 1.0;
     Cone to_light;
     bool ambient_in_loop = false;
-    if (kind == LightKind::directional) {
+    if (kind == LightLoop::directional) {
         to_light = Cone::around(light_position, 1.0);  // one direction; the host folded att·spot into the colours
     } else {
-        ambient_in_loop = kind == LightKind::spot || model.point_ambient_in_loop;
+        ambient_in_loop = kind == LightLoop::spot || model.point_ambient_in_loop;
         const double d = distance_to_box(light_position, tile.position_min, tile.position_max);
         const double kc = light.attenuation.s[0], kl = light.attenuation.s[1], kq = light.attenuation.s[2];
         const double denominator = kc + kl * d + kq * d * d;
         weight = denominator > 0.0 ? std::min(1.0 / denominator, double(PHONGCL_ATTENUATION_MAX))
                                    : double(PHONGCL_ATTENUATION_MAX);
         to_light = directions_between(center, radius, light_position, false);
-        if (kind == LightKind::spot) {
+        if (kind == LightLoop::spot) {
             // −L·S over the directions from the light to the box; zero outside the cone.
             const Cone from_light = with_slack(directions_between(center, radius, light_position, true));
             // The kernel's float −L·S is off by a few 1e-8 however small the angle, where the
@@ -198,9 +200,34 @@ glm::dvec3 light_bound(const PhongclLight& light, LightKind kind, const TileBoun
     }
 
     const Cone normals = normal_cone(tile);
-    // max N·L: the normal cone widened by the spread of L.
-    const double n_dot_l = largest_cos(with_slack(widened(normals, to_light)),
-                                       to_light.full ? glm::dvec3(0.0, 0.0, 1.0) : to_light.axis);
+    // max N·L: the normal cone widened by the spread of L ...
+    double n_dot_l = largest_cos(with_slack(widened(normals, to_light)),
+                                 to_light.full ? glm::dvec3(0.0, 0.0, 1.0) : to_light.axis);
+    // ... or, for a positional light, N·(p_L − s) / |p_L − s| bounded above and below apart:
+    // over a floor the light's height over the nearest point's distance, h/d, where the cone
+    // of L from a tile as wide as the distance says nearly 1 (so with att ~ 1/d² the bound
+    // falls as 1/d³, and far lights' tails along a tile's edges stay summable).
+    if (kind != LightLoop::directional && !normals.full && n_dot_l > 0.0) {
+        const Cone n = with_slack(normals);
+        const double d_min = distance_to_box(light_position, tile.position_min, tile.position_max);
+        if (!n.full && d_min > 0.0) {
+            double height = glm::dot(n.axis, light_position);  // max over the box of a·(p_L − s)
+            for (int i = 0; i < 3; ++i)
+                height -= std::min(n.axis[i] * tile.position_min[i], n.axis[i] * tile.position_max[i]);
+            const glm::dvec3 far_corner = glm::max(glm::abs(light_position - tile.position_min),
+                                                   glm::abs(light_position - tile.position_max));
+            // n = cos φ a + sin φ e with φ ≤ θn: n·w ≤ max(a·w, cos θn a·w) + sin θn |w|.
+            double along = (height >= 0.0 ? height : n.cos * height) + n.sin * glm::length(far_corner);
+            // The box is blind to a tilted plane; the pixels' own N·P are not:
+            // N·(p_L − P) ≤ a·p_L + |N − a| |p_L| − min N·P, with |N − a| ≤ 2 sin(θn/2). The
+            // float N·P is off by a few ulps of |P|, hence the slack on it.
+            const double extent = std::max(glm::length(glm::abs(tile.position_min)), glm::length(glm::abs(tile.position_max)));
+            const double chord = std::sqrt(std::max(0.0, 2.0 - 2.0 * n.cos));
+            along = std::min(along, glm::dot(n.axis, light_position) + chord * glm::length(light_position) -
+                                        tile.plane_offset_min + 1e-5 * extent);
+            n_dot_l = std::min(n_dot_l, std::max(along, 0.0) / d_min);
+        }
+    }
     glm::dvec3 bound = ambient_in_loop ? to_d(light.ambient) * tile.ambient_max : glm::dvec3(0.0);
     if (n_dot_l > 0.0) {
         double highlight = 1.0;  // Blinn: N·H is bounded by 1 only
@@ -228,10 +255,10 @@ glm::dvec3 light_bound(const PhongclLight& light, LightKind kind, const TileBoun
     return bound * weight * kBoundScale;
 }
 
-LightKind LightArray::kind_of(std::size_t index) const {
-    if (index < directional) return LightKind::directional;
-    if (index < std::size_t(directional) + point) return LightKind::point;
-    return LightKind::spot;
+LightLoop LightArray::kind_of(std::size_t index) const {
+    if (index < directional) return LightLoop::directional;
+    if (index < std::size_t(directional) + point) return LightLoop::point;
+    return LightLoop::spot;
 }
 
 namespace {

@@ -53,6 +53,7 @@ struct TileBounds {
     bool lit = false;  // some pixel is lit; a tile without one needs no lights at all
     glm::dvec3 position_min{0.0}, position_max{0.0};
     glm::dvec3 normal_min{0.0}, normal_max{0.0};  // of the unit normals
+    double plane_offset_min = 0.0;                // the least N·P over the pixels (N unit, P position)
     glm::dvec3 ambient_max{0.0}, diffuse_max{0.0}, specular_max{0.0};
     double shininess_min = 0.0;
 
@@ -75,18 +76,19 @@ struct CullingModel {
     double power_error = 0.0;
 };
 
-enum class LightKind { directional, point, spot };
+// The kernel loop a light is summed in (they differ in what the host folded into the light).
+enum class LightLoop { directional, point, spot };
 
 // An upper bound, per channel, of what `light` (packed as the kernel reads it) adds to the
 // unclamped sum at any lit pixel of `tile`: 0 exactly when it adds nothing there.
-glm::dvec3 light_bound(const PhongclLight& light, LightKind kind, const TileBounds& tile, const CullingModel& model);
+glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const TileBounds& tile, const CullingModel& model);
 
 // The lights of the kernel's array, first `directional` directional ones, then `point`
 // point lights, then the spot lights.
 struct LightArray {
     const std::vector<PhongclLight>* lights = nullptr;
     unsigned directional = 0, point = 0, spot = 0;
-    LightKind kind_of(std::size_t index) const;
+    LightLoop kind_of(std::size_t index) const;
 };
 
 // Every tile's list, as the kernel reads it (PHONGCL_LIGHT_LISTS), and what it took.

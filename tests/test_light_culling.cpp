@@ -1,0 +1,447 @@
+// Tests, shading: light culling's bounds by hand, its budget rule, and the culled kernel
+// against the double reference and the dense kernel on scenes made to be hard for it.
+#include "shading/cl_shader.h"
+#include "shading/light_culling.h"
+#include "shading/reference_shader.h"
+#include "shading_test_support.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace phongcl;
+using namespace phongcl::test;
+
+namespace {
+
+constexpr double kHalfStep = 1.0 / 510.0;
+
+phongcl_float4 f4(double x, double y, double z, double w = 0.0) {
+    return phongcl_float4{{float(x), float(y), float(z), float(w)}};
+}
+
+// A packed point light as plan_shading_kernel makes it: white diffuse, no ambient, no specular.
+PhongclLight packed_point(glm::dvec3 p, double kc, double kl, double kq) {
+    PhongclLight light{};
+    light.position = f4(p.x, p.y, p.z, 1.0);
+    light.diffuse = f4(1, 1, 1);
+    light.spot = f4(0, 0, -1, -2.0);  // no cone
+    light.attenuation = f4(kc, kl, kq, 0.0);
+    return light;
+}
+
+// One flat tile: the points of [x0, x1] × {y} × [z0, z1], normals +y, kd = 1, nothing else.
+TileBounds floor_tile(double x0, double x1, double y, double z0, double z1) {
+    TileBounds t;
+    t.lit = true;
+    t.position_min = {x0, y, z0};
+    t.position_max = {x1, y, z1};
+    t.normal_min = t.normal_max = {0.0, 1.0, 0.0};
+    t.plane_offset_min = y;  // N·P = y on the whole tile
+    t.diffuse_max = glm::dvec3(1.0);
+    return t;
+}
+
+// The largest diffuse a point light adds to the tile's floor, by brute force over a fine grid.
+double largest_diffuse_on_floor(const PhongclLight& light, const TileBounds& t) {
+    const glm::dvec3 p(light.position.s[0], light.position.s[1], light.position.s[2]);
+    double best = 0.0;
+    for (int i = 0; i <= 200; ++i)
+        for (int k = 0; k <= 200; ++k) {
+            const glm::dvec3 s = glm::mix(t.position_min, t.position_max, glm::dvec3(i / 200.0, 0.0, k / 200.0));
+            const glm::dvec3 l = p - s;
+            const double d = glm::length(l);
+            const double att = 1.0 / (light.attenuation.s[0] + light.attenuation.s[1] * d + light.attenuation.s[2] * d * d);
+            best = std::max(best, att * std::max(0.0, l.y / d));
+        }
+    return best;
+}
+
+// An eye-space floor seen from above at 37 degrees: the plane through (0, -2, -20) with
+// normal (0, 0.6, 0.8), 24 scale across the columns and 38 scale up the rows; a vertical band
+// of random normals (a silhouette's wide cone) and a twentieth of the pixels background.
+// Materials 0 (q = 32) and 1 (q = 0).
+const glm::vec3 kFloorNormal(0.0f, 0.6f, 0.8f), kFloorAcross(1.0f, 0.0f, 0.0f), kFloorUp(0.0f, 0.8f, -0.6f);
+glm::vec3 floor_point(float scale, float across, float up) {  // across, up in [-1, 1]
+    return glm::vec3(0.0f, -2.0f, -20.0f * scale) + scale * (12.0f * across * kFloorAcross + 19.0f * up * kFloorUp);
+}
+
+GBuffer floor_gbuffer(int width, int height, Rng& rng, float scale = 1.0f) {
+    GBuffer g(width, height);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    std::uniform_int_distribution<int> twenty(0, 19);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const std::size_t i = std::size_t(y) * width + x;
+            if (twenty(rng) == 0) continue;
+            const glm::vec3 p = floor_point(scale, 2.0f * (x + 0.5f) / width - 1.0f, 1.0f - 2.0f * (y + 0.5f) / height);
+            glm::vec3 n = kFloorNormal;
+            if (x >= width / 2 && x < width / 2 + 6) n = glm::vec3(unit(rng), unit(rng), unit(rng)) + glm::vec3(0, 0, 0.01f);
+            g.set(i, p, n, std::uint32_t((x / 7 + y / 5) % 2));
+        }
+    return g;
+}
+
+// Small pools of light over the floor: lights 0.2 to 0.6 above it, quadratic attenuation 20,
+// every third a spot pointing down at it, tilted up to 15 degrees, cutoffs 20 to 60 degrees.
+ShadingInputs pools_inputs(int light_count, Rng& rng, bool local_viewer = false, float scale = 1.0f) {
+    ShadingInputs inputs;
+    Material shiny, dull;
+    shiny.diffuse = {0.7f, 0.6f, 0.5f};
+    shiny.specular = {0.5f, 0.5f, 0.5f};
+    shiny.shininess = 32.0f;
+    dull.diffuse = {0.3f, 0.6f, 0.8f};
+    dull.ambient = {0.3f, 0.3f, 0.3f};
+    inputs.materials = {shiny, dull};
+    inputs.light_model.local_viewer = local_viewer;
+    inputs.near = 1.0f;
+    inputs.far = 60.0f * scale;
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int k = 0; k < light_count; ++k) {
+        Light l;
+        const glm::vec3 p = floor_point(scale, 2.0f * u(rng) - 1.0f, 2.0f * u(rng) - 1.0f) +
+                            (0.2f + 0.4f * u(rng)) * kFloorNormal;
+        l.position = glm::vec4(p, 1.0f);
+        l.diffuse = glm::vec3(0.2f + 0.8f * u(rng), 0.2f + 0.8f * u(rng), 0.2f + 0.8f * u(rng));
+        l.specular = l.diffuse;
+        l.ambient = glm::vec3(0.02f * u(rng));
+        l.constant_attenuation = 1.0f;
+        l.quadratic_attenuation = 20.0f;
+        if (k % 3 == 2) {
+            l.spot_direction = glm::normalize(-kFloorNormal + glm::vec3(0.5f * (u(rng) - 0.5f), 0.0f, 0.5f * (u(rng) - 0.5f)));
+            l.spot_cutoff = 20.0f + 40.0f * u(rng);
+            l.spot_exponent = float(int(8.0f * u(rng)));
+        }
+        inputs.lights.push_back(l);
+    }
+    return inputs;
+}
+
+ClShaderOptions culled(double budget, LightCulling mode = LightCulling::always) {
+    ClShaderOptions o;
+    o.error_budget = budget;
+    o.culling = mode;
+    return o;
+}
+
+ClShaderOptions dense() {
+    ClShaderOptions o;
+    o.culling = LightCulling::off;
+    return o;
+}
+
+const ShadeRequest kEverything{true, true, true};
+
+bool bit_identical(const ShadedImage& a, const ShadedImage& b) {
+    return a.red == b.red && a.green == b.green && a.blue == b.blue && a.unclamped_red == b.unclamped_red &&
+           a.unclamped_green == b.unclamped_green && a.unclamped_blue == b.unclamped_blue && a.rgba8 == b.rgba8;
+}
+
+// The largest difference of the clamped colour planes, with NaN counted as infinite.
+double largest_color_difference(const ShadedImage& a, const ShadedImage& b) {
+    double worst = 0.0;
+    for (auto plane : {&ShadedImage::red, &ShadedImage::green, &ShadedImage::blue})
+        for (std::size_t i = 0; i < (a.*plane).size(); ++i) {
+            const double d = std::fabs(double((a.*plane)[i]) - double((b.*plane)[i]));
+            worst = std::isnan(d) ? INFINITY : std::max(worst, d);
+        }
+    return worst;
+}
+
+}  // namespace
+
+TEST_CASE("light_bound: a light straight above a point of a flat tile, by hand", "[culling]") {
+    // The tile is the single point (0, 0, -5), normal +y; the light 2 above it with kc = 1,
+    // kq = 1: att = 1/5, N.L = 1, kd = 1, white light: 0.2 per channel.
+    const TileBounds t = floor_tile(0, 0, 0, -5, -5);
+    const glm::dvec3 b = light_bound(packed_point({0, 2, -5}, 1, 0, 1), LightLoop::point, t, CullingModel{});
+    CHECK(b.r == Approx(0.2).epsilon(1e-4));
+    CHECK(b.r >= 0.2);
+    // Linear attenuation 0.5: 1/(1 + 1 + 4) = 1/6.
+    CHECK(light_bound(packed_point({0, 2, -5}, 1, 0.5, 1), LightLoop::point, t, CullingModel{}).g ==
+          Approx(1.0 / 6.0).epsilon(1e-4));
+}
+
+TEST_CASE("light_bound is exactly 0 outside a spot cone and behind every surface", "[culling]") {
+    const TileBounds t = floor_tile(-1, 1, 0, -6, -4);
+    PhongclLight spot = packed_point({0, 2, -5}, 1, 0, 0);
+    spot.spot = f4(0, 1, 0, std::cos(30.0 * M_PI / 180.0));  // pointing up, away from the floor
+    CHECK(light_bound(spot, LightLoop::spot, t, CullingModel{}) == glm::dvec3(0.0));
+    spot.spot = f4(0, -1, 0, std::cos(30.0 * M_PI / 180.0));  // pointing down at it
+    CHECK(light_bound(spot, LightLoop::spot, t, CullingModel{}).r > 0.0);
+    // A point just past the cone's edge: the floor's nearest point is 45 degrees off the axis.
+    PhongclLight narrow = packed_point({3, 1, -5}, 1, 0, 0);
+    narrow.spot = f4(0, -1, 0, std::cos(44.0 * M_PI / 180.0));
+    CHECK(light_bound(narrow, LightLoop::spot, t, CullingModel{}) == glm::dvec3(0.0));
+    narrow.spot = f4(0, -1, 0, std::cos(46.0 * M_PI / 180.0));
+    CHECK(light_bound(narrow, LightLoop::spot, t, CullingModel{}).r > 0.0);
+
+    // Below the floor: no diffuse, no highlight; its ambient still counts where the kernel sums it.
+    PhongclLight below = packed_point({0, -2, -5}, 1, 0, 1);
+    CHECK(light_bound(below, LightLoop::point, t, CullingModel{}) == glm::dvec3(0.0));
+    below.ambient = f4(0.5, 0.5, 0.5);
+    TileBounds with_ambient = t;
+    with_ambient.ambient_max = glm::dvec3(0.4);
+    CHECK(light_bound(below, LightLoop::point, with_ambient, CullingModel{}).r == Approx(0.5 * 0.4 / 5.0).epsilon(1e-4));
+    CullingModel folded;
+    folded.point_ambient_in_loop = false;  // the host folded it: dropping the light keeps it
+    CHECK(light_bound(below, LightLoop::point, with_ambient, folded) == glm::dvec3(0.0));
+}
+
+TEST_CASE("light_bound over a floor falls off as 1/d^3 and stays within 15% of the true largest value", "[culling]") {
+    // Doubling the distance quarters the attenuation and halves N.L: an eighth. The bound
+    // adds the tile's angular spread seen from the light (r/d) to N.L (h/d), so it exceeds
+    // the truth by about r/h, 10% here.
+    const TileBounds t = floor_tile(-0.1, 0.1, 0, -5.1, -4.9);
+    double previous = 0.0;
+    for (double x : {4.0, 8.0, 16.0, 32.0}) {
+        const PhongclLight light = packed_point({x, 1.0, -5}, 1, 0, 1);
+        const double bound = light_bound(light, LightLoop::point, t, CullingModel{}).r;
+        const double truth = largest_diffuse_on_floor(light, t);
+        INFO("light " << x << " away");
+        CHECK(bound >= truth);
+        CHECK(bound <= 1.15 * truth);
+        if (previous > 0.0) CHECK(previous / bound == Approx(8.0).epsilon(0.1));
+        previous = bound;
+    }
+}
+
+TEST_CASE("light_bound holds at every sampled point for random lights and tiles", "[culling]") {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 400; ++trial) {
+        // A tile: a patch of a tilted plane, normals spread around its own by up to 0.3 per component.
+        const glm::dvec3 center(3 * u(rng), 3 * u(rng), -5 + 2 * u(rng));
+        const glm::dvec3 normal = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)) + glm::dvec3(0, 0, 0.1));
+        std::vector<glm::dvec3> points, normals;
+        TileBounds t;
+        for (int k = 0; k < 40; ++k) {
+            points.push_back(center + 0.2 * glm::dvec3(u(rng), u(rng), u(rng)));
+            normals.push_back(glm::normalize(normal + 0.3 * glm::dvec3(u(rng), u(rng), u(rng))));
+            TileBounds one;
+            one.lit = true;
+            one.position_min = one.position_max = points.back();
+            one.normal_min = one.normal_max = normals.back();
+            one.plane_offset_min = glm::dot(normals.back(), points.back());
+            one.diffuse_max = one.specular_max = glm::dvec3(1.0);
+            one.shininess_min = 8.0;
+            t.merge(one);
+        }
+        PhongclLight light = packed_point(center + 2.0 * glm::dvec3(u(rng), u(rng), u(rng)), 1, 0.3, 0.5);
+        light.specular = f4(1, 1, 1);
+        const bool local = trial % 2 == 1;
+        CullingModel model;
+        model.local_viewer = local;
+        const glm::dvec3 p(light.position.s[0], light.position.s[1], light.position.s[2]);
+        const double bound = light_bound(light, LightLoop::point, t, model).r;
+        for (std::size_t k = 0; k < points.size(); ++k) {
+            const glm::dvec3 l = glm::normalize(p - points[k]);
+            const double d = glm::length(p - points[k]);
+            const double att = 1.0 / (1.0 + 0.3 * d + 0.5 * d * d);
+            const glm::dvec3 v = local ? glm::normalize(-points[k]) : glm::dvec3(0, 0, 1);
+            const double n_dot_l = glm::dot(normals[k], l);
+            const glm::dvec3 r = 2.0 * n_dot_l * normals[k] - l;
+            const double highlight = n_dot_l > 0.0 ? std::pow(std::max(glm::dot(r, v), 0.0), 8.0) : 0.0;
+            const double contribution = att * (std::max(n_dot_l, 0.0) + highlight);
+            INFO("trial " << trial << " point " << k);
+            REQUIRE(contribution <= bound);
+        }
+    }
+}
+
+TEST_CASE("cull_lights drops the smallest bounds while their sum fits the budget, and no more", "[culling]") {
+    // One tile of floor; lights straight above it at rising heights: each bound is known.
+    const TileGrid grid = make_tile_grid(16, 16);
+    const std::vector<TileBounds> tiles = {floor_tile(0, 0, 0, -5, -5)};
+    std::vector<PhongclLight> lights;
+    for (int k = 0; k < 40; ++k) lights.push_back(packed_point({0, 1.0 + k, -5}, 1, 0, 1));
+    const LightArray array{&lights, 0, 40, 0};
+    std::vector<double> bounds;
+    for (const PhongclLight& l : lights) bounds.push_back(light_bound(l, LightLoop::point, tiles[0], CullingModel{}).r);
+
+    for (double budget : {0.0, 0.001, kHalfStep, 0.01, 0.05}) {
+        INFO("budget " << budget);
+        const TileLightLists lists = cull_lights(array, tiles, grid, CullingModel{}, budget, nullptr);
+        const cl_uint4 range = lists.ranges[0];
+        CHECK(range.s[1] == 0);
+        CHECK(range.s[3] == 0);
+        std::vector<bool> kept(lights.size(), false);
+        for (cl_uint k = 0; k < range.s[2]; ++k) kept[lists.indices[range.s[0] + k]] = true;
+        double dropped = 0.0, smallest_kept = INFINITY;
+        for (std::size_t k = 0; k < lights.size(); ++k) {
+            if (kept[k]) smallest_kept = std::min(smallest_kept, bounds[k]);
+            else dropped += bounds[k];
+        }
+        CHECK(dropped <= budget);                  // never more than the budget...
+        CHECK(dropped + smallest_kept > budget);   // ...and nothing more fits
+        CHECK(lists.largest_dropped_bound == Approx(dropped).margin(1e-12));
+        // Kept in ascending order, as the dense kernel sums them.
+        for (cl_uint k = 1; k < range.s[2]; ++k) CHECK(lists.indices[range.s[0] + k - 1] < lists.indices[range.s[0] + k]);
+    }
+}
+
+TEST_CASE("with a budget of 0 the culled kernel gives the dense image bit for bit", "[culling][opencl]") {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    for (bool local_viewer : {false, true})
+        for (KernelVariant variant : {KernelVariant::exact, KernelVariant::power_exp2_log2, KernelVariant::half_gbuffer}) {
+            INFO(kernel_variant_name(variant) << (local_viewer ? ", local viewer" : ""));
+            const GBuffer g = floor_gbuffer(97, 61, rng);  // 97: work-items straddle rows
+            const ShadingInputs inputs = pools_inputs(300, rng, local_viewer);
+            ClShaderOptions options = culled(0.0);
+            options.variant = variant;
+            ClShaderOptions plain = dense();
+            plain.variant = variant;
+            ClShader culled_shader(default_runtime(), options), dense_shader(default_runtime(), plain);
+            ShadedImage a, b;
+            culled_shader.shade(g, inputs, kEverything, a);
+            dense_shader.shade(g, inputs, kEverything, b);
+            REQUIRE(culled_shader.last_culling().culled);
+            CHECK(culled_shader.last_culling().mean_kept_fraction < 1.0);  // the spot cones cut
+            CHECK(bit_identical(a, b));
+        }
+    // Random G-buffers: every normal direction, silhouettes everywhere, mixed light kinds.
+    RandomSceneSpec spec;
+    spec.light_count = 40;
+    const GBuffer g = random_gbuffer(64, 48, rng, std::uint32_t(spec.shininess.size()));
+    const ShadingInputs inputs = random_inputs(spec, rng);
+    ClShader culled_shader(default_runtime(), culled(0.0)), dense_shader(default_runtime(), dense());
+    ShadedImage a, b;
+    culled_shader.shade(g, inputs, kEverything, a);
+    dense_shader.shade(g, inputs, kEverything, b);
+    REQUIRE(culled_shader.last_culling().culled);
+    CHECK(bit_identical(a, b));
+}
+
+TEST_CASE("the culled kernel is within the budget of the double reference on pools of light", "[culling][opencl]") {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    for (double budget : {kHalfStep, 1.0 / 255.0, 4.0 / 255.0})
+        for (bool local_viewer : {false, true}) {
+            INFO("budget " << budget << (local_viewer ? ", local viewer" : ""));
+            const GBuffer g = floor_gbuffer(96, 64, rng);
+            const ShadingInputs inputs = pools_inputs(100, rng, local_viewer);
+            ClShader shader(default_runtime(), culled(budget));
+            const ImageDifference diff = against_reference(shader, g, inputs, kTolerance);
+            REQUIRE(shader.last_culling().culled);
+            CHECK(shader.last_culling().largest_dropped_bound <= budget);
+            CHECK(shader.last_culling().mean_kept_fraction < 0.6);  // pools: most lights are far from most tiles
+            CHECK(diff.non_finite == 0);
+            CHECK(diff.max_color <= budget + kTolerance);
+        }
+}
+
+TEST_CASE("thousands of weak lights over one tile, each far under any per-light threshold, use the budget and no more",
+          "[culling][opencl]") {
+    // A 16x16 patch of floor and 3000 lights 30 to 40 above it, each adding about 1.1e-4:
+    // together 0.33, so a per-light cut at Mesa's 1e-3 would lose every one of them. The
+    // bounds are tight here (the lights are far), so the error must come close to the budget:
+    // a bound half as large would drop twice as many lights and break it.
+    Rng rng(7);
+    GBuffer g(16, 16);
+    for (int i = 0; i < 256; ++i)
+        g.set(std::size_t(i), {-0.1f + 0.2f * float(i % 16) / 15.0f, -1.0f, -5.1f + 0.2f * float(i / 16) / 15.0f},
+              {0, 1, 0}, 0);
+    ShadingInputs inputs;
+    Material m;
+    m.diffuse = glm::vec3(1.0f);
+    m.ambient = glm::vec3(0.0f);
+    inputs.materials = {m};
+    inputs.light_model.ambient = glm::vec3(0.0f);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int k = 0; k < 3000; ++k) {
+        Light l;
+        const float h = 30.0f + 10.0f * u(rng), a = 6.2831853f * u(rng);
+        l.position = {3.0f * std::cos(a), -1.0f + h, -5.0f + 3.0f * std::sin(a), 1.0f};
+        l.quadratic_attenuation = 1.0f;
+        l.diffuse = glm::vec3(0.13f);
+        l.specular = glm::vec3(0.0f);
+        inputs.lights.push_back(l);
+    }
+    ClShader shader(default_runtime(), culled(kHalfStep));
+    ShadedImage reference, image;
+    ReferenceShader().shade(g, inputs, kEverything, reference);
+    shader.shade(g, inputs, kEverything, image);
+    REQUIRE(shader.last_culling().culled);
+    const double error = largest_color_difference(reference, image);
+    INFO("error " << error << ", lights kept " << shader.last_culling().mean_kept);
+    CHECK(error <= kHalfStep + kTolerance10000Lights);
+    CHECK(error >= 0.9 * kHalfStep - kTolerance10000Lights);
+    CHECK(shader.last_culling().mean_kept < 3000.0);
+}
+
+TEST_CASE("lights exactly on a tile's box, and a tile half background, stay within the budget", "[culling][opencl]") {
+    Rng rng(11);
+    GBuffer g = floor_gbuffer(64, 32, rng);
+    for (std::size_t i = 0; i < g.pixel_count(); i += 3) g.material[i] = PHONGCL_BACKGROUND;
+    ShadingInputs inputs = pools_inputs(60, rng);
+    // Every fourth light sits on a lit pixel's position, where d = 0 and att = 1/kc.
+    for (std::size_t k = 0; k < inputs.lights.size(); k += 4) {
+        const std::size_t i = 1 + 3 * (k * 37 % (g.pixel_count() / 3 - 1));
+        inputs.lights[k].position = {g.pos_x[i], g.pos_y[i], g.pos_z[i], 1.0f};
+    }
+    for (double budget : {0.0, kHalfStep}) {
+        ClShader shader(default_runtime(), culled(budget));
+        const ImageDifference diff = against_reference(shader, g, inputs, kTolerance);
+        REQUIRE(shader.last_culling().culled);
+        CHECK(diff.non_finite == 0);
+        CHECK(diff.max_color <= budget + kTolerance);
+    }
+}
+
+TEST_CASE("65,536 lights: culled within the budget of the dense kernel, keeping a few percent", "[culling][opencl]") {
+    // 5.0% measured when this was written: 1/128 of the lights stand over a tile, and the
+    // ambient of far lights (1/d^2, no N.L to tame it) keeps a margin around it.
+    // A floor 32 times as wide and deep, 128 tiles: each holds about 1/128 of the lights above
+    // it. (On the small floor the 65,536 far lights add up: their 1/d^3 tails sum to 0.1/R
+    // beyond a radius R there, so half a step of budget keeps nearly all.)
+    Rng rng(13);
+    const GBuffer g = floor_gbuffer(256, 128, rng, 32.0f);
+    const ShadingInputs inputs = pools_inputs(65536, rng, false, 32.0f);
+    ClShader culled_shader(default_runtime(), culled(kHalfStep)), dense_shader(default_runtime(), dense());
+    ShadedImage a, b;
+    culled_shader.shade(g, inputs, kEverything, a);
+    dense_shader.shade(g, inputs, kEverything, b);
+    REQUIRE(culled_shader.last_culling().culled);
+    INFO("kept " << culled_shader.last_culling().mean_kept << " lights a tile");
+    CHECK(culled_shader.last_culling().mean_kept_fraction < 0.07);
+    CHECK(largest_color_difference(a, b) <= kHalfStep + kTolerance10000Lights);
+}
+
+TEST_CASE("automatic culling stays dense where it cannot pay, and culls where it does", "[culling][opencl]") {
+    Rng rng(17);
+    const GBuffer g = floor_gbuffer(64, 32, rng);
+    // Directional lights only: nothing to bound, not even tried.
+    ShadingInputs suns = pools_inputs(0, rng);
+    for (int k = 0; k < 64; ++k) {
+        Light l;
+        l.position = {0.1f * float(k % 8), 1.0f, 0.1f * float(k / 8), 0.0f};
+        suns.lights.push_back(l);
+    }
+    ClShader automatic(default_runtime(), culled(kHalfStep, LightCulling::automatic));
+    ShadedImage image;
+    automatic.shade(g, suns, kEverything, image);
+    CHECK_FALSE(automatic.last_culling().tried);
+    // Point lights that reach everywhere (weak attenuation): tried, and back to dense.
+    ShadingInputs everywhere = pools_inputs(64, rng);
+    for (Light& l : everywhere.lights) {
+        l.quadratic_attenuation = 0.001f;
+        l.spot_cutoff = 180.0f;
+    }
+    automatic.shade(g, everywhere, kEverything, image);
+    CHECK(automatic.last_culling().tried);
+    CHECK_FALSE(automatic.last_culling().culled);
+    // Pools: culled.
+    automatic.shade(g, pools_inputs(64, rng), kEverything, image);
+    CHECK(automatic.last_culling().culled);
+    // No budget and no spot lights: a point light goes only behind every surface, so not tried.
+    ShadingInputs points = pools_inputs(64, rng);
+    for (Light& l : points.lights) l.spot_cutoff = 180.0f;
+    ClShader exact(default_runtime(), culled(0.0, LightCulling::automatic));
+    exact.shade(g, points, kEverything, image);
+    CHECK_FALSE(exact.last_culling().tried);
+}
