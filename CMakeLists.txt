@@ -55,8 +55,11 @@ add_custom_command(
     COMMENT "Embedding OpenCL kernels"
     VERBATIM)
 
-######## The engine library: scene → geometry → G-buffer → shading → image
+######## The engine library: scene → geometry → G-buffer → shading → image → render
+# (tests/test_stage_layering.cpp fails the build's tests when a folder includes a later stage)
 add_library(phongcl_core STATIC
+    # support (what every stage may use)
+    host/support/worker_pool.cpp
     # scene
     host/scene/json_fields.cpp
     host/scene/scene_loader.cpp
@@ -67,11 +70,11 @@ add_library(phongcl_core STATIC
     host/geometry/primitives.cpp
     host/geometry/sphere_tessellation.cpp
     host/geometry/scene_meshes.cpp
+    host/geometry/material_table.cpp
     host/geometry/view_geometry.cpp
     host/geometry/clipping.cpp
-    host/geometry/rasterizer.cpp
-    host/geometry/worker_pool.cpp
-    # gbuffer
+    # gbuffer (rasterization into it)
+    host/gbuffer/rasterizer.cpp
     host/gbuffer/shading_points.cpp
     host/gbuffer/gbuffer_exr.cpp
     # shading
@@ -89,6 +92,7 @@ add_library(phongcl_core STATIC
     host/image/image_io.cpp
     host/image/image_compare.cpp
     # render (the pipeline end to end)
+    host/render/frame_pipeline.cpp
     host/render/renderer.cpp
     # command line
     host/cli/cli.cpp
@@ -116,6 +120,7 @@ if(PHONGCL_BUILD_TESTS)
     include(Catch)
     add_executable(phongcl_tests
         tests/test_main.cpp
+        tests/test_stage_layering.cpp
         tests/test_cli.cpp
         tests/test_image_io.cpp
         tests/test_render.cpp
@@ -150,6 +155,7 @@ if(PHONGCL_BUILD_TESTS)
         nlohmann_json::nlohmann_json)
     target_compile_definitions(phongcl_tests PRIVATE
         PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes"
+        PHONGCL_HOST_DIR="${CMAKE_SOURCE_DIR}/host"
         PHONGCL_CLI="$<TARGET_FILE:phongcl>")
     add_dependencies(phongcl_tests phongcl)
     catch_discover_tests(phongcl_tests)

@@ -5,7 +5,7 @@
 // minima after warm-up, in milliseconds, and the median ratio of each to the one-thread run
 // of the same iteration.
 // Usage: phongcl_bench_raster [runs] [width height] [mesh.obj]
-#include "geometry/rasterizer.h"
+#include "gbuffer/rasterizer.h"
 #include "geometry/vertex_normals.h"
 #include "geometry/view_geometry.h"
 #include "support/simple_obj.h"

@@ -24,6 +24,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,30 @@ public:
     struct Shaders;
 
 private:
+    // The phases of one point, in the order measure_point() calls them (the list at the top).
+    struct Sweep;         // one run(): the scene, its sampler, and what carries from one L to the next
+    struct Point;         // one L of the sweep: its inputs and the FMA ceiling measured for it
+    struct ReferenceRun;  // phase 1's sample, image and times
+    struct Turn;          // phase 2's verdict for one method: the repetitions phase 3 runs
+    struct Repetition;    // one timed full-frame run
+    void measure_point(Sweep& sweep, int light_count);
+    ReferenceRun time_reference_on_sample(Sweep& sweep, const Point& point);                 // 1.
+    void report_reference(const Sweep& sweep, const Point& point, const Method& method,
+                          const ReferenceRun& reference);
+    std::optional<Turn> plan_repetitions(Sweep& sweep, const Point& point, const Method& method);  // 2.
+    void run_rounds(const Sweep& sweep, const Point& point, std::vector<Turn>& turns);       // 3.
+    void report_turn(Sweep& sweep, const Point& point, const ReferenceRun& reference, Turn& turn);  // 4.
+
+    // One run of a method on the whole frame, into its own image, through the frame pipeline
+    // (render/frame_pipeline.h), so the benchmark times what the command line renders.
+    Repetition run_once(const Sweep& sweep, const Point& point, const Method& method, Shader& shader,
+                        ShadedImage& image);
+    double probe_seconds(const Point& point, Shader& shader, const GBuffer& probe, const ShadeRequest& request);
+    Measurement base_measurement(const Sweep& sweep, const Point& point, const Method& method) const;
+    // Hands a row to the sink and advances the progress line.
+    void report(const Sweep& sweep, const Point& point, const Measurement& m, const Method& method,
+                const std::string& what);
+
     ClRuntime& runtime_;
     RunnerSettings settings_;
     RowSink sink_;

@@ -1,7 +1,7 @@
 // Benchmarks, the scenes: the synthetic frame and the bunny, built once per frame size.
 #include "bench/bench_scenes.h"
 
-#include "geometry/rasterizer.h"
+#include "gbuffer/rasterizer.h"
 #include "geometry/scene_meshes.h"
 #include "scene/obj_loader.h"
 

@@ -7,7 +7,7 @@
 #include "bench/bench_options.h"
 #include "bench/synthetic.h"
 #include "gbuffer/gbuffer.h"
-#include "geometry/mesh.h"
+#include "scene/mesh.h"
 #include "geometry/view_geometry.h"
 #include "scene/scene.h"
 #include "shading/shading_inputs.h"

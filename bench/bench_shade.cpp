@@ -150,7 +150,7 @@ cl::Buffer wrap(ClRuntime& runtime, const AlignedVector<T>& plane, cl_mem_flags 
 int main(int argc, char** argv) {
     try {
         const Settings settings = parse(argc, argv);
-        ClRuntime& runtime = default_runtime();
+        ClRuntime runtime;
         const GBuffer gbuffer = synthetic_gbuffer(settings.width, settings.height);
         const double pixels = double(gbuffer.pixel_count());
         ShadedImage image;

@@ -1,4 +1,9 @@
-// Errors the library throws; only the CLI (host/main.cpp) catches them and picks exit codes.
+// Errors the library throws; only the programs' main() catches them and picks exit codes.
+//
+// The ladder, from the user's fault to ours (host/main.cpp maps each to its exit code):
+//   UsageError, InputError  the user asked for something wrong: fix the command or the file (2)
+//   DeviceError             the OpenCL platform or device failed (3)
+//   InternalError           phongcl broke one of its own invariants: a bug to report (4)
 #pragma once
 
 #include <stdexcept>
@@ -28,6 +33,21 @@ private:
 class DeviceError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
+};
+
+// A command line the user got wrong, or a --device spec no device matches; the message says
+// what and which --help (or `phongcl info`) to read.
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// A broken invariant: a caller inside phongcl passed what a function's contract rules out (a
+// mesh without normals, planes of different sizes). Never the user's fault, so main() asks for
+// a bug report instead of suggesting a fix.
+class InternalError : public std::logic_error {
+public:
+    using std::logic_error::logic_error;
 };
 
 }  // namespace phongcl

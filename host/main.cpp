@@ -18,11 +18,22 @@ namespace {
 
 using namespace phongcl;
 
-// Exit codes: 0 success, 1 a comparison found differences, 2 bad usage or bad input,
-// 3 the OpenCL device failed.
+// Exit codes, the error ladder of errors.h: 0 success, 1 a comparison found differences, 2 the
+// user's mistake (command line, input file, --device), 3 the OpenCL device failed, 4 a bug in
+// phongcl (a broken invariant, or an error nothing expected).
 constexpr int kExitDifferent = 1;
-constexpr int kExitBadInput = 2;
+constexpr int kExitUserError = 2;
 constexpr int kExitDevice = 3;
+constexpr int kExitInternal = 4;
+
+int internal_error(const char* what) {
+    std::fprintf(stderr,
+                 "phongcl: internal error: %s\n"
+                 "phongcl: this is a bug in phongcl, not in your input; please report it with the command line "
+                 "and the files it read\n",
+                 what);
+    return kExitInternal;
+}
 
 RenderOptions render_options(const CliOptions& options) {
     const std::optional<ShadingMethod> method = shading_method_from_name(options.method);
@@ -37,11 +48,6 @@ RenderOptions render_options(const CliOptions& options) {
     }
     if (render.method == ShadingMethod::reference && options.kernel != "exact")
         throw UsageError("--kernel " + options.kernel + ": --method reference runs no kernel");
-    if (!options.device.empty()) {
-        // One runtime for the process, on the device the user named.
-        static ClRuntime named_runtime(options.device);
-        render.runtime = &named_runtime;
-    }
     return render;
 }
 
@@ -52,7 +58,8 @@ int run_render(const CliOptions& options) {
     // Refuses an unwritable format before any work is done.
     const ShadeRequest request = request_for(options.output, options.hdr);
     const RenderOptions render = render_options(options);
-    const Frame frame = render_scene(scene, render, request);
+    ClRuntime runtime(options.device);
+    const Frame frame = render_scene(runtime, scene, render, request);
     if (!options.gbuffer_output.empty()) {
         if (render.method != ShadingMethod::phong && render.method != ShadingMethod::reference)
             throw UsageError("--gbuffer needs a per-pixel method (phong or reference)");
@@ -68,8 +75,9 @@ int run_shade(const CliOptions& options) {
     const Scene scene = load_scene(options.scene);
     const GBufferFile file = load_gbuffer_exr(options.input);
     const ShadeRequest request = request_for(options.output, options.hdr);
-    const ShadedImage image =
-        shade_saved_gbuffer(file.gbuffer, file.camera, scene, render_options(options), request, options.input);
+    const RenderOptions render = render_options(options);
+    ClRuntime runtime(options.device);
+    const ShadedImage image = shade_saved_gbuffer(runtime, file.gbuffer, file.camera, scene, render, request, options.input);
     write_image(options.output, image, options.hdr);
     std::printf("wrote %s (%dx%d)\n", options.output.c_str(), image.width, image.height);
     return 0;
@@ -119,19 +127,20 @@ int main(int argc, char** argv) {
         }
     } catch (const UsageError& e) {
         std::fprintf(stderr, "phongcl: %s\n", e.what());
-        return kExitBadInput;
+        return kExitUserError;
     } catch (const InputError& e) {
         std::fprintf(stderr, "phongcl: %s\n", e.what());
-        return kExitBadInput;
+        return kExitUserError;
     } catch (const DeviceError& e) {
         std::fprintf(stderr, "phongcl: %s\n", e.what());
         return kExitDevice;
     } catch (const cl::Error& e) {
         std::fprintf(stderr, "phongcl: OpenCL error %d in %s\n", e.err(), e.what());
         return kExitDevice;
+    } catch (const InternalError& e) {
+        return internal_error(e.what());
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "phongcl: %s\n", e.what());
-        return kExitBadInput;
+        return internal_error(e.what());
     }
     return 0;
 }

@@ -1,4 +1,5 @@
 // Tests, shading: random G-buffers and scenes, and how two shaded images differ.
+#include "support/test_runtime.h"
 #include "shading_test_support.h"
 
 #include "shading/cl_shader.h"
@@ -292,11 +293,11 @@ std::vector<NamedShader> all_shaders() {
     shaders.push_back({"reference", std::make_unique<ReferenceShader>()});
     ClShaderOptions unspecialized;
     unspecialized.specialize = false;
-    shaders.push_back({"opencl-exact", std::make_unique<ClShader>()});
-    shaders.push_back({"opencl-exact unspecialized", std::make_unique<ClShader>(default_runtime(), unspecialized)});
-    shaders.push_back({"opencl-per-pixel", std::make_unique<ClShader>(default_runtime(),
+    shaders.push_back({"opencl-exact", std::make_unique<ClShader>(test_runtime())});
+    shaders.push_back({"opencl-exact unspecialized", std::make_unique<ClShader>(test_runtime(), unspecialized)});
+    shaders.push_back({"opencl-per-pixel", std::make_unique<ClShader>(test_runtime(),
                                                                       options_for_variant(KernelVariant::per_pixel))});
-    shaders.push_back({"opencl-fast-math", std::make_unique<ClShader>(default_runtime(),
+    shaders.push_back({"opencl-fast-math", std::make_unique<ClShader>(test_runtime(),
                                                                       options_for_variant(KernelVariant::fast_math))});
     return shaders;
 }

@@ -1,4 +1,5 @@
 // Tests, shading: the cheaper kernel variants (fast math, approximate powers) against the double reference.
+#include "support/test_runtime.h"
 #include "shading/cl_shader.h"
 #include "shading/power_approximation.h"
 #include "shading/reference_shader.h"
@@ -65,7 +66,7 @@ PowerProbe power_probe(const std::vector<float>& shininess, int pixels) {
 }
 
 ShadedImage shade(KernelVariant variant, const GBuffer& gbuffer, const ShadingInputs& inputs) {
-    ClShader shader(default_runtime(), options_for_variant(variant));
+    ClShader shader(test_runtime(), options_for_variant(variant));
     ShadedImage image;
     shader.shade(gbuffer, inputs, ShadeRequest{true, true, true}, image);
     return image;
@@ -143,7 +144,7 @@ TEST_CASE("The approximate kernels stay within their power's error bound of the 
     INFO(replay_hint(seed));
     std::uint64_t case_seed = seed;
     for (const auto& [variant, approximation] : kApproximateVariants) {
-        ClShader shader(default_runtime(), options_for_variant(variant));
+        ClShader shader(test_runtime(), options_for_variant(variant));
         for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn})
             for (bool local_viewer : {false, true}) {
                 RandomSceneSpec spec;
@@ -183,7 +184,7 @@ TEST_CASE("Fast math stays within the exact kernel's tolerance of the reference"
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
     std::uint64_t case_seed = seed;
-    ClShader shader(default_runtime(), options_for_variant(KernelVariant::fast_math));
+    ClShader shader(test_runtime(), options_for_variant(KernelVariant::fast_math));
     ImageDifference total;
     for (LightKind kind : {LightKind::directional, LightKind::point, LightKind::spot, LightKind::mixed})
         for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn}) {

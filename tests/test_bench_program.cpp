@@ -1,4 +1,5 @@
 // Benchmarks, the benchmark program: its options, methods, samples, runner and a --quick run.
+#include "support/test_runtime.h"
 #include "bench/bench_methods.h"
 #include "bench/bench_options.h"
 #include "bench/bench_runner.h"
@@ -205,7 +206,7 @@ TEST_CASE("the runner measures every method on a small frame, each within its er
     settings.opencl_threads = 2;
     settings.host_threads = 2;
     std::vector<Measurement> rows;
-    BenchRunner runner(default_runtime(), settings, [&](const Measurement& m) { rows.push_back(m); });
+    BenchRunner runner(test_runtime(), settings, [&](const Measurement& m) { rows.push_back(m); });
     std::vector<const Method*> methods;
     for (const Method& m : all_methods()) methods.push_back(&m);
     runner.run(*scene, LightKind::point, methods, {1, 4}, "sweep");
@@ -258,7 +259,7 @@ TEST_CASE("a scene of another shininess lights with it, and its rows say which, 
     settings.min_repetitions = settings.max_repetitions = 1;
     settings.point_budget_seconds = 60;
     std::vector<Measurement> rows;
-    BenchRunner runner(default_runtime(), settings, [&](const Measurement& m) { rows.push_back(m); });
+    BenchRunner runner(test_runtime(), settings, [&](const Measurement& m) { rows.push_back(m); });
     runner.run(*scene, LightKind::point, {&method_named("opencl-exact"), &method_named("cpp-loop"),
                                           &method_named("reference")},
                {4}, "shininess");
@@ -280,7 +281,7 @@ TEST_CASE("a point over the budget is reported with its reason, and so is every 
     RunnerSettings settings;
     settings.point_budget_seconds = 1e-9;
     std::vector<Measurement> rows;
-    BenchRunner runner(default_runtime(), settings, [&](const Measurement& m) { rows.push_back(m); });
+    BenchRunner runner(test_runtime(), settings, [&](const Measurement& m) { rows.push_back(m); });
     runner.run(*scene, LightKind::directional, {&method_named("opencl-exact"), &method_named("reference")}, {1, 2, 4},
                "sweep");
     REQUIRE(rows.size() == 6);
@@ -377,7 +378,7 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
         if (!m.needs_mesh())
             for (const char* q : {"32", "96.078431"}) expected.insert({m.name, q});
     CHECK(shininess_points == expected);
-    if (default_runtime().description().compute_units > 1) CHECK(thread_counts.count("1") == 1);
+    if (test_runtime().description().compute_units > 1) CHECK(thread_counts.count("1") == 1);
 }
 
 TEST_CASE("phongcl_bench refuses a bad option with exit status 2 and names it", "[bench]") {

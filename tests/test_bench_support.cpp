@@ -1,5 +1,6 @@
 // Benchmarks: the harness's pieces (statistics, accuracy, synthetic inputs, results file,
 // progress, ceiling kernels) give the values worked out by hand.
+#include "support/test_runtime.h"
 #include "bench/accuracy.h"
 #include "bench/ceilings.h"
 #include "bench/csv_writer.h"
@@ -244,7 +245,7 @@ TEST_CASE("the CPU model and core count come from cpuinfo", "[bench]") {
 }
 
 TEST_CASE("the machine description names this device's OpenCL versions", "[bench]") {
-    ClRuntime& runtime = default_runtime();
+    ClRuntime& runtime = test_runtime();
     Ceilings ceilings;
     ceilings.fma.rate = 400;
     ceilings.copy.rate = 60;
@@ -346,7 +347,7 @@ TEST_CASE("the FMA ceiling kernel computes each chain as the host replays it", "
     const std::size_t work_items = 70;  // past 64, so the (16·g + k) mod 1024 start wraps
     const int iterations = 9;
     const float multiplier = 0.75f, addend = 0.125f;
-    const std::vector<float> device = run_fma_kernel(default_runtime(), work_items, iterations, multiplier, addend);
+    const std::vector<float> device = run_fma_kernel(test_runtime(), work_items, iterations, multiplier, addend);
     REQUIRE(device.size() == work_items * 16);
     for (std::size_t g = 0; g < work_items; ++g) {
         for (int j = 0; j < 16; ++j) {
@@ -365,8 +366,8 @@ TEST_CASE("the FMA ceiling kernel computes each chain as the host replays it", "
 TEST_CASE("the copy ceiling kernel copies every float", "[bench]") {
     std::vector<float> source(16 * 37);
     for (std::size_t i = 0; i < source.size(); ++i) source[i] = float(i) * 0.5f - 100.0f;
-    CHECK(run_copy_kernel(default_runtime(), source) == source);
-    CHECK_THROWS_AS(run_copy_kernel(default_runtime(), std::vector<float>(15)), std::invalid_argument);
+    CHECK(run_copy_kernel(test_runtime(), source) == source);
+    CHECK_THROWS_AS(run_copy_kernel(test_runtime(), std::vector<float>(15)), std::invalid_argument);
 }
 
 TEST_CASE("the ceilings are measured as work over the median kernel time", "[bench]") {
@@ -375,7 +376,7 @@ TEST_CASE("the ceilings are measured as work over the median kernel time", "[ben
     small.fma_iterations = 64;
     small.fma_work_items_per_compute_unit = 4;
     small.copy_bytes = 1 << 20;
-    ClRuntime& runtime = default_runtime();
+    ClRuntime& runtime = test_runtime();
     const Ceilings c = measure_ceilings(runtime, small);
     CHECK(c.fma.seconds.count == 3);
     CHECK(c.fma.work_per_run == double(runtime.description().compute_units) * 4 * 64 * 512);

@@ -12,10 +12,14 @@ TEST_CASE("info lists PoCL's CPU device and marks it as the one used", "[cli]") 
     CHECK(result.output.find("* 0:0  Portable Computing Language") != std::string::npos);
 }
 
-TEST_CASE("a device no platform has is refused with a message and exit code 3", "[cli]") {
-    const auto result = run_cli("info --device no-such-device");
-    CHECK(result.exit_code == 3);
-    CHECK(result.output.find("no-such-device") != std::string::npos);
+TEST_CASE("a --device no platform has is the user's mistake: a message and exit code 2", "[cli]") {
+    for (const char* command : {"info --device no-such-device", "info --device 9:9",
+                                "render " PHONGCL_SCENE_DIR "/default.json -o unused.png --device no-such-device"}) {
+        const auto result = run_cli(command);
+        INFO(command << ": " << result.output);
+        CHECK(result.exit_code == 2);
+        CHECK(result.output.find("--device") != std::string::npos);
+    }
 }
 
 TEST_CASE("every subcommand has its own --help", "[cli]") {

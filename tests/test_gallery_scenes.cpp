@@ -1,5 +1,6 @@
 // Tests, scenes: every committed scene file loads, renders, and the kernels' picture of it is the
 // reference's to one 8-bit step, so what the gallery shows is what the equation gives.
+#include "support/test_runtime.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 
@@ -53,8 +54,8 @@ TEST_CASE("The mesh and many-light scenes render through the kernels within one 
     RenderOptions kernels, reference;
     kernels.method = ShadingMethod::phong;
     reference.method = ShadingMethod::reference;
-    const Frame fast = render_scene(scene, kernels, request);
-    const Frame exact = render_scene(scene, reference, request);
+    const Frame fast = render_scene(test_runtime(), scene, kernels, request);
+    const Frame exact = render_scene(test_runtime(), scene, reference, request);
     REQUIRE(fast.image.pixel_count() == exact.image.pixel_count());
 
     std::size_t covered = 0;

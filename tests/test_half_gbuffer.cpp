@@ -1,4 +1,5 @@
 // Tests, shading: the half-precision G-buffer variant, its packing kernel and where it breaks.
+#include "support/test_runtime.h"
 #include "shading/cl_shader.h"
 #include "shading/half_gbuffer_packer.h"
 #include "shading/reference_shader.h"
@@ -97,7 +98,7 @@ TEST_CASE("The half-gbuffer kernel equals the reference shading the half-rounded
           "[kernel][half]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
-    ClShader kernel(default_runtime(), half_options());
+    ClShader kernel(test_runtime(), half_options());
     std::uint64_t case_seed = seed;
     for (int light_count : {1, 8, 100}) {
         ImageDifference total;
@@ -155,7 +156,7 @@ TEST_CASE("Against the reference on the float G-buffer, the half-gbuffer kernel 
     // are left out, and so are the pixels float rounding alone makes ill-conditioned.
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
-    ClShader kernel(default_runtime(), half_options());
+    ClShader kernel(test_runtime(), half_options());
     std::uint64_t case_seed = seed;
     // Phong's R·V only: Blinn's H = normalize(L + V) turns by more as L nears -V.
     for (bool local_viewer : {false, true}) {
@@ -236,7 +237,7 @@ TEST_CASE("The half-gbuffer kernel really shades half values: it differs from th
     RandomSceneSpec spec;
     const GBuffer gbuffer = random_gbuffer(64, 64, rng, std::uint32_t(spec.shininess.size()));
     const ShadingInputs inputs = random_inputs(spec, rng);
-    ClShader exact, half(default_runtime(), half_options());
+    ClShader exact(test_runtime()), half(test_runtime(), half_options());
     ShadedImage float_image, half_image;
     exact.shade(gbuffer, inputs, ShadeRequest{}, float_image);
     half.shade(gbuffer, inputs, ShadeRequest{}, half_image);
@@ -255,7 +256,7 @@ TEST_CASE("The half-gbuffer kernel really shades half values: it differs from th
 TEST_CASE("On hostile G-buffers the half-gbuffer kernel gives finite outputs in range, and the reference's on the "
           "half-rounded G-buffer",
           "[kernel][half]") {
-    ClShader kernel(default_runtime(), half_options());
+    ClShader kernel(test_runtime(), half_options());
     for_each_hostile_case([&](const GBuffer& gbuffer, const ShadingInputs& inputs) {
         ShadedImage image;
         kernel.shade(gbuffer, inputs, ShadeRequest{true, true, true}, image);
@@ -300,7 +301,7 @@ TEST_CASE("Positions beyond half's range make the pixel unusable: emission and g
     samples.insert(samples.end(), within.begin(), within.end());
     const GBuffer gbuffer = gbuffer_of(samples);
 
-    ClShader half(default_runtime(), half_options()), exact;
+    ClShader half(test_runtime(), half_options()), exact(test_runtime());
     ShadedImage half_image, float_image;
     const ShadeRequest everything{true, true, true};
     half.shade(gbuffer, inputs, everything, half_image);
@@ -351,7 +352,7 @@ TEST_CASE("The packing kernel rounds to the nearest half as glm does, ties to ev
         g.normal_y[i] = length * (mantissa(rng) - 1.5f);
         g.normal_z[i] = i % 97 == 0 ? std::numeric_limits<float>::quiet_NaN() : length * (mantissa(rng) - 1.5f);
     }
-    HalfGBufferPacker packer(default_runtime());
+    HalfGBufferPacker packer(test_runtime());
     packer.pack(g);
     CHECK(packer.last_seconds() > 0.0);
 
@@ -398,7 +399,7 @@ TEST_CASE("The packing kernel rounds to the nearest half as glm does, ties to ev
 }
 
 TEST_CASE("The packer keeps its device buffers while the pixel count stays the same", "[kernel][half]") {
-    HalfGBufferPacker packer(default_runtime());
+    HalfGBufferPacker packer(test_runtime());
     const GBuffer small(32, 8), large(64, 8);
     packer.pack(small);
     const cl::Buffer first = packer.planes()[0];  // held, so no new buffer can take its handle

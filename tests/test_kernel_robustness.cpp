@@ -1,4 +1,5 @@
 // Tests, shading: no NaN or Inf in any output, whatever the G-buffer holds.
+#include "support/test_runtime.h"
 #include "shading/cl_shader.h"
 #include "shading/reference_shader.h"
 #include "shading_conditioning.h"
@@ -36,7 +37,7 @@ TEST_CASE("Every shader gives finite outputs in range, and the kernels the refer
         for (KernelVariant variant :
              {KernelVariant::power_table, KernelVariant::power_exp2_log2, KernelVariant::power_schlick}) {
             INFO(kernel_variant_name(variant));
-            ClShader shader(default_runtime(), options_for_variant(variant));
+            ClShader shader(test_runtime(), options_for_variant(variant));
             ShadedImage image;
             shader.shade(gbuffer, inputs, ShadeRequest{true, true, true}, image);
             CHECK(all_finite(image));

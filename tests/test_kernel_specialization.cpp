@@ -1,4 +1,5 @@
 // Tests, shading: what the OpenCL shader compiles for a scene, what it reuses, how it quantizes.
+#include "support/test_runtime.h"
 #include "shading/cl_shader.h"
 #include "shading/kernel_plan.h"
 #include "shading_test_support.h"
@@ -180,7 +181,7 @@ TEST_CASE("The host sorts lights by kind and folds the ambient of lights whose a
 }
 
 TEST_CASE("A second shade with the same options builds no new program", "[kernel]") {
-    ClRuntime& runtime = default_runtime();
+    ClRuntime& runtime = test_runtime();
     ClShader shader(runtime);
     Rng rng(7);
     RandomSceneSpec spec;
@@ -227,7 +228,7 @@ TEST_CASE("The kernels quantize to 8 bits exactly as quantize_unorm8, at every r
     }
     const GBuffer gbuffer = gbuffer_of(samples);
     for (KernelVariant variant : all_kernel_variants()) {
-        ClShader shader(default_runtime(), options_for_variant(variant));
+        ClShader shader(test_runtime(), options_for_variant(variant));
         ShadedImage image;
         shader.shade(gbuffer, inputs, ShadeRequest{}, image);
         std::size_t mismatches = 0, color_mismatches = 0;
@@ -243,7 +244,7 @@ TEST_CASE("The kernels quantize to 8 bits exactly as quantize_unorm8, at every r
 }
 
 TEST_CASE("The shader reports its kernel's device time and its variant's name", "[kernel]") {
-    ClShader shader;
+    ClShader shader(test_runtime());
     Rng rng(3);
     RandomSceneSpec spec;
     const GBuffer gbuffer = random_gbuffer(64, 64, rng, std::uint32_t(spec.shininess.size()));
@@ -271,7 +272,7 @@ TEST_CASE("Each cheaper variant builds the exact kernel with its one difference"
                  {KernelVariant::power_exp2_log2, "-DPHONGCL_POWER_EXP2_LOG2"},
                  {KernelVariant::power_schlick, "-DPHONGCL_POWER_SCHLICK"}};
     for (const auto& c : cases) {
-        ClShader shader(default_runtime(), options_for_variant(c.variant));
+        ClShader shader(test_runtime(), options_for_variant(c.variant));
         ShadedImage image;
         shader.shade(gbuffer, inputs, ShadeRequest{}, image);
         const std::string& options = shader.last_build_options();

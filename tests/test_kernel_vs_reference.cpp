@@ -1,4 +1,5 @@
 // Tests, shading: every OpenCL kernel against the double reference on random G-buffers.
+#include "support/test_runtime.h"
 #include "shading/cl_shader.h"
 #include "shading_test_support.h"
 
@@ -73,7 +74,7 @@ TEST_CASE("The exact kernel matches the reference with 1, 8 and 100 lights of ev
           "[kernel]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
-    ClShader kernel;
+    ClShader kernel(test_runtime());
     std::uint64_t case_seed = seed;
     for (int light_count : {1, 8, 100}) {
         ImageDifference total;
@@ -87,7 +88,7 @@ TEST_CASE("The exact kernel matches the reference with 1, 8 and 100 lights of ev
 TEST_CASE("The exact kernel stays within 2^-12 of the reference with 10,000 lights", "[kernel]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
-    ClShader kernel;
+    ClShader kernel(test_runtime());
     ImageDifference total;
     std::uint64_t case_seed = seed;
     for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn})
@@ -113,7 +114,7 @@ TEST_CASE("The exact kernel matches the reference for shininess 0, 1, 32, 128 an
     // on 1 - x above, both by repeated squaring.
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
-    ClShader kernel;
+    ClShader kernel(test_runtime());
     ImageDifference total;
     std::uint64_t case_seed = seed;
     // Each q with one model and viewer and the highest two with both, so the suite builds
@@ -143,7 +144,7 @@ TEST_CASE("The exact kernel matches the reference with fractional shininess and 
     // Not integers: the slow pow and exp/log1p paths, below and above the exponent 32 split.
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
-    ClShader kernel;
+    ClShader kernel(test_runtime());
     ImageDifference total;
     std::uint64_t case_seed = seed;
     for (std::vector<float> shininess : {std::vector<float>{0.5f, 7.25f, 20.5f}, std::vector<float>{0.5f, 77.7f, 300.5f}})
@@ -166,7 +167,7 @@ TEST_CASE("The unspecialized exact kernel matches the reference", "[kernel]") {
     INFO(replay_hint(seed));
     ClShaderOptions options;
     options.specialize = false;
-    ClShader kernel(default_runtime(), options);
+    ClShader kernel(test_runtime(), options);
     ImageDifference total;
     std::uint64_t case_seed = seed;
     for (const RandomSceneSpec& spec : every_configuration(8))
@@ -179,7 +180,7 @@ TEST_CASE("The per-pixel baseline kernel matches the reference for exponents up 
     // tolerance by design: it is the benchmarks' starting point, not a method to render with.
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
-    ClShader kernel(default_runtime(), options_for_variant(KernelVariant::per_pixel));
+    ClShader kernel(test_runtime(), options_for_variant(KernelVariant::per_pixel));
     ImageDifference total;
     std::uint64_t case_seed = seed;
     for (RandomSceneSpec spec : every_configuration(8)) {
@@ -193,7 +194,7 @@ TEST_CASE("The per-pixel baseline kernel matches the reference for exponents up 
 TEST_CASE("The exact kernel handles every pixel count, including ones 16 does not divide", "[kernel]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
-    ClShader kernel;
+    ClShader kernel(test_runtime());
     std::uint64_t case_seed = seed;
     for (int width : {1, 2, 15, 16, 17, 31, 33, 100}) {
         RandomSceneSpec spec;

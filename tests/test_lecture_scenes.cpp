@@ -9,6 +9,7 @@
 // value below is the equation with the scene's numbers, and each rendered byte must be within
 // one 8-bit step of 255 times it; both the OpenCL kernels (method phong) and the double
 // reference are checked.
+#include "support/test_runtime.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 
@@ -48,7 +49,7 @@ Frame render(const Scene& scene, ShadingMethod method) {
     request.color = true;
     request.unclamped = true;
     request.rgba8 = true;
-    return render_scene(scene, options, request);
+    return render_scene(test_runtime(), scene, options, request);
 }
 
 std::size_t index(const ShadedImage& image, int x, int y) { return std::size_t(y) * std::size_t(image.width) + std::size_t(x); }

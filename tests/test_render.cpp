@@ -1,4 +1,5 @@
 // The pipeline end to end: scene files in, images out, through the library and the CLI.
+#include "support/test_runtime.h"
 #include "cli_runner.h"
 #include "errors.h"
 #include "gbuffer/gbuffer_exr.h"
@@ -45,7 +46,7 @@ TEST_CASE("the default scene renders with every method to an image that is mostl
         INFO("method " << name);
         RenderOptions options;
         options.method = *shading_method_from_name(name);
-        const Frame frame = render_scene(scene, options, ShadeRequest{true, false, true});
+        const Frame frame = render_scene(test_runtime(), scene, options, ShadeRequest{true, false, true});
         REQUIRE(frame.image.width == 240);
         REQUIRE(frame.image.height == 135);
         // The floor, the teapot and the spheres fill well over half the frame.
@@ -62,8 +63,8 @@ TEST_CASE("the kernels' render of the default scene matches the reference's to o
     const Scene scene = small_default_scene();
     RenderOptions kernel, reference;
     reference.method = ShadingMethod::reference;
-    const Frame a = render_scene(scene, kernel, ShadeRequest{true, false, true});
-    const Frame b = render_scene(scene, reference, ShadeRequest{true, false, true});
+    const Frame a = render_scene(test_runtime(), scene, kernel, ShadeRequest{true, false, true});
+    const Frame b = render_scene(test_runtime(), scene, reference, ShadeRequest{true, false, true});
     std::size_t differing = 0;
     for (std::size_t i = 0; i < a.image.pixel_count(); ++i) {
         REQUIRE(std::abs(a.image.red[i] - b.image.red[i]) < 1.0f / 65536);
@@ -88,9 +89,9 @@ TEST_CASE("Gouraud lights the vertices: where a vertex lands on a pixel, Phong a
     gouraud.method = ShadingMethod::gouraud;
     flat.method = ShadingMethod::flat;
     const ShadeRequest request{true, false, true};
-    const Frame p = render_scene(scene, phong, request);
-    const Frame g = render_scene(scene, gouraud, request);
-    const Frame f = render_scene(scene, flat, request);
+    const Frame p = render_scene(test_runtime(), scene, phong, request);
+    const Frame g = render_scene(test_runtime(), scene, gouraud, request);
+    const Frame f = render_scene(test_runtime(), scene, flat, request);
     // Inside the square: A·ka + Id·kd·1 = 0.2·0.2 + kd.
     const std::size_t centre = 32 * 64 + 32;
     CHECK(p.image.red[centre] == Approx(0.04 + 0.5).margin(1e-6));
@@ -151,7 +152,7 @@ TEST_CASE("a saved G-buffer whose materials the scene lacks is refused", "[rende
     gbuffer.normal_z[1] = 1.0f;
     gbuffer.pos_z[1] = -1.0f;
     const Scene scene = parse_scene(R"({"objects": [{"mesh": "sphere"}]})", "one.json");
-    CHECK_THROWS_AS(shade_saved_gbuffer(gbuffer, CameraTransforms{}, scene, RenderOptions{}, ShadeRequest{}, "g.exr"),
+    CHECK_THROWS_AS(shade_saved_gbuffer(test_runtime(), gbuffer, CameraTransforms{}, scene, RenderOptions{}, ShadeRequest{}, "g.exr"),
                     InputError);
 }
 

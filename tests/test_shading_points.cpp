@@ -1,5 +1,7 @@
 // Tests for stage 3: vertices and faces packed for Gouraud and flat shading, and their rasterization.
 #include "gbuffer/shading_points.h"
+#include "errors.h"
+#include "shading/shaded_image.h"
 #include "geometry/primitives.h"
 #include "support/raster_fixtures.h"
 
@@ -112,7 +114,7 @@ TEST_CASE("Vertex colors are interpolated perspective-correctly over the frame, 
     Rasterizer rasterizer;
     ColorFrame frame;
     const glm::vec3 background(0.25f, 0.0f, 1.0f);
-    rasterizer.draw_vertex_colors(view, vertices, colors, background, frame);
+    rasterizer.draw_vertex_colors(view, vertices, point_colors_of(colors), background, frame);
     GBuffer g;
     rasterizer.draw_gbuffer(view, g);
     std::size_t covered = 0;
@@ -146,7 +148,7 @@ TEST_CASE("Face colors fill each triangle with its own color", "[raster][flat]")
         colors.red[t] = float(t), colors.green[t] = 1.0f / float(t + 1), colors.blue[t] = -float(t);
     Rasterizer rasterizer;
     ColorFrame frame;
-    rasterizer.draw_face_colors(view, faces, colors, glm::vec3(9.0f), frame);
+    rasterizer.draw_face_colors(view, faces, point_colors_of(colors), glm::vec3(9.0f), frame);
     GBuffer g;
     rasterizer.draw_gbuffer(view, g);
     for (std::size_t i = 0; i < g.pixel_count(); ++i) {
@@ -157,7 +159,7 @@ TEST_CASE("Face colors fill each triangle with its own color", "[raster][flat]")
     }
 }
 
-TEST_CASE("A color image with the wrong number of points is rejected", "[raster][gouraud]") {
+TEST_CASE("Colors for the wrong number of points are rejected", "[raster][gouraud]") {
     Scene scene = camera_scene(16, 16);
     scene.objects.push_back(object_with(CullFace::back));
     const std::vector<Mesh> meshes{make_box()};
@@ -167,5 +169,5 @@ TEST_CASE("A color image with the wrong number of points is rejected", "[raster]
     colors.allocate(vertices.points.width - 1, 1, ShadeRequest{});
     Rasterizer rasterizer;
     ColorFrame frame;
-    REQUIRE_THROWS_AS(rasterizer.draw_vertex_colors(view, vertices, colors, glm::vec3(0.0f), frame), std::invalid_argument);
+    REQUIRE_THROWS_AS(rasterizer.draw_vertex_colors(view, vertices, point_colors_of(colors), glm::vec3(0.0f), frame), InternalError);
 }

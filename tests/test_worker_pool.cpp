@@ -1,5 +1,5 @@
 // Tests for stage 3, rasterization: the worker pool that shares loops between threads.
-#include "geometry/worker_pool.h"
+#include "support/worker_pool.h"
 
 #include <catch2/catch.hpp>
 

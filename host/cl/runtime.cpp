@@ -77,12 +77,12 @@ DeviceDescription choose_device(const std::vector<DeviceDescription>& devices, c
         if (p_ok && *end == '\0') {
             for (const auto& desc : devices)
                 if (desc.platform_index == p && desc.device_index == d) return desc;
-            throw DeviceError("--device " + spec + ": no such platform:device (see `phongcl info`)");
+            throw UsageError("--device " + spec + ": no such platform:device (see `phongcl info`)");
         }
     }
     for (const auto& d : devices)
         if (d.device_name.find(spec) != std::string::npos) return d;
-    throw DeviceError("--device " + spec + ": no device's name contains it (see `phongcl info`)");
+    throw UsageError("--device " + spec + ": no device's name contains it (see `phongcl info`)");
 }
 
 ClRuntime::ClRuntime(const std::string& device_spec)
@@ -110,11 +110,6 @@ cl::Program& ClRuntime::program(const std::string& file, const std::string& opti
     }
     ++programs_built_;
     return programs_.emplace(key, std::move(program)).first->second;
-}
-
-ClRuntime& default_runtime() {
-    static ClRuntime runtime;
-    return runtime;
 }
 
 }  // namespace phongcl

@@ -28,8 +28,12 @@ std::vector<DeviceDescription> list_devices();
 // The device a spec names: "" picks the first CPU device of a platform called Portable
 // Computing Language (PoCL), else the first CPU device, else the first device; "P:D" picks
 // platform P's device D; anything else picks the first device whose name contains it.
+// Throws UsageError when the spec names no device: the user asked for one that is not there.
 DeviceDescription choose_device(const std::vector<DeviceDescription>& devices, const std::string& spec);
 
+// One per program, made by its main() (or a test's fixture) and passed to whatever runs
+// kernels, so programs built by one render are reused by the next. There is deliberately no
+// global instance: which device a program uses is decided in one visible place.
 class ClRuntime {
 public:
     explicit ClRuntime(const std::string& device_spec = "");
@@ -57,9 +61,5 @@ private:
     std::map<std::pair<std::string, std::string>, cl::Program> programs_;
     int programs_built_ = 0;
 };
-
-// One runtime per process for the default device, created on first use: programs built by
-// one render are reused by the next.
-ClRuntime& default_runtime();
 
 }  // namespace phongcl

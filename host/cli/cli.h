@@ -1,18 +1,13 @@
 // The command line: subcommands and their options, parsed without printing or exiting.
 #pragma once
 
+#include "errors.h"
+
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace phongcl {
-
-// A command line the user got wrong; the message says what and which --help to read.
-class UsageError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
 
 enum class Subcommand { render, shade, info, compare, help };
 

@@ -39,7 +39,7 @@ static_assert(sizeof(FilePixel) == 32, "FilePixel must match the file's native p
 void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const CameraTransforms& camera) {
     const std::string file = path.string();
     if (g.width <= 0 || g.height <= 0 || g.material.size() != g.pixel_count())
-        throw std::invalid_argument(file + ": cannot save an empty or unsized G-buffer");
+        throw InternalError(file + ": cannot save an empty or unsized G-buffer");
 
     oiio::ImageSpec spec(g.width, g.height, 8, oiio::TypeDesc::FLOAT);
     spec.channelnames.assign(std::begin(kChannels), std::end(kChannels));

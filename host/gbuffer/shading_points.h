@@ -5,7 +5,7 @@
 //
 //     VertexShadingPoints vertices = pack_vertex_points(view);
 //     shader.shade(vertices.points, inputs, request, vertex_colors);     // one color per point
-//     rasterizer.draw_vertex_colors(view, vertices, vertex_colors, background, frame);
+//     rasterizer.draw_vertex_colors(view, vertices, point_colors_of(vertex_colors), background, frame);
 //
 // and flat shading the same way with pack_face_points and Rasterizer::draw_face_colors.
 #pragma once
@@ -45,5 +45,16 @@ struct FaceShadingPoints {
 };
 
 FaceShadingPoints pack_face_points(const ViewGeometry& view);
+
+// The colors lit at a list of shading points, one entry per point in each plane: what the
+// rasterizer interpolates (Gouraud) or fills (flat). It only points at planes someone else owns
+// (the color planes of a shaded one-row image, say), so handing colors over copies nothing,
+// and the rasterizer needs to know nothing of how they were lit.
+struct PointColors {
+    const float* red = nullptr;
+    const float* green = nullptr;
+    const float* blue = nullptr;
+    std::size_t count = 0;
+};
 
 }  // namespace phongcl

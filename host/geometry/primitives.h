@@ -5,7 +5,7 @@
 // computation and the crease angle do not apply to them.
 #pragma once
 
-#include "geometry/mesh.h"
+#include "scene/mesh.h"
 
 namespace phongcl {
 

@@ -1,7 +1,7 @@
 // Stage 2, geometry: every object's mesh, in its own coordinates, ready to be transformed.
 #pragma once
 
-#include "geometry/mesh.h"
+#include "scene/mesh.h"
 #include "scene/obj_loader.h"
 #include "scene/scene.h"
 

@@ -1,7 +1,7 @@
 // Stage 2, geometry: vertex normals for meshes that come without them.
 #pragma once
 
-#include "geometry/mesh.h"
+#include "scene/mesh.h"
 
 namespace phongcl {
 

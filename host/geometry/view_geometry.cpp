@@ -1,8 +1,9 @@
 // Stage 2, geometry: the scene's meshes moved into eye space for one camera, ready to rasterize.
 #include "geometry/view_geometry.h"
 
+#include "errors.h"
+
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 namespace phongcl {
@@ -11,19 +12,19 @@ namespace {
 void check_object(const Mesh& mesh, const std::vector<std::uint32_t>& materials, std::size_t index) {
     const std::string which = "object " + std::to_string(index);
     if (mesh.normals.size() != mesh.positions.size())
-        throw std::invalid_argument(which + ": mesh has no normals (compute_vertex_normals first)");
-    if (materials.empty()) throw std::invalid_argument(which + ": empty row in the material table");
+        throw InternalError(which + ": mesh has no normals (compute_vertex_normals first)");
+    if (materials.empty()) throw InternalError(which + ": empty row in the material table");
     if (!mesh.triangle_material.empty() && !mesh.materials.empty()) {
         if (mesh.triangle_material.size() != mesh.triangles.size())
-            throw std::invalid_argument(which + ": triangle_material is not parallel to triangles");
+            throw InternalError(which + ": triangle_material is not parallel to triangles");
         for (std::uint32_t m : mesh.triangle_material)
             if (m >= materials.size())
-                throw std::invalid_argument(which + ": triangle material " + std::to_string(m) +
+                throw InternalError(which + ": triangle material " + std::to_string(m) +
                                             " has no entry in the material table");
     }
     for (const glm::uvec3& t : mesh.triangles)
         if (t.x >= mesh.positions.size() || t.y >= mesh.positions.size() || t.z >= mesh.positions.size())
-            throw std::invalid_argument(which + ": triangle index out of range");
+            throw InternalError(which + ": triangle index out of range");
 }
 
 glm::vec3 unit_normal(const glm::vec3& n) {
@@ -39,7 +40,7 @@ glm::vec3 unit_normal(const glm::vec3& n) {
 ViewGeometry transform_to_view(const Scene& scene, const std::vector<Mesh>& meshes,
                                const std::vector<std::vector<std::uint32_t>>& object_materials) {
     if (meshes.size() != scene.objects.size() || object_materials.size() != scene.objects.size())
-        throw std::invalid_argument("transform_to_view: meshes and object_materials must be parallel to scene.objects");
+        throw InternalError("transform_to_view: meshes and object_materials must be parallel to scene.objects");
     ViewGeometry view;
     view.width = scene.image.width;
     view.height = scene.image.height;

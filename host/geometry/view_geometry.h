@@ -1,7 +1,7 @@
 // Stage 2, geometry: the scene's meshes moved into eye space for one camera, ready to rasterize.
 #pragma once
 
-#include "geometry/mesh.h"
+#include "scene/mesh.h"
 #include "geometry/transforms.h"
 #include "scene/scene.h"
 
@@ -41,8 +41,8 @@ struct ViewGeometry {
 
 // Moves every object into eye space: pos_view = view_from_world · world_from_object · p, normals
 // by normal_view_from_object. `meshes` and `object_materials` are parallel to scene.objects
-// (see MaterialTable in shading/shading_inputs.h); the result points into `meshes`. Throws
-// InputError for a degenerate camera (camera_transforms) and std::invalid_argument when the
+// (see MaterialTable in geometry/material_table.h); the result points into `meshes`. Throws
+// InputError for a degenerate camera (camera_transforms) and InternalError when the
 // inputs do not match (sizes, a material index out of the table's row).
 ViewGeometry transform_to_view(const Scene& scene, const std::vector<Mesh>& meshes,
                                const std::vector<std::vector<std::uint32_t>>& object_materials);

@@ -2,56 +2,23 @@
 #include "render/renderer.h"
 
 #include "errors.h"
-#include "geometry/color_frame.h"
-#include "geometry/rasterizer.h"
+#include "geometry/material_table.h"
 #include "geometry/scene_meshes.h"
 #include "geometry/view_geometry.h"
-#include "gbuffer/shading_points.h"
 #include "shading/cl_shader.h"
 #include "shading/reference_shader.h"
 
-#include <algorithm>
 #include <memory>
 
 namespace phongcl {
 
 namespace {
 
-ClRuntime& runtime_of(const RenderOptions& options) {
-    return options.runtime ? *options.runtime : default_runtime();
-}
-
-std::unique_ptr<Shader> per_pixel_shader(const RenderOptions& options) {
+// The shader that lights every point of a frame: the reference for --method reference, else
+// the OpenCL kernel variant the options name (which lights Gouraud's and flat's points too).
+std::unique_ptr<Shader> shader_for(ClRuntime& runtime, const RenderOptions& options) {
     if (options.method == ShadingMethod::reference) return std::make_unique<ReferenceShader>();
-    return std::make_unique<ClShader>(runtime_of(options), options_for_variant(options.kernel));
-}
-
-// Gouraud and flat shading end in a ColorFrame; the image takes its colors (the lighting was
-// clamped and depth-cued per point already) and quantizes them as every shader does.
-void colors_to_image(const ColorFrame& frame, const ShadeRequest& request, ShadedImage& image) {
-    ShadeRequest wanted = request;
-    wanted.unclamped = false;  // a color interpolated after the clamp has no unclamped sum
-    image.allocate(frame.width, frame.height, wanted);
-    // Interpolating colors in [0,1] can round a hair past 1; the image promises [0,1].
-    auto unit = [](float c) { return std::clamp(c, 0.0f, 1.0f); };
-    for (std::size_t i = 0; i < frame.pixel_count(); ++i) {
-        const float r = unit(frame.red[i]), g = unit(frame.green[i]), b = unit(frame.blue[i]);
-        if (wanted.color) {
-            image.red[i] = r;
-            image.green[i] = g;
-            image.blue[i] = b;
-        }
-        if (wanted.rgba8) image.rgba8[i] = pack_rgba8(r, g, b);
-    }
-}
-
-// Gouraud's vertices and flat shading's faces are lit by the kernels as a one-row G-buffer;
-// the rasterizer wants each point's clamped float color, whatever the image needs.
-ShadedImage light_points(const GBuffer& points, const ShadingInputs& inputs, const RenderOptions& options) {
-    ShadedImage colors;
-    ClShader(runtime_of(options), options_for_variant(options.kernel))
-        .shade(points, inputs, ShadeRequest{true, false, false}, colors);
-    return colors;
+    return std::make_unique<ClShader>(runtime, options_for_variant(options.kernel));
 }
 
 }  // namespace
@@ -64,7 +31,17 @@ std::optional<ShadingMethod> shading_method_from_name(const std::string& name) {
     return std::nullopt;
 }
 
-Frame render_scene(const Scene& scene, const RenderOptions& options, const ShadeRequest& request) {
+LightingRate lighting_rate_of(ShadingMethod method) {
+    switch (method) {
+    case ShadingMethod::gouraud: return LightingRate::per_vertex;
+    case ShadingMethod::flat: return LightingRate::per_face;
+    case ShadingMethod::phong:
+    case ShadingMethod::reference: break;
+    }
+    return LightingRate::per_pixel;
+}
+
+Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& options, const ShadeRequest& request) {
     Frame frame;
     // Geometry: every object's mesh, the material table its triangles index, eye space.
     const std::vector<Mesh> meshes = build_scene_meshes(scene);
@@ -73,38 +50,17 @@ Frame render_scene(const Scene& scene, const RenderOptions& options, const Shade
     frame.camera = view.camera;
     frame.inputs = make_shading_inputs(scene, view.camera.view_from_world, table);
 
-    Rasterizer rasterizer;
-    switch (options.method) {
-    case ShadingMethod::phong:
-    case ShadingMethod::reference: {
-        rasterizer.draw_gbuffer(view, frame.gbuffer);
-        per_pixel_shader(options)->shade(frame.gbuffer, frame.inputs, request, frame.image);
-        break;
-    }
-    case ShadingMethod::gouraud: {
-        const VertexShadingPoints vertices = pack_vertex_points(view);
-        const ShadedImage vertex_colors = light_points(vertices.points, frame.inputs, options);
-        ColorFrame colors;
-        rasterizer.draw_vertex_colors(view, vertices, vertex_colors, scene.image.background, colors);
-        colors_to_image(colors, request, frame.image);
-        break;
-    }
-    case ShadingMethod::flat: {
-        const FaceShadingPoints faces = pack_face_points(view);
-        const ShadedImage face_colors = light_points(faces.points, frame.inputs, options);
-        ColorFrame colors;
-        rasterizer.draw_face_colors(view, faces, face_colors, scene.image.background, colors);
-        colors_to_image(colors, request, frame.image);
-        break;
-    }
-    }
+    FramePipeline pipeline;
+    pipeline.render(view, lighting_rate_of(options.method), *shader_for(runtime, options), frame.inputs, request,
+                    frame.image);
+    frame.gbuffer = std::move(pipeline.gbuffer());  // empty unless the frame was lit per pixel
     return frame;
 }
 
-ShadedImage shade_saved_gbuffer(const GBuffer& gbuffer, const CameraTransforms& camera, const Scene& scene,
-                                const RenderOptions& options, const ShadeRequest& request,
+ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, const CameraTransforms& camera,
+                                const Scene& scene, const RenderOptions& options, const ShadeRequest& request,
                                 const std::string& gbuffer_file) {
-    if (options.method != ShadingMethod::phong && options.method != ShadingMethod::reference)
+    if (lighting_rate_of(options.method) != LightingRate::per_pixel)
         throw InputError(gbuffer_file, "--method", "a saved G-buffer is shaded per pixel: phong or reference");
     const std::vector<Mesh> meshes = build_scene_meshes(scene);
     const MaterialTable table = build_material_table(scene, meshes);
@@ -119,7 +75,7 @@ ShadedImage shade_saved_gbuffer(const GBuffer& gbuffer, const CameraTransforms& 
     inputs.near = camera.near;
     inputs.far = camera.far;
     ShadedImage image;
-    per_pixel_shader(options)->shade(gbuffer, inputs, request, image);
+    FramePipeline().shade_gbuffer(gbuffer, *shader_for(runtime, options), inputs, request, image);
     return image;
 }
 

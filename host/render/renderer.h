@@ -4,6 +4,7 @@
 #include "cl/runtime.h"
 #include "gbuffer/gbuffer.h"
 #include "geometry/transforms.h"
+#include "render/frame_pipeline.h"
 #include "scene/scene.h"
 #include "shading/kernel_plan.h"
 #include "shading/shaded_image.h"
@@ -28,8 +29,10 @@ struct RenderOptions {
     ShadingMethod method = ShadingMethod::phong;
     // The kernel that lights phong's pixels and gouraud's and flat's points.
     KernelVariant kernel = KernelVariant::exact;
-    ClRuntime* runtime = nullptr;  // nullptr: default_runtime(), created on first use
 };
+
+// Where `method` evaluates the lighting equation (phong and reference per pixel).
+LightingRate lighting_rate_of(ShadingMethod method);
 
 // What one render produced, kept together so callers can save or inspect any stage.
 struct Frame {
@@ -39,15 +42,15 @@ struct Frame {
     ShadedImage image;
 };
 
-// Renders `scene` at its image size. Throws InputError for a bad mesh or camera and
-// DeviceError when the OpenCL device fails.
-Frame render_scene(const Scene& scene, const RenderOptions& options, const ShadeRequest& request);
+// Renders `scene` at its image size, running kernels on `runtime`. Throws InputError for a bad
+// mesh or camera and DeviceError when the OpenCL device fails.
+Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& options, const ShadeRequest& request);
 
 // Shades a G-buffer (as saved by render --gbuffer, or written by another tool) with the
 // scene's lights and materials; the camera comes from the G-buffer's file. Only the
 // per-pixel methods apply. Throws InputError when a material index is not in the scene's table.
-ShadedImage shade_saved_gbuffer(const GBuffer& gbuffer, const CameraTransforms& camera, const Scene& scene,
-                                const RenderOptions& options, const ShadeRequest& request,
+ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, const CameraTransforms& camera,
+                                const Scene& scene, const RenderOptions& options, const ShadeRequest& request,
                                 const std::string& gbuffer_file);
 
 }  // namespace phongcl

@@ -1,7 +1,7 @@
 // Stage 1, the scene: reading OBJ meshes (and their MTL materials) from disk.
 #pragma once
 
-#include "geometry/mesh.h"
+#include "scene/mesh.h"
 
 #include <filesystem>
 

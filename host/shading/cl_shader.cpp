@@ -1,6 +1,8 @@
 // Stage 4, shading: running the planned kernel over the G-buffer, zero-copy.
 #include "shading/cl_shader.h"
 
+#include "errors.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -18,7 +20,7 @@ cl_float4 to_cl(const glm::vec4& v) { return cl_float4{{v.x, v.y, v.z, v.w}}; }
 template <class T>
 cl::Buffer wrap_plane(cl::Context& context, cl_mem_flags access, const AlignedVector<T>& plane) {
     if (reinterpret_cast<std::uintptr_t>(plane.data()) % AlignedAllocator<T>::alignment != 0)
-        throw std::invalid_argument("ClShader: G-buffer and image planes must be 64-byte aligned");
+        throw InternalError("ClShader: G-buffer and image planes must be 64-byte aligned");
     return cl::Buffer(context, access | CL_MEM_USE_HOST_PTR, plane.size() * sizeof(T),
                       const_cast<T*>(plane.data()));
 }

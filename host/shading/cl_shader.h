@@ -15,7 +15,7 @@ namespace phongcl {
 // CL_MEM_USE_HOST_PTR, so on PoCL's CPU device the kernel reads and writes them in place.
 class ClShader : public Shader {
 public:
-    explicit ClShader(ClRuntime& runtime = default_runtime(), ClShaderOptions options = {});
+    explicit ClShader(ClRuntime& runtime, ClShaderOptions options = {});
 
     std::string name() const override { return "opencl-" + kernel_variant_name(options_.variant); }
     void shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const ShadeRequest& request,

@@ -1,7 +1,7 @@
 // Stage 4, shading: packing a G-buffer's positions and normals to half on the device.
 #include "shading/half_gbuffer_packer.h"
 
-#include <stdexcept>
+#include "errors.h"
 
 namespace phongcl {
 
@@ -14,7 +14,7 @@ constexpr std::size_t kWorkGroupSize = 64;
 
 void HalfGBufferPacker::pack(const GBuffer& gbuffer) {
     const std::size_t pixels = gbuffer.pixel_count();
-    if (pixels == 0) throw std::invalid_argument("HalfGBufferPacker: the G-buffer is empty");
+    if (pixels == 0) throw InternalError("HalfGBufferPacker: the G-buffer is empty");
     cl::Context& context = runtime_.context();
     if (pixels != pixels_) {
         for (cl::Buffer& b : planes_) b = cl::Buffer(context, CL_MEM_READ_WRITE, pixels * sizeof(cl_half));

@@ -1,7 +1,9 @@
 // Stage 4 → 5: what a shader (kernel or reference) produces, before it becomes an image file.
 #pragma once
 
-#include "gbuffer/gbuffer.h"
+#include "errors.h"
+#include "gbuffer/shading_points.h"
+#include "support/aligned_vector.h"
 
 #include <cstdint>
 
@@ -51,6 +53,13 @@ inline std::uint8_t quantize_unorm8(float c) {
 inline std::uint32_t pack_rgba8(float r, float g, float b) {
     return std::uint32_t(quantize_unorm8(r)) | std::uint32_t(quantize_unorm8(g)) << 8 |
            std::uint32_t(quantize_unorm8(b)) << 16 | 0xFF000000u;
+}
+
+// The color planes of an image shaded from a list of points, as the rasterizer takes them.
+inline PointColors point_colors_of(const ShadedImage& image) {
+    if (image.green.size() != image.red.size() || image.blue.size() != image.red.size())
+        throw InternalError("point_colors_of: the color planes differ in size");
+    return PointColors{image.red.data(), image.green.data(), image.blue.data(), image.red.size()};
 }
 
 }  // namespace phongcl

@@ -4,7 +4,7 @@
 // difference between them is a difference in arithmetic, never in setup.
 #pragma once
 
-#include "geometry/mesh.h"
+#include "geometry/material_table.h"
 #include "scene/scene.h"
 
 #include <glm/glm.hpp>
@@ -27,22 +27,6 @@ struct ShadingInputs {
     float near = 0.1f;
     float far = 100.0f;
 };
-
-// The material table the G-buffer indexes. object_materials[i][j] is the table index of
-// material j of object i's mesh (Mesh::materials), or object_materials[i][0] for a mesh with
-// no materials of its own, where the object's scene material applies.
-struct MaterialTable {
-    std::vector<Material> materials;
-    std::vector<std::vector<std::uint32_t>> object_materials;  // parallel to Scene::objects
-};
-
-// Applies glColorMaterial: the object's color replaces the colors its mode names.
-Material apply_color_material(const Material& material, const glm::vec3& color, ColorMaterialMode mode);
-
-// One entry per distinct material the objects use after color material is applied. An
-// object's "material" key, when given, overrides its mesh's MTL materials. `meshes` is
-// parallel to scene.objects.
-MaterialTable build_material_table(const Scene& scene, const std::vector<Mesh>& meshes);
 
 // Moves the scene's lights into eye space and gathers the rest of what shading needs.
 ShadingInputs make_shading_inputs(const Scene& scene, const glm::mat4& view_from_world,

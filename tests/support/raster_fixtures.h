@@ -1,7 +1,7 @@
 // Test support: drawing small scenes with the rasterizer, with its fragment counts.
 #pragma once
 
-#include "geometry/rasterizer.h"
+#include "gbuffer/rasterizer.h"
 #include "geometry/view_geometry.h"
 #include "scene_fixtures.h"
 

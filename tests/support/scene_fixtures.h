@@ -1,7 +1,7 @@
 // Test support: small scenes and meshes built in code.
 #pragma once
 
-#include "geometry/mesh.h"
+#include "scene/mesh.h"
 #include "scene/scene.h"
 
 #include <glm/glm.hpp>

@@ -2,7 +2,7 @@
 // is tested on the repository's meshes independently of the scene stage's loader.
 #pragma once
 
-#include "geometry/mesh.h"
+#include "scene/mesh.h"
 
 #include <fstream>
 #include <sstream>

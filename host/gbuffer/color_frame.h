@@ -1,13 +1,14 @@
 // Stage 3, rasterization: the frame of colors Gouraud and flat shading rasterize into.
 #pragma once
 
-#include "gbuffer/gbuffer.h"
+#include "support/aligned_vector.h"
 
+#include <cstddef>
 #include <cstdint>
 
 namespace phongcl {
 
-// Planar like ShadedImage, row-major, row 0 at the top. A background pixel (covered == 0) holds
+// Planar like the G-buffer and the shaded image, row-major, row 0 at the top. A background pixel (covered == 0) holds
 // the background color it was given; a covered one the interpolated or per-face color.
 struct ColorFrame {
     int width = 0;

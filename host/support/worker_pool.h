@@ -1,4 +1,4 @@
-// Stage 3, rasterization: the helper threads that share a frame's work with the caller.
+// Support: the helper threads that share a data-parallel loop (the rasterizer's tiles) with the caller.
 #pragma once
 
 #include <atomic>

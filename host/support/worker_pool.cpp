@@ -1,5 +1,5 @@
-// Stage 3, rasterization: the helper threads that share a frame's work with the caller.
-#include "geometry/worker_pool.h"
+// Support: the helper threads that share a data-parallel loop with the caller.
+#include "support/worker_pool.h"
 
 #include <stdexcept>
 #include <system_error>

@@ -1,15 +1,15 @@
 // Stage 3, rasterization: triangles in eye space → visible surface per pixel (a G-buffer or colors).
-#include "geometry/rasterizer.h"
+#include "gbuffer/rasterizer.h"
 
+#include "errors.h"
 #include "geometry/clipping.h"
-#include "geometry/worker_pool.h"
+#include "support/worker_pool.h"
 
 #include <algorithm>
 #include <array>
 #include <cstring>
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -99,7 +99,7 @@ struct Inputs {
     const ViewGeometry* view = nullptr;
     const VertexShadingPoints* vertices = nullptr;
     const FaceShadingPoints* faces = nullptr;
-    const ShadedImage* colors = nullptr;
+    const PointColors* colors = nullptr;
 };
 
 int attribute_count(Mode mode) {
@@ -153,7 +153,7 @@ void load_attributes(const Inputs& in, std::size_t o, std::size_t t, int corner,
         std::memcpy(out, &object.pos_view[v], sizeof(glm::vec3));
         std::memcpy(out + 3, &object.normal_view[v], sizeof(glm::vec3));
     } else if (in.mode == Mode::vertex_colors) {
-        const ShadedImage& c = *in.colors;
+        const PointColors& c = *in.colors;
         const std::uint32_t front = in.vertices->front_corners[o][t][corner];
         const auto& back_corners = in.vertices->back_corners[o];
         const std::uint32_t back = back_corners.empty() ? front : back_corners[t][corner];
@@ -467,7 +467,7 @@ int thread_count(const RasterOptions& options) {
 
 void check_frame(const ViewGeometry& view) {
     if (view.width <= 0 || view.height <= 0 || view.width > kMaxImageSide || view.height > kMaxImageSide)
-        throw std::invalid_argument("rasterizer: image size " + std::to_string(view.width) + "x" +
+        throw InternalError("rasterizer: image size " + std::to_string(view.width) + "x" +
                                     std::to_string(view.height) + " outside [1, " + std::to_string(kMaxImageSide) + "]");
 }
 
@@ -605,9 +605,9 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
     if (options.stats) options.stats->tile_seconds = seconds_since(start);
 }
 
-void check_colors(const ShadedImage& colors, std::size_t points, const char* what) {
-    if (colors.red.size() != points || colors.green.size() != points || colors.blue.size() != points)
-        throw std::invalid_argument(std::string("rasterizer: ") + what + " colors must have one entry per point (" +
+void check_colors(const PointColors& colors, std::size_t points, const char* what) {
+    if (colors.count != points || (points > 0 && (!colors.red || !colors.green || !colors.blue)))
+        throw InternalError(std::string("rasterizer: ") + what + " colors must have one entry per point (" +
                                     std::to_string(points) + ")");
 }
 
@@ -627,12 +627,12 @@ void Rasterizer::draw_gbuffer(const ViewGeometry& view, GBuffer& out, const Rast
 }
 
 void Rasterizer::draw_vertex_colors(const ViewGeometry& view, const VertexShadingPoints& vertices,
-                                    const ShadedImage& colors, const glm::vec3& background, ColorFrame& out,
+                                    const PointColors& colors, const glm::vec3& background, ColorFrame& out,
                                     const RasterOptions& options) {
     check_frame(view);
     check_colors(colors, vertices.points.pixel_count(), "vertex");
     if (vertices.front_corners.size() != view.objects.size() || vertices.back_corners.size() != view.objects.size())
-        throw std::invalid_argument("rasterizer: vertex points were packed for another view");
+        throw InternalError("rasterizer: vertex points were packed for another view");
     if (out.width != view.width || out.height != view.height || out.covered.size() != out.pixel_count())
         out.resize(view.width, view.height);
     Inputs in;
@@ -644,12 +644,12 @@ void Rasterizer::draw_vertex_colors(const ViewGeometry& view, const VertexShadin
          [&](const Tile& tile, const TileBuffers& buffers) { resolve_colors(tile, buffers, false, background, out); });
 }
 
-void Rasterizer::draw_face_colors(const ViewGeometry& view, const FaceShadingPoints& faces, const ShadedImage& colors,
+void Rasterizer::draw_face_colors(const ViewGeometry& view, const FaceShadingPoints& faces, const PointColors& colors,
                                   const glm::vec3& background, ColorFrame& out, const RasterOptions& options) {
     check_frame(view);
     check_colors(colors, faces.points.pixel_count(), "face");
     if (faces.first_face.size() != view.objects.size())
-        throw std::invalid_argument("rasterizer: face points were packed for another view");
+        throw InternalError("rasterizer: face points were packed for another view");
     if (out.width != view.width || out.height != view.height || out.covered.size() != out.pixel_count())
         out.resize(view.width, view.height);
     Inputs in;

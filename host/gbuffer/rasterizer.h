@@ -1,4 +1,4 @@
-// Stage 3, rasterization: triangles in eye space → visible surface per pixel (a G-buffer or colors).
+// Stage 3, rasterization (the G-buffer stage): triangles in eye space → visible surface per pixel (a G-buffer or colors).
 //
 // The stages, per frame (details in README.md, "The pipeline"):
 //  1. vertices: clip = clip_from_view · pos_view, outcodes, window coordinates snapped to
@@ -15,11 +15,10 @@
 // Results do not depend on the thread count: triangles reach each tile in submission order.
 #pragma once
 
+#include "gbuffer/color_frame.h"
 #include "gbuffer/gbuffer.h"
 #include "gbuffer/shading_points.h"
-#include "geometry/color_frame.h"
 #include "geometry/view_geometry.h"
-#include "shading/shaded_image.h"
 
 #include <cstdint>
 #include <memory>
@@ -70,14 +69,14 @@ public:
     // zero position and normal.
     void draw_gbuffer(const ViewGeometry& view, GBuffer& out, const RasterOptions& options = {});
 
-    // Gouraud: colors.red/green/blue[k] is the color of point k of `vertices` (the `color`
-    // planes of Shader::shade on vertices.points). Each triangle interpolates its corners'
+    // Gouraud: colors.red/green/blue[k] is the color of point k of `vertices` (for example the
+    // `color` planes Shader::shade wrote for vertices.points). Each triangle interpolates its corners'
     // colors perspective-correctly; a kept back face uses its back_corners when the object has them.
-    void draw_vertex_colors(const ViewGeometry& view, const VertexShadingPoints& vertices, const ShadedImage& colors,
+    void draw_vertex_colors(const ViewGeometry& view, const VertexShadingPoints& vertices, const PointColors& colors,
                             const glm::vec3& background, ColorFrame& out, const RasterOptions& options = {});
 
     // Flat: each triangle is filled with the color of its point in `faces` (colors as above).
-    void draw_face_colors(const ViewGeometry& view, const FaceShadingPoints& faces, const ShadedImage& colors,
+    void draw_face_colors(const ViewGeometry& view, const FaceShadingPoints& faces, const PointColors& colors,
                           const glm::vec3& background, ColorFrame& out, const RasterOptions& options = {});
 
     struct Scratch;
