@@ -3,12 +3,14 @@
 // One thread and all threads run interleaved, one after the other in every iteration, so both
 // see the same machine load (other processes may share the two cores). Prints medians and
 // minima after warm-up, in milliseconds, and the median ratio of each to the one-thread run
-// of the same iteration.
+// of the same iteration. The mesh is read by the scene stage's OBJ loader, the statistics are
+// the benchmark support library's (bench/statistics.h).
 // Usage: phongcl_bench_raster [runs] [width height] [mesh.obj]
+#include "bench/statistics.h"
 #include "gbuffer/rasterizer.h"
 #include "geometry/vertex_normals.h"
 #include "geometry/view_geometry.h"
-#include "support/simple_obj.h"
+#include "scene/obj_loader.h"
 
 #include <algorithm>
 #include <chrono>
@@ -22,12 +24,7 @@ using namespace phongcl;
 
 namespace {
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+double median(const std::vector<double>& v) { return bench::summarize(v).median; }
 
 double milliseconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -68,8 +65,8 @@ int main(int argc, char** argv) {
     const int height = argc > 3 ? std::atoi(argv[3]) : 1080;
     const std::string path = argc > 4 ? argv[4] : std::string(PHONGCL_SCENE_DIR) + "/meshes/stanford-bunny.obj";
 
-    Mesh mesh = testing::read_obj_positions(path);
-    compute_vertex_normals(mesh);
+    Mesh mesh = load_obj(path);
+    if (mesh.normals.empty()) compute_vertex_normals(mesh);
     const std::vector<Mesh> meshes{mesh};
     const Scene scene = framing_scene(mesh, width, height);
     const std::vector<std::vector<std::uint32_t>> materials{{0}};
@@ -114,6 +111,6 @@ int main(int argc, char** argv) {
                 "min total", "vs first");
     for (const Variant& v : variants)
         std::printf("%-10s %9.3f %7.3f %7.3f %7.3f %7.3f %9.3f %9.2f\n", v.name.c_str(), median(v.transform),
-                    median(v.vertex), median(v.setup), median(v.tiles), median(v.total), minimum(v.total),
+                    median(v.vertex), median(v.setup), median(v.tiles), median(v.total), bench::summarize(v.total).min,
                     median(v.ratio));
 }

@@ -4,9 +4,14 @@
 // work on the machine comes and goes faster than that, so each ratio is measured in pairs:
 // a case runs right after its baseline, every repetition, and the reported ratio is the
 // median of those paired ratios. Times are the kernels' own, from OpenCL profiling events;
-// the first two repetitions (which include building the programs) are discarded.
+// the first two repetitions (which include building the programs) are discarded. The frame,
+// the lights, the FMA ceiling and the statistics come from the benchmark support library
+// (bench/synthetic.h, bench/ceilings.h, bench/statistics.h), as phongcl_bench's do.
 //
 // Usage: phongcl_bench_shade [--runs N] [--size WxH] [--quick]
+#include "bench/ceilings.h"
+#include "bench/statistics.h"
+#include "bench/synthetic.h"
 #include "cl/runtime.h"
 #include "shading/cl_shader.h"
 
@@ -22,6 +27,8 @@
 #include <vector>
 
 using namespace phongcl;
+using bench::LightKind;
+using bench::summarize;
 
 namespace {
 
@@ -57,66 +64,32 @@ Settings parse(int argc, char** argv) {
     return s;
 }
 
-// A gently curved surface filling the frame five units in front of the eye, facing it.
-GBuffer synthetic_gbuffer(int width, int height) {
-    GBuffer g(width, height);
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
-            const float u = (float(x) + 0.5f) / float(width) * 2.0f - 1.0f;
-            const float v = (float(y) + 0.5f) / float(height) * 2.0f - 1.0f;
-            g.pos_x[i] = 2.0f * u;
-            g.pos_y[i] = 1.2f * v;
-            g.pos_z[i] = -5.0f + 0.5f * std::cos(3.0f * u) * std::cos(3.0f * v);
-            g.normal_x[i] = 0.3f * std::sin(5.0f * u);
-            g.normal_y[i] = 0.3f * std::sin(4.0f * v);
-            g.normal_z[i] = 1.0f;
-            g.material[i] = 0;
-        }
-    return g;
-}
+constexpr std::uint64_t kSeed = 1;  // the synthetic frame and lights: same seed, same bytes
 
 // grazing: directional lights at N.L = 0.05 from a flat surface facing the eye, so every
 // highlight base is s = 0.05 and every s^32 a denormal float (4e-42), the worst case for
 // keeping denormals.
 enum class Kind { point, directional, spot, grazing };
 
-// L lights of one kind spread on a spiral in front of the surface, dim enough that the sum
-// stays unsaturated; point and spot lights attenuate.
+// L lights of one kind from the support library (synthetic.h), on its one-material frame with
+// the material's shininess set to the case's q. The grazing kind is this study's own: the
+// library has no light that makes every highlight base a denormal.
 ShadingInputs scene(int light_count, Kind kind, float shininess = 32.0f) {
-    ShadingInputs inputs;
-    Material m;
-    m.specular = glm::vec3(0.5f);
-    m.shininess = shininess;
-    inputs.materials = {m};
-    for (int k = 0; k < light_count; ++k) {
-        Light light;
-        const float a = float(k) * 2.399963f;  // the golden angle
-        const glm::vec3 p(3.0f * std::cos(a), 3.0f * std::sin(a), -2.0f + float(k % 5));
-        light.diffuse = light.specular = glm::vec3(1.0f / float(light_count));
-        if (kind == Kind::directional) {
-            light.position = glm::vec4(glm::normalize(p + glm::vec3(0, 0, 5)), 0.0f);
-        } else if (kind == Kind::grazing) {
+    const LightKind library_kind = kind == Kind::spot          ? LightKind::spot
+                                   : kind == Kind::directional ? LightKind::directional
+                                                               : LightKind::point;
+    ShadingInputs inputs = bench::make_synthetic_inputs(library_kind, light_count, 1, kSeed);
+    inputs.materials[0].shininess = shininess;
+    if (kind == Kind::grazing) {
+        for (int k = 0; k < light_count; ++k) {
+            Light& light = inputs.lights[std::size_t(k)];
+            const float a = float(k) * 2.399963f;  // the golden angle spreads them around the normal
             const float z = 0.05f, r = std::sqrt(1.0f - z * z);
             light.position = glm::vec4(r * std::cos(a), r * std::sin(a), z, 0.0f);
-        } else {
-            light.position = glm::vec4(p, 1.0f);
-            light.linear_attenuation = 0.05f;
-            light.quadratic_attenuation = 0.01f;
         }
-        if (kind == Kind::spot) {
-            light.spot_cutoff = 40.0f;
-            light.spot_exponent = float(1 + k % 16);
-            light.spot_direction = glm::normalize(glm::vec3(0, 0, -5) - p);
-        }
-        inputs.lights.push_back(light);
     }
     return inputs;
 }
-
-// fma_peak in kernels/bench_ceilings.cl: kFmaPeakSteps trips of 16 chains of float16 fma.
-constexpr int kFmaPeakSteps = 4096;
-constexpr double kFmaPeakFlopsPerItem = kFmaPeakSteps * 16.0 * 16 * 2;
 
 struct Case {
     std::string name;
@@ -128,15 +101,12 @@ struct Case {
     std::vector<double> ratios;          // this run's time over the baseline's just before
 };
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double event_seconds(const cl::Event& e) {
-    return double(e.getProfilingInfo<CL_PROFILING_COMMAND_END>() - e.getProfilingInfo<CL_PROFILING_COMMAND_START>()) *
-           1e-9;
+// The FMA ceiling of bench/ceilings.h, shortened: a check of what the cores gave this minute.
+double fma_gflops_now(ClRuntime& runtime) {
+    bench::CeilingOptions check;
+    check.repetitions = 3;
+    check.fma_iterations = 2048;
+    return bench::measure_fma_peak(runtime, check).rate;
 }
 
 template <class T>
@@ -151,7 +121,7 @@ int main(int argc, char** argv) {
     try {
         const Settings settings = parse(argc, argv);
         ClRuntime runtime;
-        const GBuffer gbuffer = synthetic_gbuffer(settings.width, settings.height);
+        const GBuffer gbuffer = bench::make_synthetic_gbuffer(settings.width, settings.height, 1, kSeed);
         const double pixels = double(gbuffer.pixel_count());
         ShadedImage image;
         image.allocate(gbuffer.width, gbuffer.height, ShadeRequest{});
@@ -185,7 +155,8 @@ int main(int argc, char** argv) {
             return o;
         };
 
-        // The floors: the copy kernel over the same bytes, and the FMA peak.
+        // The floor: the copy kernel over the same bytes. The FMA ceiling is measured before and
+        // after the cases (fma_gflops_now).
         cl::Program& ceilings = runtime.program("bench_ceilings.cl", "-cl-std=CL1.2");
         std::vector<cl::Buffer> planes = {
             wrap(runtime, gbuffer.pos_x, CL_MEM_READ_ONLY),    wrap(runtime, gbuffer.pos_y, CL_MEM_READ_ONLY),
@@ -199,33 +170,25 @@ int main(int argc, char** argv) {
             cl::Event e;
             runtime.queue().enqueueNDRangeKernel(kernel, cl::NullRange, global, local, nullptr, &e);
             e.wait();
-            return event_seconds(e);
+            return bench::kernel_seconds(e);
         };
         const cl::NDRange copy_items(gbuffer.pixel_count() / 16);
         cl::Kernel copy(ceilings, "copy_gbuffer");
         for (cl_uint k = 0; k < planes.size(); ++k) copy.setArg(k, planes[k]);
+        const int copy_index = int(cases.size());
         Case copy_case;
         copy_case.name = "copy kernel";
         copy_case.run = [&]() { return timed_launch(copy, copy_items, cl::NullRange); };
         cases.push_back(std::move(copy_case));
         cl::Kernel streaming(ceilings, "copy_gbuffer_streaming");
         for (cl_uint k = 0; k < planes.size(); ++k) streaming.setArg(k, planes[k]);
-        const std::size_t peak_items = 2048;
-        cl::Buffer peak_out(runtime.context(), CL_MEM_WRITE_ONLY, peak_items * 16 * sizeof(float));
-        cl::Kernel peak(ceilings, "fma_peak");
-        peak.setArg(0, peak_out);
-        peak.setArg(1, kFmaPeakSteps);
-        peak.setArg(2, 0.999f);
-        peak.setArg(3, 0.001f);
-        Case peak_case;
-        peak_case.name = "FMA peak kernel";
-        peak_case.run = [&]() { return timed_launch(peak, cl::NDRange(peak_items), cl::NDRange(64)); };
-        cases.push_back(std::move(peak_case));
+        const int streaming_index = int(cases.size());
         Case streaming_case;
         streaming_case.name = "copy kernel, non-temporal stores";
         streaming_case.run = [&]() { return timed_launch(streaming, copy_items, cl::NullRange); };
-        streaming_case.baseline = 0;
+        streaming_case.baseline = copy_index;
         cases.push_back(std::move(streaming_case));
+        const int first_shader_case = int(cases.size());
 
         const std::vector<int> light_counts = settings.quick ? std::vector<int>{1, 16} : std::vector<int>{1, 64, 256};
         for (int l : light_counts) add_shader_case("exact, point", l, scene(l, Kind::point), ClShaderOptions{});
@@ -296,11 +259,9 @@ int main(int argc, char** argv) {
                 if (cases[k].name == name && cases[k].lights == lights) return int(k);
             throw std::runtime_error("no case " + name);
         };
-        const int copy_index = 0;
         const int exact_study = index_of("exact, point", study);
         const int exact_baseline = index_of("exact, point", baseline_lights);
-        const int streaming_index = 2;
-        for (std::size_t k = 3; k < cases.size(); ++k) {
+        for (std::size_t k = std::size_t(first_shader_case); k < cases.size(); ++k) {
             Case& c = cases[k];
             if (c.lights == study && int(k) != exact_study) c.baseline = exact_study;
             else if (c.name == "per-pixel baseline, point") c.baseline = exact_baseline;
@@ -317,6 +278,7 @@ int main(int argc, char** argv) {
                     device.compute_units);
         std::printf("frame %dx%d, %d timed runs per case after 2 warm-up runs, round-robin\n", settings.width,
                     settings.height, settings.runs);
+        const double fma_before = fma_gflops_now(runtime);
         for (int r = 0; r < settings.runs + 2; ++r) {
             for (Case& c : cases) {
                 const double before = c.baseline >= 0 ? cases[std::size_t(c.baseline)].run() : 0.0;
@@ -329,31 +291,29 @@ int main(int argc, char** argv) {
         }
         std::fprintf(stderr, "\n");
 
-        const double copy_median = median(cases[0].seconds);
-        const double peak_median = median(cases[1].seconds);
-        const double peak_flops = double(peak_items) * kFmaPeakFlopsPerItem / peak_median;
+        const double fma_after = fma_gflops_now(runtime);
+
+        const bench::Summary copy_time = summarize(cases[std::size_t(copy_index)].seconds);
         const double image_bytes = pixels * (7 * 4 + 3 * 4 + 4);  // read 7 planes, write 3 floats + rgba8
-        const double copy_best = *std::min_element(cases[0].seconds.begin(), cases[0].seconds.end());
-        const double peak_best = *std::min_element(cases[1].seconds.begin(), cases[1].seconds.end());
-        std::printf("\nfloors (median, and best run): copy kernel %.3f ms = %.1f GB/s (%.3f ms = %.1f GB/s) over %.0f "
-                    "bytes per pixel; FMA peak %.0f GFLOP/s (%.0f GFLOP/s)\n",
-                    copy_median * 1e3, image_bytes / copy_median * 1e-9, copy_best * 1e3, image_bytes / copy_best * 1e-9,
-                    image_bytes / pixels, peak_flops * 1e-9, double(peak_items) * kFmaPeakFlopsPerItem / peak_best * 1e-9);
-        std::printf("a peak well below ~430 GFLOP/s means other work shared the cores during this run; the paired "
-                    "ratios still hold\n\n");
+        std::printf("\nfloor (median, and best run): copy kernel %.3f ms = %.1f GB/s (%.3f ms = %.1f GB/s) over %.0f "
+                    "bytes per pixel\n",
+                    copy_time.median * 1e3, image_bytes / copy_time.median * 1e-9, copy_time.min * 1e3,
+                    image_bytes / copy_time.min * 1e-9, image_bytes / pixels);
+        // The ceiling is measured, not assumed: when it moved between the two checks, other work
+        // shared the cores during the run, and only the paired ratios below still hold.
+        std::printf("FMA ceiling before the cases %.0f GFLOP/s, after %.0f GFLOP/s\n\n", fma_before, fma_after);
         std::printf("%-40s %6s %10s %10s %10s %14s  %s\n", "case", "L", "median ms", "min ms", "max ms",
                     "pixel-lights/s", "paired time ratio (median, min-max)");
-        for (std::size_t k = 2; k < cases.size(); ++k) {
+        for (std::size_t k = std::size_t(streaming_index); k < cases.size(); ++k) {
             const Case& c = cases[k];
             if (c.seconds.empty()) continue;
-            const double m = median(c.seconds);
+            const bench::Summary time = summarize(c.seconds);
+            const bench::Summary ratio = summarize(c.ratios);
+            const double m = time.median;
             char rate[32] = "-";
             if (c.lights > 0) std::snprintf(rate, sizeof rate, "%.3g", pixels * c.lights / m);
             std::printf("%-40s %6d %10.3f %10.3f %10.3f %14s  %6.2f (%.2f-%.2f) vs %s, L = %d\n", c.name.c_str(),
-                        c.lights, m * 1e3, *std::min_element(c.seconds.begin(), c.seconds.end()) * 1e3,
-                        *std::max_element(c.seconds.begin(), c.seconds.end()) * 1e3, rate,
-                        median(c.ratios), *std::min_element(c.ratios.begin(), c.ratios.end()),
-                        *std::max_element(c.ratios.begin(), c.ratios.end()),
+                        c.lights, m * 1e3, time.min * 1e3, time.max * 1e3, rate, ratio.median, ratio.min, ratio.max,
                         cases[std::size_t(c.baseline)].name.c_str(), cases[std::size_t(c.baseline)].lights);
         }
         std::printf("\nbuild options of \"exact, point\": %s\n",
