@@ -468,7 +468,7 @@ int thread_count(const RasterOptions& options) {
 void check_frame(const ViewGeometry& view) {
     if (view.width <= 0 || view.height <= 0 || view.width > kMaxImageSide || view.height > kMaxImageSide)
         throw InternalError("rasterizer: image size " + std::to_string(view.width) + "x" +
-                                    std::to_string(view.height) + " outside [1, " + std::to_string(kMaxImageSide) + "]");
+                            std::to_string(view.height) + " outside [1, " + std::to_string(kMaxImageSide) + "]");
 }
 
 // Runs work(chunk, worker) for chunks 0..count−1 on `threads` workers (the caller is worker 0),
@@ -608,7 +608,7 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
 void check_colors(const PointColors& colors, std::size_t points, const char* what) {
     if (colors.count != points || (points > 0 && (!colors.red || !colors.green || !colors.blue)))
         throw InternalError(std::string("rasterizer: ") + what + " colors must have one entry per point (" +
-                                    std::to_string(points) + ")");
+                            std::to_string(points) + ")");
 }
 
 }  // namespace

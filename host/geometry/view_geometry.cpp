@@ -20,7 +20,7 @@ void check_object(const Mesh& mesh, const std::vector<std::uint32_t>& materials,
         for (std::uint32_t m : mesh.triangle_material)
             if (m >= materials.size())
                 throw InternalError(which + ": triangle material " + std::to_string(m) +
-                                            " has no entry in the material table");
+                                    " has no entry in the material table");
     }
     for (const glm::uvec3& t : mesh.triangles)
         if (t.x >= mesh.positions.size() || t.y >= mesh.positions.size() || t.z >= mesh.positions.size())
