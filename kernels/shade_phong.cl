@@ -40,9 +40,11 @@
  *   PHONGCL_HALF_GBUFFER                               positions and normals stored as half
  *
  * The memory spaces, the lane loads and stores and the argument list come from
- * kernels/lanes.cl, prepended by the host. bench/NOTES.md ("Kernel ablations") records what
- * three removed switches measured: library pow for integer powers (15x slower), no unroll
- * hint on the power loops (1.55x), one light per iteration (1.06x).
+ * kernels/lanes.cl, prepended by the host. bench/NOTES.md ("Each optimization") records
+ * what three removed switches measured: library pow for integer powers (15x slower), no
+ * unroll hint on the power loops (1.55x), one light per iteration (1.06x).
+ *
+ *   PHONGCL_LIGHT_LISTS                                each tile's lights only (light culling)
  */
 
 #define PREFETCH_ITEMS 8u  /* 512 bytes ahead in each plane */

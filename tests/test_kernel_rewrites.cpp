@@ -1,6 +1,7 @@
 // Tests, shading: each rewrite of the equation the host does for the kernels, checked on its
 // own against the form of the equation it replaces, and the kernels' argument contract.
 #include "cl/runtime.h"
+#include "support/test_runtime.h"
 #include "kernels/phongcl_shared.h"
 #include "shading/kernel_plan.h"
 #include "shading/kernel_variants.h"
@@ -119,7 +120,7 @@ TEST_CASE("every variant has one row and a name that reads back", "[rewrites]") 
 }
 
 TEST_CASE("every shading kernel takes the argument list of phongcl_shared.h", "[rewrites][opencl]") {
-    ClRuntime runtime;
+    ClRuntime& runtime = test_runtime();
     std::set<std::string> files;
     for (const KernelVariantRow& row : kernel_variant_table()) {
         if (!files.insert(row.kernel_file).second) continue;

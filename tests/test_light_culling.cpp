@@ -4,6 +4,7 @@
 #include "shading/light_culling.h"
 #include "shading/reference_shader.h"
 #include "shading_test_support.h"
+#include "support/test_runtime.h"
 
 #include <catch2/catch.hpp>
 
@@ -295,7 +296,7 @@ TEST_CASE("with a budget of 0 the culled kernel gives the dense image bit for bi
             options.variant = variant;
             ClShaderOptions plain = dense();
             plain.variant = variant;
-            ClShader culled_shader(default_runtime(), options), dense_shader(default_runtime(), plain);
+            ClShader culled_shader(test_runtime(), options), dense_shader(test_runtime(), plain);
             ShadedImage a, b;
             culled_shader.shade(g, inputs, kEverything, a);
             dense_shader.shade(g, inputs, kEverything, b);
@@ -308,7 +309,7 @@ TEST_CASE("with a budget of 0 the culled kernel gives the dense image bit for bi
     spec.light_count = 40;
     const GBuffer g = random_gbuffer(64, 48, rng, std::uint32_t(spec.shininess.size()));
     const ShadingInputs inputs = random_inputs(spec, rng);
-    ClShader culled_shader(default_runtime(), culled(0.0)), dense_shader(default_runtime(), dense());
+    ClShader culled_shader(test_runtime(), culled(0.0)), dense_shader(test_runtime(), dense());
     ShadedImage a, b;
     culled_shader.shade(g, inputs, kEverything, a);
     dense_shader.shade(g, inputs, kEverything, b);
@@ -325,7 +326,7 @@ TEST_CASE("the culled kernel is within the budget of the double reference on poo
             INFO("budget " << budget << (local_viewer ? ", local viewer" : ""));
             const GBuffer g = floor_gbuffer(96, 64, rng);
             const ShadingInputs inputs = pools_inputs(100, rng, local_viewer);
-            ClShader shader(default_runtime(), culled(budget));
+            ClShader shader(test_runtime(), culled(budget));
             const ImageDifference diff = against_reference(shader, g, inputs, kTolerance);
             REQUIRE(shader.last_culling().culled);
             CHECK(shader.last_culling().largest_dropped_bound <= budget);
@@ -362,7 +363,7 @@ TEST_CASE("thousands of weak lights over one tile, each far under any per-light 
         l.specular = glm::vec3(0.0f);
         inputs.lights.push_back(l);
     }
-    ClShader shader(default_runtime(), culled(kHalfStep));
+    ClShader shader(test_runtime(), culled(kHalfStep));
     ShadedImage reference, image;
     ReferenceShader().shade(g, inputs, kEverything, reference);
     shader.shade(g, inputs, kEverything, image);
@@ -385,7 +386,7 @@ TEST_CASE("lights exactly on a tile's box, and a tile half background, stay with
         inputs.lights[k].position = {g.pos_x[i], g.pos_y[i], g.pos_z[i], 1.0f};
     }
     for (double budget : {0.0, kHalfStep}) {
-        ClShader shader(default_runtime(), culled(budget));
+        ClShader shader(test_runtime(), culled(budget));
         const ImageDifference diff = against_reference(shader, g, inputs, kTolerance);
         REQUIRE(shader.last_culling().culled);
         CHECK(diff.non_finite == 0);
@@ -402,7 +403,7 @@ TEST_CASE("65,536 lights: culled within the budget of the dense kernel, keeping 
     Rng rng(13);
     const GBuffer g = floor_gbuffer(256, 128, rng, 32.0f);
     const ShadingInputs inputs = pools_inputs(65536, rng, false, 32.0f);
-    ClShader culled_shader(default_runtime(), culled(kHalfStep)), dense_shader(default_runtime(), dense());
+    ClShader culled_shader(test_runtime(), culled(kHalfStep)), dense_shader(test_runtime(), dense());
     ShadedImage a, b;
     culled_shader.shade(g, inputs, kEverything, a);
     dense_shader.shade(g, inputs, kEverything, b);
@@ -422,7 +423,7 @@ TEST_CASE("automatic culling stays dense where it cannot pay, and culls where it
         l.position = {0.1f * float(k % 8), 1.0f, 0.1f * float(k / 8), 0.0f};
         suns.lights.push_back(l);
     }
-    ClShader automatic(default_runtime(), culled(kHalfStep, LightCulling::automatic));
+    ClShader automatic(test_runtime(), culled(kHalfStep, LightCulling::automatic));
     ShadedImage image;
     automatic.shade(g, suns, kEverything, image);
     CHECK_FALSE(automatic.last_culling().tried);
@@ -441,7 +442,7 @@ TEST_CASE("automatic culling stays dense where it cannot pay, and culls where it
     // No budget and no spot lights: a point light goes only behind every surface, so not tried.
     ShadingInputs points = pools_inputs(64, rng);
     for (Light& l : points.lights) l.spot_cutoff = 180.0f;
-    ClShader exact(default_runtime(), culled(0.0, LightCulling::automatic));
+    ClShader exact(test_runtime(), culled(0.0, LightCulling::automatic));
     exact.shade(g, points, kEverything, image);
     CHECK_FALSE(exact.last_culling().tried);
 }

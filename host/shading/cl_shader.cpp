@@ -1,9 +1,9 @@
 // Stage 4, shading: running the planned kernel over the G-buffer, zero-copy.
 #include "shading/cl_shader.h"
 
+#include "errors.h"
 #include "kernels/phongcl_shared.h"
-
-#include "geometry/worker_pool.h"
+#include "support/worker_pool.h"
 
 #include <algorithm>
 #include <chrono>
@@ -23,7 +23,7 @@ namespace {
 template <class T>
 cl::Buffer wrap_plane(cl::Context& context, cl_mem_flags access, const AlignedVector<T>& plane) {
     if (reinterpret_cast<std::uintptr_t>(plane.data()) % AlignedAllocator<T>::alignment != 0)
-        throw std::invalid_argument("ClShader: G-buffer and image planes must be 64-byte aligned");
+        throw InternalError("ClShader: G-buffer and image planes must be 64-byte aligned");
     return cl::Buffer(context, access | CL_MEM_USE_HOST_PTR, plane.size() * sizeof(T),
                       const_cast<T*>(plane.data()));
 }

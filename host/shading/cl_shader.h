@@ -29,7 +29,7 @@ struct CullingReport {
 // CL_MEM_USE_HOST_PTR, so on PoCL's CPU device the kernel reads and writes them in place.
 class ClShader : public Shader {
 public:
-    explicit ClShader(ClRuntime& runtime = default_runtime(), ClShaderOptions options = {});
+    explicit ClShader(ClRuntime& runtime, ClShaderOptions options = {});
     ~ClShader() override;
 
     std::string name() const override { return "opencl-" + kernel_variant_name(options_.variant); }

@@ -1,7 +1,7 @@
 // Stage 4, shading: tiled light culling; see light_culling.h for the guarantee.
 #include "shading/light_culling.h"
 
-#include "geometry/worker_pool.h"
+#include "support/worker_pool.h"
 
 #include <algorithm>
 #include <cmath>
