@@ -63,6 +63,7 @@ add_library(phongcl_core STATIC
     # scene
     host/scene/json_fields.cpp
     host/scene/scene_loader.cpp
+    host/scene/camera_matrices.cpp
     host/scene/obj_loader.cpp
     host/input_file.cpp
     host/temp_files.cpp

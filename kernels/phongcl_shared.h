@@ -110,6 +110,8 @@ typedef struct {
     phongcl_float4 ambient_max;   /* rgb: the largest ka of the pixels' materials */
     phongcl_float4 diffuse_max;   /* rgb: kd */
     phongcl_float4 specular_max;  /* rgb: ks; w: the smallest shininess of a material with ks != 0 (Inf if none) */
+    phongcl_float4 mirror_min;    /* xyz of M = 2(N·V)N − V, the view mirrored (R·V = L·M); w: the least M·P */
+    phongcl_float4 mirror_max;    /* xyz */
 } PhongclItemBounds;
 
 enum PhongclBoundsArgument {

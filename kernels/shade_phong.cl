@@ -731,6 +731,25 @@ __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER
     out.normal_max = (float4)(max16(select(-inf, ux, lit)), max16(select(-inf, uy, lit)), max16(select(-inf, uz, lit)),
                               max16(select(-inf, offset, lit)));
 
+    /* M = 2(N.V)N - V as shade_phong forms it (R.V = L.M), and M.P, which bound the
+     * highlight of a far light as N and N.P bound its N.L. */
+#ifdef PHONGCL_LOCAL_VIEWER
+    const int16 at_eye = (fabs(px) <= PHONGCL_AT_EYE) & (fabs(py) <= PHONGCL_AT_EYE) & (fabs(pz) <= PHONGCL_AT_EYE);
+    const float16 inv_p = rsqrt(fmax(fma(px, px, fma(py, py, pz * pz)), FLT_MIN));
+    const float16 vx = select(-px * inv_p, (float16)0.0f, at_eye);
+    const float16 vy = select(-py * inv_p, (float16)0.0f, at_eye);
+    const float16 vz = select(-pz * inv_p, (float16)1.0f, at_eye);
+    const float16 n_dot_v = fma(ux, vx, fma(uy, vy, uz * vz));
+    const float16 mx = fma(2.0f * n_dot_v, ux, -vx), my = fma(2.0f * n_dot_v, uy, -vy), mz = fma(2.0f * n_dot_v, uz, -vz);
+#else
+    const float16 mx = 2.0f * uz * ux, my = 2.0f * uz * uy, mz = fma(2.0f * uz, uz, -1.0f);
+#endif
+    const float16 mirror_offset = fma(mx, px, fma(my, py, mz * pz));
+    out.mirror_min = (float4)(min16(select(inf, mx, lit)), min16(select(inf, my, lit)), min16(select(inf, mz, lit)),
+                              min16(select(inf, mirror_offset, lit)));
+    out.mirror_max = (float4)(max16(select(-inf, mx, lit)), max16(select(-inf, my, lit)), max16(select(-inf, mz, lit)),
+                              0.0f);
+
     /* Neighbouring pixels usually share one material: then one read, else one per lit lane. */
     uint lane_index[PIXELS_PER_ITEM];
     int lane_lit[PIXELS_PER_ITEM];

@@ -39,6 +39,9 @@ TileBounds floor_tile(double x0, double x1, double y, double z0, double z1) {
     t.position_max = {x1, y, z1};
     t.normal_min = t.normal_max = {0.0, 1.0, 0.0};
     t.plane_offset_min = y;  // N·P = y on the whole tile
+    // The infinite viewer's V = +z mirrored about +y: M = -V, M·P = -z.
+    t.mirror_min = t.mirror_max = {0.0, 0.0, -1.0};
+    t.mirror_offset_min = -z1;
     t.diffuse_max = glm::dvec3(1.0);
     return t;
 }
@@ -226,6 +229,10 @@ TEST_CASE("light_bound holds at every sampled point for random lights and tiles"
             one.position_min = one.position_max = points.back();
             one.normal_min = one.normal_max = normals.back();
             one.plane_offset_min = glm::dot(normals.back(), points.back());
+            const glm::dvec3 v = trial % 2 == 1 ? glm::normalize(-points.back()) : glm::dvec3(0, 0, 1);
+            const glm::dvec3 mirror = 2.0 * glm::dot(normals.back(), v) * normals.back() - v;
+            one.mirror_min = one.mirror_max = mirror;
+            one.mirror_offset_min = glm::dot(mirror, points.back());
             one.diffuse_max = one.specular_max = glm::dvec3(1.0);
             one.shininess_min = 8.0;
             t.merge(one);

@@ -75,7 +75,8 @@ void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const
         // OpenImageIO's messages name the file it opened: the user asked for the target.
         for (std::size_t at; (at = why.find(temporary.string())) != std::string::npos;)
             why.replace(at, temporary.string().size(), file);
-        throw std::runtime_error(file + ": cannot write the G-buffer: " + why);
+        // A target that cannot be written is the user's to fix, like the image's (image_io.cpp).
+        throw InputError(file, "", "cannot write the G-buffer: " + why);
     };
     auto out = oiio::ImageOutput::create("openexr");
     if (!out) fail(oiio::geterror());

@@ -20,18 +20,6 @@ glm::mat4 world_from_object(const Transform& transform) {
     return translate * rotate_z * rotate_y * rotate_x * scale;
 }
 
-glm::mat4 view_from_world(const Camera& camera) {
-    return glm::lookAt(camera.eye, camera.target, camera.up);
-}
-
-glm::mat4 clip_from_view(const Camera& camera, float aspect) {
-    if (camera.ortho) {
-        const glm::vec4& b = *camera.ortho;
-        return glm::ortho(b.x, b.y, b.z, b.w, camera.near, camera.far);
-    }
-    return glm::perspective(glm::radians(camera.fovy), aspect, camera.near, camera.far);
-}
-
 glm::mat3 normal_view_from_object(const glm::mat4& view_from_object) {
     return glm::inverseTranspose(glm::mat3(view_from_object));
 }

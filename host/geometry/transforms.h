@@ -5,6 +5,7 @@
 // divide) → NDC (x, y, z in [−1, 1]) → window (pixels, row 0 at the top; depth in [0, 1]).
 #pragma once
 
+#include "scene/camera_matrices.h"  // view_from_world, clip_from_view
 #include "scene/scene.h"
 
 #include <glm/glm.hpp>
@@ -13,13 +14,6 @@ namespace phongcl {
 
 // M = T · Rz · Ry · Rx · S (scene.h's order): scale first, then rotate about x, y, z, then translate.
 glm::mat4 world_from_object(const Transform& transform);
-
-// gluLookAt: the eye at the origin, the target on −z, `up` projected to +y.
-glm::mat4 view_from_world(const Camera& camera);
-
-// gluPerspective(fovy, aspect, near, far), or glOrtho(left, right, bottom, top, near, far) when
-// the camera has ortho bounds. aspect = width / height of the image.
-glm::mat4 clip_from_view(const Camera& camera, float aspect);
 
 // The matrix that carries normals along with `view_from_object`: the inverse transpose of its
 // upper 3×3, so a non-uniform scale tilts normals the way it tilts the surface.

@@ -1,7 +1,7 @@
 // Stage 1, the scene: reads a scene file into a Scene, checking every value against what
 // OpenGL's fixed function allows, so the later stages can trust what they are given.
-#include "geometry/transforms.h"
 #include "input_file.h"
+#include "scene/camera_matrices.h"
 #include "scene/json_fields.h"
 #include "scene/scene.h"
 

@@ -137,7 +137,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     bool culled = false;
     if (try_culling) {
         const auto start = std::chrono::steady_clock::now();
-        const TileGrid grid = make_tile_grid(gbuffer.width, gbuffer.height);
+        const TileGrid grid = make_tile_grid(gbuffer.width, gbuffer.height, options_.tile_size);
         // The bounds kernel lives in the shading program, so it reads the planes as the
         // shading does (half ones included) under the same options.
         AlignedVector<PhongclItemBounds> item_bounds(items);

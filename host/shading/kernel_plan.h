@@ -36,6 +36,7 @@ struct ClShaderOptions {
     // and the image is the dense image bit for bit.
     double error_budget = 0.0;
     LightCulling culling = LightCulling::automatic;
+    unsigned tile_size = PHONGCL_TILE_SIZE;  // culling tiles' side in pixels (bench/NOTES.md measures the choice)
     // Compile only what the scene uses. Off: one generic program with every feature, which
     // exists so benchmarks can measure what specialization buys.
     bool specialize = true;

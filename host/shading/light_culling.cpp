@@ -4,6 +4,7 @@
 #include "support/worker_pool.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -77,18 +78,6 @@ double largest_cos(const Cone& cone, const glm::dvec3& direction) {
     return d * cone.cos + sin_d * cone.sin;
 }
 
-// The unit normals lie in the tile's box of normals; a·n is linear, so its minimum over the
-// box (at a corner) bounds the angle to the axis for every unit normal inside.
-Cone normal_cone(const TileBounds& tile) {
-    const glm::dvec3 middle = 0.5 * (tile.normal_min + tile.normal_max);
-    const double length = glm::length(middle);
-    if (!(length > 1e-6)) return Cone::everything();
-    const glm::dvec3 a = middle / length;
-    double cos_angle = 0.0;
-    for (int i = 0; i < 3; ++i) cos_angle += std::min(a[i] * tile.normal_min[i], a[i] * tile.normal_max[i]);
-    return Cone::around(a, cos_angle);
-}
-
 // Directions from the points of a box (bounded by its sphere) toward a point, or from the
 // point toward the box when `toward_box`; everything when the point is inside the sphere.
 Cone directions_between(const glm::dvec3& center, double radius, const glm::dvec3& point, bool toward_box) {
@@ -144,6 +133,9 @@ void TileBounds::merge(const TileBounds& other) {
     specular_max = glm::max(specular_max, other.specular_max);
     shininess_min = std::min(shininess_min, other.shininess_min);
     plane_offset_min = std::min(plane_offset_min, other.plane_offset_min);
+    mirror_min = glm::min(mirror_min, other.mirror_min);
+    mirror_max = glm::max(mirror_max, other.mirror_max);
+    mirror_offset_min = std::min(mirror_offset_min, other.mirror_offset_min);
 }
 
 std::vector<TileBounds> merge_item_bounds(const std::vector<PhongclItemBounds>& items, const TileGrid& grid) {
@@ -162,97 +154,155 @@ std::vector<TileBounds> merge_item_bounds(const std::vector<PhongclItemBounds>& 
         t.specular_max = to_d(b.specular_max);
         t.shininess_min = b.specular_max.s[3];
         t.plane_offset_min = b.normal_min.s[3];
+        t.mirror_min = to_d(b.mirror_min);
+        t.mirror_max = to_d(b.mirror_max);
+        t.mirror_offset_min = b.mirror_min.s[3];
         tiles[grid.tile_of_item(item)].merge(t);
     }
     return tiles;
 }
 
-glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const TileBounds& tile, const CullingModel& model) {
+namespace {
+
+// Everything about a tile that light_bound needs, worked out once per tile, not per light.
+struct PreparedTile {
+    bool lit = false;
+    glm::dvec3 lo{0.0}, hi{0.0}, center{0.0};
+    double radius = 0.0;
+    double offset_slack = 0.0;  // on N·P and M·P, which the kernel rounds in float
+    Cone normals;               // with slack
+    double normal_chord = 2.0;  // |N − a| for every N of the cone
+    double plane_offset_min = 0.0;
+    Cone mirrors;               // of M, with slack
+    double mirror_chord = 2.0;
+    double mirror_offset_min = 0.0;
+    glm::dvec3 ka{0.0}, kd{0.0}, ks{0.0};
+    unsigned whole_shininess = 0;  // floor of the smallest shininess: x^q ≤ x^floor(q) on [0, 1]
+};
+
+// The cone of unit vectors in a box of them: a·u is linear, so its least value over the box
+// (at a corner) bounds the angle to the axis for every unit vector inside.
+Cone cone_of_box(const glm::dvec3& lo, const glm::dvec3& hi) {
+    const glm::dvec3 middle = 0.5 * (lo + hi);
+    const double length = glm::length(middle);
+    if (!(length > 1e-6)) return Cone::everything();
+    const glm::dvec3 a = middle / length;
+    double cos_angle = 0.0;
+    for (int i = 0; i < 3; ++i) cos_angle += std::min(a[i] * lo[i], a[i] * hi[i]);
+    return Cone::around(a, cos_angle);
+}
+
+double chord_of(const Cone& cone) { return cone.full ? 2.0 : std::sqrt(std::max(0.0, 2.0 - 2.0 * cone.cos)); }
+
+PreparedTile prepare(const TileBounds& t) {
+    PreparedTile p;
+    p.lit = t.lit;
+    if (!t.lit) return p;
+    p.lo = t.position_min;
+    p.hi = t.position_max;
+    p.center = 0.5 * (p.lo + p.hi);
+    p.radius = 0.5 * glm::length(p.hi - p.lo);
+    p.offset_slack = 1e-5 * std::max(glm::length(glm::abs(p.lo)), glm::length(glm::abs(p.hi)));
+    p.normals = with_slack(cone_of_box(t.normal_min, t.normal_max));
+    p.normal_chord = chord_of(p.normals);
+    p.plane_offset_min = t.plane_offset_min;
+    p.mirrors = with_slack(cone_of_box(t.mirror_min, t.mirror_max));
+    p.mirror_chord = chord_of(p.mirrors);
+    p.mirror_offset_min = t.mirror_offset_min;
+    p.ka = t.ambient_max;
+    p.kd = t.diffuse_max;
+    p.ks = t.specular_max;
+    p.whole_shininess = unsigned(std::clamp(std::floor(t.shininess_min), 0.0, 1024.0));
+    return p;
+}
+
+// x^e for x in [0, 1] and a whole e, by squaring.
+double whole_power(double x, unsigned e) {
+    double result = 1.0;
+    for (; e != 0; e >>= 1, x *= x)
+        if (e & 1u) result *= x;
+    return result;
+}
+
+// max over the tile's pixels of U·(p_L − P)/|p_L − P| for the per-pixel unit vectors U (N or
+// M) of a cone with the given least U·P: U·(p_L − P) ≤ a·p_L + |U − a| |p_L| − min U·P, over
+// the nearest distance. Far from the tile (or for a tilted floor, which a box cannot tell)
+// this is the light's height over the pixels' planes divided by its distance.
+double largest_cos_by_offset(const Cone& cone, double chord, double offset_min, const PreparedTile& tile,
+                             const glm::dvec3& light_position, double light_distance, double d_min) {
+    if (cone.full || !(d_min > 0.0)) return 1.0;
+    const double along = glm::dot(cone.axis, light_position) + chord * light_distance - offset_min + tile.offset_slack;
+    return std::clamp(along / d_min, 0.0, 1.0);
+}
+
+// Below this distance, in tile radii, the cones of L from the tile are wide enough that the
+// offset bounds are weak, and both are worked out (each is an upper bound: the least wins).
+constexpr double kNearRadii = 4.0;
+
+glm::dvec3 bound_on(const PhongclLight& light, LightLoop kind, const PreparedTile& tile, const CullingModel& model) {
     if (!tile.lit) return glm::dvec3(0.0);
-    const glm::dvec3 center = 0.5 * (tile.position_min + tile.position_max);
-    const double radius = 0.5 * glm::length(tile.position_max - tile.position_min);
     const glm::dvec3 light_position = to_d(light.position);
 
-    // att·spot, and the directions L from the tile's points toward the light.
-    double weight = 1.0;
-    Cone to_light;
+    double weight = 1.0;  // att·spot
+    double n_dot_l = 1.0, highlight_base = 1.0;
     bool ambient_in_loop = false;
     if (kind == LightLoop::directional) {
-        to_light = Cone::around(light_position, 1.0);  // one direction; the host folded att·spot into the colours
+        // One direction; the host folded any spot factor into the colours.
+        n_dot_l = largest_cos(tile.normals, light_position);
+        highlight_base = largest_cos(tile.mirrors, light_position);
     } else {
         ambient_in_loop = kind == LightLoop::spot || model.point_ambient_in_loop;
-        const double d = distance_to_box(light_position, tile.position_min, tile.position_max);
+        const double d_min = distance_to_box(light_position, tile.lo, tile.hi);
         const double kc = light.attenuation.s[0], kl = light.attenuation.s[1], kq = light.attenuation.s[2];
-        const double denominator = kc + kl * d + kq * d * d;
+        const double denominator = kc + kl * d_min + kq * d_min * d_min;
         weight = denominator > 0.0 ? std::min(1.0 / denominator, double(PHONGCL_ATTENUATION_MAX))
                                    : double(PHONGCL_ATTENUATION_MAX);
-        to_light = directions_between(center, radius, light_position, false);
-        if (kind == LightLoop::spot) {
-            // −L·S over the directions from the light to the box; zero outside the cone.
-            const Cone from_light = with_slack(directions_between(center, radius, light_position, true));
-            // The kernel's float −L·S is off by a few 1e-8 however small the angle, where the
-            // angular slack moves a cosine near 1 by almost nothing: hence also 1e-6 on c.
-            const double c = std::min(1.0, largest_cos(from_light, to_d(light.spot)) + 1e-6);
-            if (c < light.spot.s[3]) return glm::dvec3(0.0);
-            const double exponent = light.attenuation.s[3];
-            weight *= exponent == 0.0 ? 1.0 : std::pow(std::max(c, 0.0), exponent);
+        const double light_distance = glm::length(light_position);
+        n_dot_l = largest_cos_by_offset(tile.normals, tile.normal_chord, tile.plane_offset_min, tile, light_position,
+                                        light_distance, d_min);
+        highlight_base = largest_cos_by_offset(tile.mirrors, tile.mirror_chord, tile.mirror_offset_min, tile,
+                                               light_position, light_distance, d_min);
+        const bool near = d_min < kNearRadii * tile.radius;
+        if (kind == LightLoop::spot || near) {
+            const Cone to_light = directions_between(tile.center, tile.radius, light_position, false);
+            if (kind == LightLoop::spot) {
+                // −L·S over the directions from the light to the box; zero outside the cone.
+                // The kernel's float −L·S is off by a few 1e-8 however small the angle, where
+                // the angular slack moves a cosine near 1 by almost nothing: hence 1e-6 on c.
+                const Cone from_light = with_slack(directions_between(tile.center, tile.radius, light_position, true));
+                const double c = std::min(1.0, largest_cos(from_light, to_d(light.spot)) + 1e-6);
+                if (c < light.spot.s[3]) return glm::dvec3(0.0);
+                const double exponent = light.attenuation.s[3];
+                const double x = std::max(c, 0.0);
+                weight *= exponent == 0.0 ? 1.0
+                          : exponent == std::floor(exponent) ? whole_power(x, unsigned(std::min(exponent, 1024.0)))
+                                                               : std::pow(x, exponent);
+            }
+            if (near) {
+                const glm::dvec3 axis = to_light.full ? glm::dvec3(0.0, 0.0, 1.0) : to_light.axis;
+                n_dot_l = std::min(n_dot_l, largest_cos(widened(tile.normals, to_light), axis));
+                highlight_base = std::min(highlight_base, largest_cos(widened(tile.mirrors, to_light), axis));
+            }
         }
     }
 
-    const Cone normals = normal_cone(tile);
-    // max N·L: the normal cone widened by the spread of L ...
-    double n_dot_l = largest_cos(with_slack(widened(normals, to_light)),
-                                 to_light.full ? glm::dvec3(0.0, 0.0, 1.0) : to_light.axis);
-    // ... or, for a positional light, N·(p_L − s) / |p_L − s| bounded above and below apart:
-    // over a floor the light's height over the nearest point's distance, h/d, where the cone
-    // of L from a tile as wide as the distance says nearly 1 (so with att ~ 1/d² the bound
-    // falls as 1/d³, and far lights' tails along a tile's edges stay summable).
-    if (kind != LightLoop::directional && !normals.full && n_dot_l > 0.0) {
-        const Cone n = with_slack(normals);
-        const double d_min = distance_to_box(light_position, tile.position_min, tile.position_max);
-        if (!n.full && d_min > 0.0) {
-            double height = glm::dot(n.axis, light_position);  // max over the box of a·(p_L − s)
-            for (int i = 0; i < 3; ++i)
-                height -= std::min(n.axis[i] * tile.position_min[i], n.axis[i] * tile.position_max[i]);
-            const glm::dvec3 far_corner = glm::max(glm::abs(light_position - tile.position_min),
-                                                   glm::abs(light_position - tile.position_max));
-            // n = cos φ a + sin φ e with φ ≤ θn: n·w ≤ max(a·w, cos θn a·w) + sin θn |w|.
-            double along = (height >= 0.0 ? height : n.cos * height) + n.sin * glm::length(far_corner);
-            // The box is blind to a tilted plane; the pixels' own N·P are not:
-            // N·(p_L − P) ≤ a·p_L + |N − a| |p_L| − min N·P, with |N − a| ≤ 2 sin(θn/2). The
-            // float N·P is off by a few ulps of |P|, hence the slack on it.
-            const double extent = std::max(glm::length(glm::abs(tile.position_min)), glm::length(glm::abs(tile.position_max)));
-            const double chord = std::sqrt(std::max(0.0, 2.0 - 2.0 * n.cos));
-            along = std::min(along, glm::dot(n.axis, light_position) + chord * glm::length(light_position) -
-                                        tile.plane_offset_min + 1e-5 * extent);
-            n_dot_l = std::min(n_dot_l, std::max(along, 0.0) / d_min);
-        }
-    }
-    glm::dvec3 bound = ambient_in_loop ? to_d(light.ambient) * tile.ambient_max : glm::dvec3(0.0);
+    glm::dvec3 bound = ambient_in_loop ? to_d(light.ambient) * tile.ka : glm::dvec3(0.0);
     if (n_dot_l > 0.0) {
-        double highlight = 1.0;  // Blinn: N·H is bounded by 1 only
+        double highlight = 1.0;  // Blinn's N·H is bounded by 1 only
         if (!model.blinn) {
-            // R·V = L·M with M = 2(N·V)N − V: V mirrored about N. Turning N by δ turns M by
-            // 2δ and turning V by ε turns M by ε, so M stays within θv + 2θn of the mirror of
-            // the view axis about the normal axis.
-            Cone view = Cone::around({0.0, 0.0, 1.0}, 1.0);
-            if (model.local_viewer) view = directions_between(center, radius, glm::dvec3(0.0), false);
-            Cone mirrored = Cone::everything();
-            if (!normals.full && !view.full) {
-                const glm::dvec3 a = normals.axis, v = view.axis;
-                mirrored = Cone::around(2.0 * glm::dot(a, v) * a - v, 1.0);
-                mirrored = widened(widened(widened(mirrored, view), normals), normals);
-            }
-            const double base = largest_cos(with_slack(widened(mirrored, to_light)),
-                                            to_light.full ? glm::dvec3(0.0, 0.0, 1.0) : to_light.axis);
-            const double q = tile.shininess_min;
-            // x^q falls as q grows on [0, 1], so the smallest shininess bounds every material.
-            highlight = q == 0.0 ? 1.0 : std::pow(std::clamp(base, 0.0, 1.0), q);
+            // x^q falls as q grows on [0, 1]: the smallest shininess bounds every material.
+            highlight = whole_power(std::clamp(highlight_base, 0.0, 1.0), tile.whole_shininess);
             if (model.power != PowerApproximation::exact) highlight = std::min(1.0, highlight + model.power_error);
         }
-        bound += to_d(light.diffuse) * tile.diffuse_max * n_dot_l + to_d(light.specular) * tile.specular_max * highlight;
+        bound += to_d(light.diffuse) * tile.kd * n_dot_l + to_d(light.specular) * tile.ks * highlight;
     }
     return bound * weight * kBoundScale;
+}
+
+}  // namespace
+
+glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const TileBounds& tile, const CullingModel& model) {
+    return bound_on(light, kind, prepare(tile), model);
 }
 
 LightLoop LightArray::kind_of(std::size_t index) const {
@@ -269,20 +319,51 @@ struct Bounded {
     double key;  // the largest channel: lights are dropped in increasing order of it
 };
 
-// Drops from `entries` the prefix of smallest bounds whose sum, added to `spent`, stays within
-// `budget` in every channel; returns what remains, and adds the dropped sum to `spent`.
-std::vector<Bounded> drop_within_budget(std::vector<Bounded> entries, glm::dvec3& spent, double budget) {
-    if (budget <= 0.0) return entries;
-    std::sort(entries.begin(), entries.end(), [](const Bounded& a, const Bounded& b) { return a.key < b.key; });
-    std::size_t dropped = 0;
-    for (; dropped < entries.size(); ++dropped) {
-        const glm::dvec3 next = spent + entries[dropped].bound;
-        if (next.x > budget || next.y > budget || next.z > budget) break;
-        spent = next;
+// Drops from `entries` (in index order) the lights of smallest bound while their sum, added to
+// `spent`, stays within `budget` in every channel, and adds the dropped sum to `spent`; the
+// rest stay in index order. The same lights as sorting by bound and dropping a prefix, in
+// linear time: bounds are bucketed by powers of two below the budget, whole buckets go from
+// the smallest up, and only the bucket where the budget runs out is sorted.
+void drop_within_budget(std::vector<Bounded>& entries, glm::dvec3& spent, double budget) {
+    if (budget <= 0.0 || entries.empty()) return;
+    constexpr int kBuckets = 64;
+    // Scratch kept per thread: this runs once per tile, thousands of times a frame.
+    thread_local std::vector<int> bucket;
+    thread_local std::vector<char> dropped;
+    bucket.assign(entries.size(), -1);  // -1: larger than the budget, never dropped
+    std::array<glm::dvec3, kBuckets> sums{};
+    std::array<std::size_t, kBuckets> counts{};
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+        if (entries[k].key > budget) continue;
+        const int halvings = std::min(kBuckets - 1, int(std::floor(std::log2(budget / entries[k].key))));
+        bucket[k] = halvings;
+        sums[std::size_t(halvings)] += entries[k].bound;
+        ++counts[std::size_t(halvings)];
     }
-    entries.erase(entries.begin(), entries.begin() + std::ptrdiff_t(dropped));
-    std::sort(entries.begin(), entries.end(), [](const Bounded& a, const Bounded& b) { return a.index < b.index; });
-    return entries;
+    auto fits = [&](const glm::dvec3& next) { return next.x <= budget && next.y <= budget && next.z <= budget; };
+    dropped.assign(entries.size(), 0);
+    int whole = kBuckets;  // buckets [whole, kBuckets) are dropped entirely
+    while (whole > 0 && fits(spent + sums[std::size_t(whole - 1)])) {
+        --whole;
+        spent += sums[std::size_t(whole)];
+    }
+    for (std::size_t k = 0; k < entries.size(); ++k) dropped[k] = bucket[k] >= whole;
+    if (whole > 0 && counts[std::size_t(whole - 1)] > 0) {
+        std::vector<std::size_t> boundary;
+        for (std::size_t k = 0; k < entries.size(); ++k)
+            if (bucket[k] == whole - 1) boundary.push_back(k);
+        std::sort(boundary.begin(), boundary.end(),
+                  [&](std::size_t x, std::size_t y) { return entries[x].key < entries[y].key; });
+        for (std::size_t k : boundary) {
+            if (!fits(spent + entries[k].bound)) break;
+            spent += entries[k].bound;
+            dropped[k] = 1;
+        }
+    }
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < entries.size(); ++k)
+        if (!dropped[k]) entries[kept++] = entries[k];
+    entries.resize(kept);
 }
 
 }  // namespace
@@ -312,17 +393,19 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     auto cull_coarse_tile = [&](std::size_t coarse, int) {
         unsigned x0, y0, x1, y1;
         region_of(coarse, x0, y0, x1, y1);
-        TileBounds region;
+        TileBounds merged;
         for (unsigned y = y0; y < y1; ++y)
-            for (unsigned x = x0; x < x1; ++x) region.merge(tiles[std::size_t(y) * grid.tiles_x + x]);
+            for (unsigned x = x0; x < x1; ++x) merged.merge(tiles[std::size_t(y) * grid.tiles_x + x]);
+        const PreparedTile region = prepare(merged);
         if (!region.lit) return;
         coarse_lit[coarse] = 1;
         std::vector<Bounded> entries;
         for (std::size_t i = 0; i < light_count; ++i) {
-            const glm::dvec3 b = light_bound(all[i], lights.kind_of(i), region, model);
+            const glm::dvec3 b = bound_on(all[i], lights.kind_of(i), region, model);
             if (!all_zero(b)) entries.push_back({cl_uint(i), b, largest_channel(b)});
         }
-        survivors[coarse] = drop_within_budget(std::move(entries), coarse_spent[coarse], 0.5 * error_budget);
+        drop_within_budget(entries, coarse_spent[coarse], 0.5 * error_budget);
+        survivors[coarse] = std::move(entries);
     };
     auto run = [&](std::size_t count, const std::function<void(std::size_t, int)>& work) {
         if (pool)
@@ -333,6 +416,8 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     run(coarse_count, cull_coarse_tile);
 
     // Pass 2: each fine tile bounds only what its coarse tile kept, with the rest of the budget.
+    std::vector<PreparedTile> prepared(grid.tile_count());
+    for (std::size_t t = 0; t < grid.tile_count(); ++t) prepared[t] = prepare(tiles[t]);
     std::vector<std::vector<cl_uint>> kept(grid.tile_count());
     std::vector<double> dropped_sum(grid.tile_count(), 0.0);
     auto cull_fine_tile = [&](std::size_t t) {
@@ -341,11 +426,11 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
         std::vector<Bounded> entries;
         entries.reserve(survivors[coarse].size());
         for (const Bounded& s : survivors[coarse]) {
-            const glm::dvec3 b = light_bound(all[s.index], lights.kind_of(s.index), tiles[t], model);
+            const glm::dvec3 b = bound_on(all[s.index], lights.kind_of(s.index), prepared[t], model);
             if (!all_zero(b)) entries.push_back({s.index, b, largest_channel(b)});
         }
         glm::dvec3 spent = coarse_spent[coarse];
-        entries = drop_within_budget(std::move(entries), spent, error_budget);
+        drop_within_budget(entries, spent, error_budget);
         dropped_sum[t] = largest_channel(spent);
         kept[t].clear();
         kept[t].reserve(entries.size());

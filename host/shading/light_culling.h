@@ -54,6 +54,8 @@ struct TileBounds {
     glm::dvec3 position_min{0.0}, position_max{0.0};
     glm::dvec3 normal_min{0.0}, normal_max{0.0};  // of the unit normals
     double plane_offset_min = 0.0;                // the least N·P over the pixels (N unit, P position)
+    glm::dvec3 mirror_min{0.0}, mirror_max{0.0};  // of M = 2(N·V)N − V, the view mirrored about N
+    double mirror_offset_min = 0.0;               // the least M·P
     glm::dvec3 ambient_max{0.0}, diffuse_max{0.0}, specular_max{0.0};
     double shininess_min = 0.0;
 
