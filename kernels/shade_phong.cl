@@ -751,16 +751,21 @@ __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER
                               0.0f);
 
     /* Neighbouring pixels usually share one material: then one read, else one per lit lane. */
+    const uint16 lit_index = select((uint16)0xFFFFFFFFu, min(index, material_count - 1u), lit);
+    const uint8 m8 = min(lit_index.lo, lit_index.hi);
+    const uint4 m4 = min(m8.lo, m8.hi);
+    const uint2 m2 = min(m4.lo, m4.hi);
+    const uint lowest = min(m2.x, m2.y);
+    const int uniform = all((lit_index == lowest) | (lit == 0));
     uint lane_index[PIXELS_PER_ITEM];
-    int lane_lit[PIXELS_PER_ITEM];
-    vstore16(min(index, material_count - 1u), 0, lane_index);
-    vstore16(lit, 0, lane_lit);
+    vstore16(lit_index, 0, lane_index);
     float4 ka = (float4)(0.0f), kd = (float4)(0.0f), ks = (float4)(0.0f, 0.0f, 0.0f, INFINITY);
     uint previous = 0xFFFFFFFFu;
-    for (uint k = 0; k < PIXELS_PER_ITEM; ++k) {
-        if (!lane_lit[k] || lane_index[k] == previous) continue;
-        previous = lane_index[k];
-        MATERIAL_SPACE const PhongclMaterial* m = materials + previous;
+    for (uint k = 0; k < (uniform ? 1u : PIXELS_PER_ITEM); ++k) {
+        const uint material = uniform ? lowest : lane_index[k];
+        if (material == 0xFFFFFFFFu || material == previous) continue;
+        previous = material;
+        MATERIAL_SPACE const PhongclMaterial* m = materials + material;
         ka = fmax(ka, m->ambient);
         kd = fmax(kd, m->diffuse);
         /* Only a material with a highlight bounds the shininess: a matte one's q = 0 would

@@ -443,9 +443,10 @@ TEST_CASE("automatic culling stays dense where it cannot pay, and culls where it
     automatic.shade(g, everywhere, kEverything, image);
     CHECK(automatic.last_culling().tried);
     CHECK_FALSE(automatic.last_culling().culled);
-    // Pools: culled.
-    automatic.shade(g, pools_inputs(64, rng), kEverything, image);
+    // Pools of light over a floor four times as wide, 128 tiles: culled.
+    automatic.shade(floor_gbuffer(256, 128, rng, 4.0f), pools_inputs(256, rng, false, 4.0f), kEverything, image);
     CHECK(automatic.last_culling().culled);
+    CHECK(automatic.last_culling().mean_kept_fraction < 0.5);
     // No budget and no spot lights: a point light goes only behind every surface, so not tried.
     ShadingInputs points = pools_inputs(64, rng);
     for (Light& l : points.lights) l.spot_cutoff = 180.0f;

@@ -54,13 +54,26 @@ void set_shading_arguments(cl::Kernel& kernel, std::vector<cl::Buffer>& gbuffer_
 // budget, or spot cones (at E = 0 a point light is dropped only behind every surface).
 constexpr cl_uint kMinCulledLights = 16;
 // The tiles keep more than this share of the lights: the dense kernel, with no list reads.
-constexpr double kDenseAboveKeptFraction = 0.9;
+// Binning costs about what a few lights' shading does plus a bound per kept light and tile,
+// so keeping half the lights or more does not pay.
+constexpr double kDenseAboveKeptFraction = 0.5;
+
+// With E = 0 only spot cones cut, and the bounds cost about what a few lights do: worth it
+// when the cones are narrow, covering on average at most this share of all directions
+// ((1 − cos cutoff)/2: a quarter at 60 degrees).
+constexpr double kMostCoveredByExactCones = 0.25;
 
 bool should_cull(const KernelPlan& plan, const ClShaderOptions& options) {
     if (!plan.specializable || options.culling == LightCulling::off) return false;
     if (options.culling == LightCulling::always) return true;
     const cl_uint positional = plan.point_count + plan.spot_count;
-    return positional >= kMinCulledLights && (options.error_budget > 0.0 || plan.spot_count >= kMinCulledLights);
+    if (positional < kMinCulledLights) return false;
+    if (options.error_budget > 0.0) return true;
+    if (plan.spot_count < kMinCulledLights) return false;
+    double covered = 0.0;
+    for (cl_uint k = plan.directional_count + plan.point_count; k < plan.lights.size(); ++k)
+        covered += (1.0 - std::max(-1.0, double(plan.lights[k].spot.s[3]))) / 2.0;
+    return covered / double(plan.spot_count) <= kMostCoveredByExactCones;
 }
 
 template <class T>
@@ -140,8 +153,10 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         const TileGrid grid = make_tile_grid(gbuffer.width, gbuffer.height, options_.tile_size);
         // The bounds kernel lives in the shading program, so it reads the planes as the
         // shading does (half ones included) under the same options.
-        AlignedVector<PhongclItemBounds> item_bounds(items);
-        cl::Buffer bounds_buffer = wrap_output(context, item_bounds);
+        // Kept between frames: 144 bytes a work-item, and fresh pages cost a tenth of the
+        // bounds kernel.
+        if (item_records_.size() < items) item_records_.resize(items);
+        cl::Buffer bounds_buffer = wrap_output(context, item_records_);
         cl::Kernel bounds(runtime_.program(plan.file, list_options), "bound_work_items");
         for (cl_uint k = 0; k < 7; ++k) bounds.setArg(PHONGCL_BOUNDS_ARG_POS_X + k, inputs_wrapped[k]);
         bounds.setArg(PHONGCL_BOUNDS_ARG_MATERIALS, materials);
@@ -151,8 +166,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         void* mapped = queue.enqueueMapBuffer(bounds_buffer, CL_TRUE, CL_MAP_READ, 0, items * sizeof(PhongclItemBounds));
         queue.enqueueUnmapMemObject(bounds_buffer, mapped);
         queue.finish();
-        const std::vector<TileBounds> tiles =
-            merge_item_bounds(std::vector<PhongclItemBounds>(item_bounds.begin(), item_bounds.end()), grid);
+        const std::vector<TileBounds> tiles = merge_item_bounds(item_records_.data(), items, grid);
 
         CullingModel model;
         model.local_viewer = inputs.light_model.local_viewer;

@@ -56,6 +56,7 @@ private:
     double last_kernel_seconds_ = 0.0;
     double last_packing_seconds_ = 0.0;
     CullingReport last_culling_;
+    AlignedVector<PhongclItemBounds> item_records_;  // bound_work_items's records, reused between frames
     std::unique_ptr<HalfGBufferPacker> packer_;  // made on the first half_gbuffer shade()
     std::unique_ptr<WorkerPool> culling_pool_;   // made on the first culled shade()
 };

@@ -138,12 +138,48 @@ void TileBounds::merge(const TileBounds& other) {
     mirror_offset_min = std::min(mirror_offset_min, other.mirror_offset_min);
 }
 
-std::vector<TileBounds> merge_item_bounds(const std::vector<PhongclItemBounds>& items, const TileGrid& grid) {
-    std::vector<TileBounds> tiles(grid.tile_count());
-    for (std::size_t item = 0; item < items.size() && item < grid.items; ++item) {
+namespace {
+
+void keep_min(phongcl_float4& a, const phongcl_float4& b) {
+    for (int i = 0; i < 4; ++i) a.s[i] = std::min(a.s[i], b.s[i]);
+}
+void keep_max(phongcl_float4& a, const phongcl_float4& b) {
+    for (int i = 0; i < 4; ++i) a.s[i] = std::max(a.s[i], b.s[i]);
+}
+
+}  // namespace
+
+std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::size_t count, const TileGrid& grid) {
+    // Merged in float as the kernel wrote them (exact: min and max round nothing), then
+    // widened to double once per tile.
+    std::vector<PhongclItemBounds> merged(grid.tile_count());
+    std::vector<char> lit(grid.tile_count(), 0);
+    for (std::size_t item = 0; item < count && item < grid.items; ++item) {
         const PhongclItemBounds& b = items[item];
         if (b.position_min.s[3] == 0.0f) continue;  // nothing lit
-        TileBounds t;
+        const std::size_t tile = grid.tile_of_item(item);
+        PhongclItemBounds& m = merged[tile];
+        if (!lit[tile]) {
+            m = b;
+            lit[tile] = 1;
+            continue;
+        }
+        keep_min(m.position_min, b.position_min);
+        keep_max(m.position_max, b.position_max);
+        keep_min(m.normal_min, b.normal_min);
+        keep_max(m.normal_max, b.normal_max);
+        keep_max(m.ambient_max, b.ambient_max);
+        keep_max(m.diffuse_max, b.diffuse_max);
+        m.specular_max.s[3] = std::min(m.specular_max.s[3], b.specular_max.s[3]);  // the least shininess
+        for (int i = 0; i < 3; ++i) m.specular_max.s[i] = std::max(m.specular_max.s[i], b.specular_max.s[i]);
+        keep_min(m.mirror_min, b.mirror_min);
+        keep_max(m.mirror_max, b.mirror_max);
+    }
+    std::vector<TileBounds> tiles(grid.tile_count());
+    for (std::size_t tile = 0; tile < grid.tile_count(); ++tile) {
+        if (!lit[tile]) continue;
+        const PhongclItemBounds& b = merged[tile];
+        TileBounds& t = tiles[tile];
         t.lit = true;
         t.position_min = to_d(b.position_min);
         t.position_max = to_d(b.position_max);
@@ -157,7 +193,6 @@ std::vector<TileBounds> merge_item_bounds(const std::vector<PhongclItemBounds>& 
         t.mirror_min = to_d(b.mirror_min);
         t.mirror_max = to_d(b.mirror_max);
         t.mirror_offset_min = b.mirror_min.s[3];
-        tiles[grid.tile_of_item(item)].merge(t);
     }
     return tiles;
 }
@@ -448,10 +483,21 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     };
 
     TileLightLists out;
-    // Whether it pays is judged on a sample of one lit tile in 16 before the rest is done.
+    // Whether it pays is judged before the fine tiles are done: on the coarse tiles (which keep
+    // at least what their fine tiles do), then on a sample of one lit fine tile in 64.
     if (give_up_fraction < 1.0 && light_count > 0 && !lit_tiles.empty()) {
         std::vector<std::size_t> sample;
-        for (std::size_t k = 0; k < lit_tiles.size(); k += 16) sample.push_back(lit_tiles[k]);
+        std::size_t coarse_kept = 0, lit_coarse = 0;
+        for (std::size_t c = 0; c < coarse_count; ++c)
+            if (coarse_lit[c]) {
+                coarse_kept += survivors[c].size();
+                ++lit_coarse;
+            }
+        if (double(coarse_kept) > 0.97 * double(lit_coarse * light_count)) {
+            out.gave_up = true;
+            return out;
+        }
+        for (std::size_t k = 0; k < lit_tiles.size(); k += 64) sample.push_back(lit_tiles[k]);
         cull_fine_tiles(sample);
         std::size_t sampled_kept = 0;
         for (std::size_t t : sample) sampled_kept += kept[t].size();

@@ -3,8 +3,9 @@
 // OpenGL's attenuation never reaches zero, so dropping a light is always an approximation.
 // Here the error of the whole pixel is bounded, not that of one light:
 //  1. the kernel bound_work_items records, per work-item of 16 pixels, the box of its lit
-//     pixels' eye-space positions, the box of their unit normals, and their materials'
-//     largest coefficients; the host merges them into tiles (TileBounds);
+//     pixels' eye-space positions, the box of their unit normals and of their mirrored view
+//     directions, their tangent planes' offsets, and their materials' largest coefficients;
+//     the host merges them into tiles (TileBounds);
 //  2. light_bound() gives, per RGB channel, an upper bound of what one light can add to any
 //     lit pixel of a tile: attenuation at the box's nearest point, N·L over the normal cone
 //     and the directions from the box to the light (so a light above a floor far away falls
@@ -63,7 +64,7 @@ struct TileBounds {
 };
 
 // The tiles' bounds from bound_work_items's records, one per work-item.
-std::vector<TileBounds> merge_item_bounds(const std::vector<PhongclItemBounds>& items, const TileGrid& grid);
+std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::size_t count, const TileGrid& grid);
 
 // How the equation is evaluated, as far as the bounds need to know.
 struct CullingModel {
