@@ -120,3 +120,13 @@ INLINE void store_rgba8(__global uint* plane, uint base, uint count, float16 r, 
     __global float* unclamped_r, __global float* unclamped_g, __global float* unclamped_b,                \
     __global uint* out_rgba8,                                                                             \
     __global const uint4* tile_ranges, __global const uint* tile_lights
+
+/* The launch's scalars (PhongclShadingParameters) under the names the kernels use. */
+#define SHADING_KERNEL_SCALARS                                                                            \
+    const uint pixel_count = parameters.sizes.x, material_count = parameters.sizes.y;                     \
+    const uint directional_count = parameters.light_counts.x, point_count = parameters.light_counts.y,    \
+               spot_count = parameters.light_counts.z;                                                    \
+    const float4 global_ambient = parameters.global_ambient, folded_ambient = parameters.folded_ambient;  \
+    const float4 background = parameters.background;                                                      \
+    const float4 depth_cue = parameters.depth_cue, depth_cue_color = parameters.depth_cue_color;          \
+    const float far_distance = parameters.distances.x;

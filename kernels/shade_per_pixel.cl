@@ -11,13 +11,7 @@
  */
 
 __kernel void shade_per_pixel(SHADING_KERNEL_PARAMETERS) {
-    const uint pixel_count = parameters.sizes.x, material_count = parameters.sizes.y;
-    const uint directional_count = parameters.light_counts.x, point_count = parameters.light_counts.y,
-               spot_count = parameters.light_counts.z;
-    const float4 global_ambient = parameters.global_ambient, folded_ambient = parameters.folded_ambient;
-    const float4 background = parameters.background;
-    const float4 depth_cue = parameters.depth_cue, depth_cue_color = parameters.depth_cue_color;
-    const float far_distance = parameters.distances.x;
+    SHADING_KERNEL_SCALARS
     const uint i = get_global_id(0);
     if (i >= pixel_count) return;
     const uint index = material_index[i];

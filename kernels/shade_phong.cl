@@ -482,13 +482,7 @@ INLINE uint tile_of(uint base, uint4 tiles) {
 }
 
 __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
-    const uint pixel_count = parameters.sizes.x, material_count = parameters.sizes.y;
-    const uint directional_count = parameters.light_counts.x, point_count = parameters.light_counts.y,
-               spot_count = parameters.light_counts.z;
-    const float4 global_ambient = parameters.global_ambient, folded_ambient = parameters.folded_ambient;
-    const float4 background = parameters.background;
-    const float4 depth_cue = parameters.depth_cue, depth_cue_color = parameters.depth_cue_color;
-    const float far_distance = parameters.distances.x;
+    SHADING_KERNEL_SCALARS
     const uint base = (uint)get_global_id(0) * PIXELS_PER_ITEM;
     if (base >= pixel_count) return;
     const uint count = min((uint)PIXELS_PER_ITEM, pixel_count - base);
