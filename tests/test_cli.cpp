@@ -52,3 +52,23 @@ TEST_CASE("parse_command_line fills the options a render asks for", "[cli]") {
     CHECK(o.kernel == "power-table");
     CHECK(o.hdr);
 }
+
+TEST_CASE("The error budget option is parsed, bounded to [0, 1], and refused where no kernel lights pixels", "[cli][culling]") {
+    const auto o = phongcl::parse_command_line({"render", "s.json", "-o", "out.png", "--error-budget", "0.00196"});
+    CHECK(o.error_budget == Approx(0.00196));
+    CHECK(phongcl::parse_command_line({"shade", "g.exr", "--scene", "s.json", "-o", "o.png", "--error-budget", "0"})
+              .error_budget == 0.0);
+    CHECK(phongcl::parse_command_line({"render", "s.json", "-o", "out.png"}).error_budget == 0.0);
+    const std::string render = "render " PHONGCL_SCENE_DIR "/default.json -o unused.png --error-budget ";
+    for (const char* bad : {"-0.1", "2", "nan", "inf", "half"}) {
+        INFO(bad);
+        const auto result = run_cli(render + bad);
+        CHECK(result.exit_code == 2);
+        CHECK(result.output.find("--error-budget") != std::string::npos);
+    }
+    const auto gouraud = run_cli(render + "0.01 --method gouraud");
+    CHECK(gouraud.exit_code == 2);
+    CHECK(gouraud.output.find("--method phong only") != std::string::npos);
+    CHECK(run_cli("render --help").output.find("--error-budget E") != std::string::npos);
+    CHECK(run_cli("shade --help").output.find("--error-budget E") != std::string::npos);
+}
