@@ -38,13 +38,16 @@
  *                                                      an approximate highlight power instead
  *                                                      (see "Approximate powers" below)
  *   PHONGCL_HALF_GBUFFER                               positions and normals stored as half
+ *   PHONGCL_LIGHT_LISTS                                each tile's lights only (light culling,
+ *                                                      host/shading/light_culling.h), in the
+ *                                                      dense order, so skipping a light that
+ *                                                      adds exactly 0 changes no bit
  *
  * The memory spaces, the lane loads and stores and the argument list come from
  * kernels/lanes.cl, prepended by the host. bench/NOTES.md ("Each optimization") records
  * what three removed switches measured: library pow for integer powers (15x slower), no
- * unroll hint on the power loops (1.55x), one light per iteration (1.06x).
- *
- *   PHONGCL_LIGHT_LISTS                                each tile's lights only (light culling)
+ * unroll hint on the power loops (1.55x), one light per iteration (1.06x). The same file
+ * holds light culling's bounds kernel, bound_work_items, at its end.
  */
 
 #define PREFETCH_ITEMS 8u  /* 512 bytes ahead in each plane */
