@@ -168,7 +168,7 @@ if(PHONGCL_BUILD_TESTS)
         PHONGCL_HOST_DIR="${CMAKE_SOURCE_DIR}/host"
         PHONGCL_CLI="$<TARGET_FILE:phongcl>")
     add_dependencies(phongcl_tests phongcl)
-    catch_discover_tests(phongcl_tests)
+    # CTest's entries are made at the end of this file, once every test source is listed.
 endif()
 
 ######## Benchmarks
@@ -239,4 +239,37 @@ if(PHONGCL_BUILD_BENCH)
     target_compile_definitions(phongcl_bench_raster PRIVATE PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes")
     add_executable(phongcl_bench_shade bench/bench_shade.cpp)
     target_link_libraries(phongcl_bench_shade PRIVATE phongcl_bench_support phongcl_warnings)
+endif()
+
+######## CTest entries: one process per test file, the slow sweeps apart
+# Most of the suite's time is PoCL building kernel programs (about 1 s each with an empty
+# kernel cache), and the runtime keeps them per process. One CTest entry per test file runs
+# that file's test cases in one process, so they build each program once and share it; a
+# failure still names its test case (Catch's report) and the entry names the file. One test
+# case alone: build/phongcl_tests "its name".
+# Test cases tagged [slow] (the long random sweeps, the benchmark's --quick run) are left out
+# of those entries and get one CTest entry each, labelled `slow`:
+#   ctest --test-dir build -j2 -LE slow    the quick set (the README's command)
+#   ctest --test-dir build -j2 -L slow     the slow sweeps (CI runs both)
+if(PHONGCL_BUILD_TESTS)
+    get_target_property(_phongcl_test_sources phongcl_tests SOURCES)
+    foreach(_source IN LISTS _phongcl_test_sources)
+        get_filename_component(_stem "${_source}" NAME_WE)
+        # Read here, so a test case added or tagged [slow] makes CMake look again.
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_source}")
+        file(READ "${_source}" _text)
+        string(REGEX MATCHALL "(^|\n)TEST_CASE\\(" _cases "${_text}")
+        string(REGEX MATCHALL "\\[slow\\]" _slow "${_text}")
+        list(LENGTH _cases _case_count)
+        list(LENGTH _slow _slow_count)
+        if(_case_count EQUAL 0 OR _case_count EQUAL _slow_count)
+            continue()  # no test cases, or only slow ones
+        endif()
+        # --filenames-as-tags tags every test case with its file's name: [#test_cli] for
+        # tests/test_cli.cpp. --warn NoTests fails an entry that matches no test case.
+        add_test(NAME "tests/${_stem}.cpp"
+                 COMMAND phongcl_tests --filenames-as-tags --warn NoTests "[#${_stem}]~[slow]"
+                 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    endforeach()
+    catch_discover_tests(phongcl_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow)
 endif()

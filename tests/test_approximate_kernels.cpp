@@ -139,7 +139,7 @@ TEST_CASE("Each approximate kernel computes its own formula for the highlight's 
 }
 
 TEST_CASE("The approximate kernels stay within their power's error bound of the reference on random scenes",
-          "[kernel][power]") {
+          "[kernel][power][slow]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
     std::uint64_t case_seed = seed;

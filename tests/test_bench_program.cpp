@@ -301,7 +301,7 @@ TEST_CASE("a point over the budget is reported with its reason, and so is every 
     }
 }
 
-TEST_CASE("phongcl_bench --quick measures every method and writes them all to its results file", "[bench]") {
+TEST_CASE("phongcl_bench --quick measures every method and writes them all to its results file", "[bench][slow]") {
     testing::TempFolder folder;
     const fs::path out = folder.path / "results";
     const std::string command = std::string("'") + PHONGCL_BENCH + "' --quick --no-plot --out '" + out.string() +

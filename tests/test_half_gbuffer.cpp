@@ -95,7 +95,7 @@ double max_color_difference(const ShadedImage& a, const ShadedImage& b) {
 
 TEST_CASE("The half-gbuffer kernel equals the reference shading the half-rounded G-buffer, for every light kind, "
           "both specular models and both viewers",
-          "[kernel][half]") {
+          "[kernel][half][slow]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
     ClShader kernel(test_runtime(), half_options());

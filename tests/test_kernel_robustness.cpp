@@ -12,7 +12,7 @@ using namespace phongcl::test;
 
 TEST_CASE("Every shader gives finite outputs in range, and the kernels the reference's, whatever the G-buffer "
           "holds",
-          "[kernel][reference]") {
+          "[kernel][reference][slow]") {
     std::vector<NamedShader> shaders = all_shaders();
     for_each_hostile_case([&](const GBuffer& gbuffer, const ShadingInputs& inputs) {
         ShadedImage reference;

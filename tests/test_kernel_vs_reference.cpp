@@ -71,7 +71,7 @@ std::vector<RandomSceneSpec> every_configuration(int light_count) {
 
 TEST_CASE("The exact kernel matches the reference with 1, 8 and 100 lights of every kind, both specular models "
           "and both viewers",
-          "[kernel]") {
+          "[kernel][slow]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
     ClShader kernel(test_runtime());
@@ -85,7 +85,7 @@ TEST_CASE("The exact kernel matches the reference with 1, 8 and 100 lights of ev
     }
 }
 
-TEST_CASE("The exact kernel stays within 2^-12 of the reference with 10,000 lights", "[kernel]") {
+TEST_CASE("The exact kernel stays within 2^-12 of the reference with 10,000 lights", "[kernel][slow]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
     ClShader kernel(test_runtime());
@@ -140,7 +140,7 @@ TEST_CASE("The exact kernel matches the reference for shininess 0, 1, 32, 128 an
     check_pooled(total, 0.01);
 }
 
-TEST_CASE("The exact kernel matches the reference with fractional shininess and spot exponents", "[kernel]") {
+TEST_CASE("The exact kernel matches the reference with fractional shininess and spot exponents", "[kernel][slow]") {
     // Not integers: the slow pow and exp/log1p paths, below and above the exponent 32 split.
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));

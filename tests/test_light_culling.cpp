@@ -394,7 +394,7 @@ TEST_CASE("lights exactly on a tile's box, and a tile half background, stay with
     }
 }
 
-TEST_CASE("65,536 lights: culled within the budget of the dense kernel, keeping a few percent", "[culling][opencl]") {
+TEST_CASE("65,536 lights: culled within the budget of the dense kernel, keeping a few percent", "[culling][opencl][slow]") {
     // 5.0% measured when this was written: 1/128 of the lights stand over a tile, and the
     // ambient of far lights (1/d^2, no N.L to tame it) keeps a margin around it.
     // A floor 32 times as wide and deep, 128 tiles: each holds about 1/128 of the lights above
