@@ -199,6 +199,7 @@ if(PHONGCL_BUILD_BENCH)
         bench/bench_options.cpp
         bench/bench_runner.cpp
         bench/bench_scenes.cpp
+        bench/many_lights.cpp
         bench/pixel_sample.cpp
         bench/thread_child.cpp
     )

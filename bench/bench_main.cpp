@@ -13,6 +13,7 @@
 #include "bench/csv_writer.h"
 #include "bench/kernel_costs.h"
 #include "bench/machine.h"
+#include "bench/many_lights.h"
 #include "bench/measurement.h"
 #include "bench/progress.h"
 #include "bench/thread_child.h"
@@ -233,27 +234,97 @@ std::vector<std::pair<std::string, std::string>> run_header(const BenchOptions& 
     return header;
 }
 
-int run(const BenchOptions& o) {
+bool has_classic_part(const BenchOptions& o) {
+    for (BenchPart p : {BenchPart::threads, BenchPart::sweep, BenchPart::shininess, BenchPart::resolution})
+        if (has_part(o, p)) return true;
+    return false;
+}
+
+// The many-light part: OUT/many_lights.csv, its own columns (bench/many_lights.h), and its
+// charts. 0, or kExitFailed when a row's error exceeded its limit or the charts failed.
+int run_many_lights_part(const BenchOptions& o, ClRuntime& runtime, const Ceilings& ceilings,
+                         const std::string& load_start, int opencl_threads) {
     const auto start = std::chrono::steady_clock::now();
-    const std::string load_start = load_average();
-    const bool child_mode = o.child_threads > 0;
-    ClRuntime runtime;
-    const int opencl_threads = child_mode ? o.child_threads : int(runtime.description().compute_units);
-    const int host_threads = child_mode ? o.child_threads : std::max(1, int(std::thread::hardware_concurrency()));
-    fs::create_directories(o.out_dir);
-
-    std::cerr << "phongcl_bench: measuring the ceilings (" << opencl_threads << " PoCL thread"
-              << (opencl_threads > 1 ? "s" : "") << ")\n";
-    CeilingOptions ceiling_options;
+    ManyLightsSettings settings;
+    settings.size = o.size;
+    settings.lights = o.many_lights;
+    settings.run_limit_seconds = o.many_lights_run_limit_seconds;
+    settings.point_budget_seconds = 4 * o.many_lights_run_limit_seconds;
+    settings.min_repetitions = o.min_repetitions;
+    settings.max_repetitions = o.max_repetitions;
+    settings.fallback_repetitions = o.quick ? 1 : 7;
+    settings.opencl_threads = opencl_threads;
     if (o.quick) {
-        ceiling_options.repetitions = 2;
-        ceiling_options.fma_iterations = 1024;
-        ceiling_options.copy_bytes = 16u << 20;
+        settings.reach_lights = 8;
+        settings.reach_pixels = 1024;
     }
-    const Ceilings ceilings = measure_ceilings(runtime, ceiling_options);
-    std::fprintf(stderr, "phongcl_bench: FMA peak %.0f GFLOP/s, copy bandwidth %.0f GB/s\n", ceilings.fma.rate,
-                 ceilings.copy.rate);
+    const fs::path csv_path = o.out_dir / "many_lights.csv";
+    const fs::path partial_path = o.out_dir / "many_lights.csv.partial";
+    std::ofstream file(partial_path);
+    if (!file) throw std::runtime_error("cannot write " + partial_path.string());
+    auto header = header_entries(describe_machine(runtime, ceilings));
+    header.emplace_back("threads_opencl", std::to_string(opencl_threads));
+    header.emplace_back("load_average_start", load_start);
+    header.emplace_back("seed", std::to_string(kBenchSeed));
+    char text[300];
+    std::snprintf(text, sizeof text,
+                  "one run of a method over %g s predicted (linear in L) skips it from that L on; %d-%d "
+                  "repetitions each, round-robin, an equal share of %g s a point; a warm-up where a run is under "
+                  "a tenth of the limit%s",
+                  settings.run_limit_seconds, settings.min_repetitions, settings.max_repetitions,
+                  settings.point_budget_seconds, o.quick ? " (--quick)" : "");
+    header.emplace_back("budget", text);
+    header.emplace_back("note.methods", "dense: the exact kernel, culling off; culled: the exact kernel culling "
+                                        "always within error_budget E; automatic: culling automatic at E (the "
+                                        "fallback part)");
+    header.emplace_back("note.times", "binning_s: bounds kernel + merge + culling (wall); shading_s: the shading "
+                                      "kernel's device time; total_s: their sum per repetition; wall_s: the "
+                                      "shade() call; *_ratio: this method's median over the dense kernel's of "
+                                      "the same rounds; pixel_lights_per_s: frame pixels x L / total_s");
+    header.emplace_back("note.errors", "max_error_vs_dense: every pixel's clamped colour against the dense image "
+                                       "of the same point; max_error_vs_reference: the covered pixels of a random "
+                                       "sample against the double reference; error_limit = E + 2^-12");
+    CsvWriter csv(file, header, many_lights_columns());
+    std::size_t rows = 0;
+    ProgressLine progress(planned_many_lights_seconds(settings));
+    std::cerr << "phongcl_bench: the many-light part\n";
+    const ManyLightsSummary summary = run_many_lights(
+        runtime, settings, fs::path(PHONGCL_SCENE_DIR) / "meshes" / "stanford-bunny.obj",
+        [&](const ManyLightsRow& row) { csv.write_row(many_lights_row(row)), ++rows; }, &progress);
+    progress.finish();
+    for (const auto& [key, value] : summary.header) csv.write_entry(key, value);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    csv.write_entry("load_average_end", load_average());
+    csv.write_entry("run_seconds", format_number(elapsed));
+    file.close();
+    if (!file) throw std::runtime_error("cannot finish writing " + partial_path.string());
+    fs::rename(partial_path, csv_path);
+    std::fprintf(stderr, "phongcl_bench: %zu many-light rows in %s after %s\n", rows, csv_path.c_str(),
+                 format_duration(elapsed).c_str());
+    int status = 0;
+    if (summary.violations > 0) {
+        std::cerr << "phongcl_bench: " << summary.violations
+                  << " many-light rows measured an error over E + 2^-12 (within_limit = 0)\n";
+        status = kExitFailed;
+    }
+    if (o.plot) {
+        const std::string command = "'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv_path.string() + "' --out '" +
+                                    o.out_dir.string() + "' > /dev/null";
+        const int plotted = std::system(command.c_str());
+        if (!WIFEXITED(plotted) || WEXITSTATUS(plotted) != 0) {
+            std::cerr << "phongcl_bench: bench/plot.py failed on " << csv_path << "\n";
+            return kExitFailed;
+        }
+    }
+    return status;
+}
 
+// The parts that write OUT/results.csv (threads, sweep, shininess, resolution): 0, or kExitFailed.
+int run_classic_parts(const BenchOptions& o, ClRuntime& runtime, const Ceilings& ceilings,
+                      const CeilingOptions& ceiling_options, const std::string& load_start, int opencl_threads,
+                      int host_threads) {
+    const auto start = std::chrono::steady_clock::now();
+    const bool child_mode = o.child_threads > 0;
     // The threads part's fewer-thread half, first, in a child process of its own.
     const bool threads_part = has_part(o, BenchPart::threads);
     std::unique_ptr<CsvContents> child;
@@ -344,6 +415,35 @@ int run(const BenchOptions& o) {
         std::cerr << "phongcl_bench: charts in " << o.out_dir.string() << "\n";
     }
     return 0;
+}
+
+int run(const BenchOptions& o) {
+    const std::string load_start = load_average();
+    const bool child_mode = o.child_threads > 0;
+    ClRuntime runtime;
+    const int opencl_threads = child_mode ? o.child_threads : int(runtime.description().compute_units);
+    const int host_threads = child_mode ? o.child_threads : std::max(1, int(std::thread::hardware_concurrency()));
+    fs::create_directories(o.out_dir);
+
+    std::cerr << "phongcl_bench: measuring the ceilings (" << opencl_threads << " PoCL thread"
+              << (opencl_threads > 1 ? "s" : "") << ")\n";
+    CeilingOptions ceiling_options;
+    if (o.quick) {
+        ceiling_options.repetitions = 2;
+        ceiling_options.fma_iterations = 1024;
+        ceiling_options.copy_bytes = 16u << 20;
+    }
+    const Ceilings ceilings = measure_ceilings(runtime, ceiling_options);
+    std::fprintf(stderr, "phongcl_bench: FMA peak %.0f GFLOP/s, copy bandwidth %.0f GB/s\n", ceilings.fma.rate,
+                 ceilings.copy.rate);
+
+    int status = 0;
+    if (has_classic_part(o))
+        status = std::max(status, run_classic_parts(o, runtime, ceilings, ceiling_options, load_start, opencl_threads,
+                                                    host_threads));
+    if (has_part(o, BenchPart::many_lights) && !child_mode)
+        status = std::max(status, run_many_lights_part(o, runtime, ceilings, load_start, opencl_threads));
+    return status;
 }
 
 }  // namespace

@@ -48,6 +48,7 @@ const char* to_string(BenchPart part) {
     case BenchPart::sweep: return "sweep";
     case BenchPart::shininess: return "shininess";
     case BenchPart::resolution: return "resolution";
+    case BenchPart::many_lights: return "many-lights";
     }
     return "sweep";
 }
@@ -113,6 +114,7 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
             o.shininess = {32, 96.078431};  // one whole exponent and one that takes pow
             o.min_repetitions = o.max_repetitions = 1;
             o.point_budget_seconds = 60;
+            o.many_lights = {16, 64};
             o.plot = false;
         } else if (arg == "--methods") {
             o.methods.clear();
@@ -148,13 +150,22 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
                 else if (p == "sweep") o.parts.push_back(BenchPart::sweep);
                 else if (p == "shininess") o.parts.push_back(BenchPart::shininess);
                 else if (p == "resolution") o.parts.push_back(BenchPart::resolution);
-                else throw UsageError("--parts: '" + p + "' is none of threads, sweep, shininess, resolution");
+                else if (p == "many-lights") o.parts.push_back(BenchPart::many_lights);
+                else throw UsageError("--parts: '" + p +
+                                      "' is none of threads, sweep, shininess, resolution, many-lights");
             }
-            if (o.parts.empty()) throw UsageError("--parts wants threads, sweep, shininess and/or resolution");
+            if (o.parts.empty())
+                throw UsageError("--parts wants threads, sweep, shininess, resolution and/or many-lights");
         } else if (arg == "--size") {
             o.size = parse_frame_size(value(), arg);
         } else if (arg == "--max-lights") {
             o.lights = light_counts(parse_count(value(), arg, 1 << 20));
+        } else if (arg == "--many-lights") {
+            o.many_lights.clear();
+            for (const std::string& l : split_list(value())) o.many_lights.push_back(parse_count(l, arg, 1 << 20));
+            if (o.many_lights.empty()) throw UsageError("--many-lights wants light counts separated by commas");
+        } else if (arg == "--many-lights-limit") {
+            o.many_lights_run_limit_seconds = parse_positive(value(), arg);
         } else if (arg == "--scaling-lights") {
             o.scaling_lights = parse_count(value(), arg, 1 << 20);
         } else if (arg == "--resolutions") {
@@ -210,16 +221,23 @@ std::string bench_usage() {
            "\n"
            "options:\n"
            "  --quick           every method once on a 64x64 frame, L = 1 and 8, shininess 32 and\n"
-           "                    96.078431, no charts (seconds)\n"
+           "                    96.078431, the many-light part at L = 16 and 64, no charts (seconds)\n"
            "  --methods A,B     only these methods:\n" +
            methods +
            "  --lights K,...    light kinds: point, directional, spot (default all; the threads,\n"
            "                    shininess and resolution parts use the first)\n"
            "  --scenes S,...    synthetic (fully covered G-buffer), bunny (default both)\n"
            "  --parts P,...     threads (1 vs all PoCL threads), sweep (against L), shininess\n"
-           "                    (against the material's exponent q), resolution (default all)\n"
+           "                    (against the material's exponent q), resolution, many-lights (light\n"
+           "                    culling within error budgets against the dense kernel, on a floor\n"
+           "                    under pools of light and on the bunny; writes DIR/many_lights.csv)\n"
+           "                    (default all)\n"
            "  --size WxH        the sweep's frame (default 1920x1080)\n"
            "  --max-lights N    sweep L = 1, 2, 4, ... up to N (default 65536)\n"
+           "  --many-lights L,...  light counts of the many-lights part (default 256,1024,4096,\n"
+           "                    16384,65536)\n"
+           "  --many-lights-limit S  seconds one run of a many-lights method may take before larger L\n"
+           "                    are skipped for it (default 10)\n"
            "  --scaling-lights N  L of the threads, shininess and resolution parts (default 64)\n"
            "  --shininess Q,...  q of the shininess part, 0 to 1000 (default 1,8,32,96.078431,\n"
            "                    128,300; every other part uses 32)\n"

@@ -17,7 +17,7 @@ struct FrameSize {
 // The parts of one run, in the order they run: one PoCL thread against two first (it starts
 // a child process), then the sweep over the number of lights, then the material's shininess,
 // then the frame sizes.
-enum class BenchPart { threads, sweep, shininess, resolution };
+enum class BenchPart { threads, sweep, shininess, resolution, many_lights };
 
 const char* to_string(BenchPart part);
 
@@ -32,7 +32,8 @@ struct BenchOptions {
     std::vector<std::string> methods;    // empty: every method (see bench/bench_methods.h)
     std::vector<LightKind> light_kinds{LightKind::point, LightKind::directional, LightKind::spot};
     std::vector<std::string> scenes{"synthetic", "bunny"};
-    std::vector<BenchPart> parts{BenchPart::threads, BenchPart::sweep, BenchPart::shininess, BenchPart::resolution};
+    std::vector<BenchPart> parts{BenchPart::threads, BenchPart::sweep, BenchPart::shininess, BenchPart::resolution,
+                                 BenchPart::many_lights};
     FrameSize size{1920, 1080};                     // the sweep's frame
     std::vector<int> lights = light_counts(65536);  // the sweep's light counts
     // Lights of the scaling parts (resolution, threads): enough that every method's cost is
@@ -50,6 +51,10 @@ struct BenchOptions {
     double reference_budget_seconds = 0.4;
     int min_repetitions = 3;
     int max_repetitions = 7;
+    // The many-light part (bench/many_lights.h), on `size`: its light counts, and what one
+    // method's run may take before the part stops raising L for it.
+    std::vector<int> many_lights{256, 1024, 4096, 16384, 65536};
+    double many_lights_run_limit_seconds = 10.0;
     std::filesystem::path out_dir;       // where results.csv (and the charts) go
     std::string csv_name = "results.csv";
     bool plot = true;                    // run bench/plot.py on the results at the end
@@ -58,7 +63,8 @@ struct BenchOptions {
 };
 
 // Parses argv[1..]; `default_out_dir` is used when --out is not given. --quick changes the
-// defaults (a 64×64 frame, L ∈ {1, 8}, q ∈ {32, 96.078431}, one repetition, no charts), and options after it still
+// defaults (a 64×64 frame, L ∈ {1, 8}, q ∈ {32, 96.078431}, the many-light part at L ∈ {16, 64},
+// one repetition, no charts), and options after it still
 // apply. Throws UsageError (cli/cli.h) naming the option and what it wants.
 BenchOptions parse_bench_options(const std::vector<std::string>& args, const std::filesystem::path& default_out_dir);
 

@@ -22,6 +22,15 @@ Charts, each drawn only when the CSV holds what it needs, so a partial run still
                                    one line per method, q that are not whole numbers marked
   shininess_error.png              error (log) against q, one line per method
 
+A many-light file (bench/many_lights.h: its column row names error_budget) gets its own charts:
+
+  many_lights_throughput_<scene>.png   pixel-lights/s counting all L lights against L, one
+                                       line per error budget E beside the dense kernel
+  many_lights_time_split_<scene>.png   per L, each method's frame as shading + binning
+  many_lights_error_vs_throughput_<scene>.png
+                                       max error against the dense image against throughput,
+                                       a line per L through its budgets
+
 Runs on Debian's python3-matplotlib (and the numpy it brings); hence /usr/bin/python3.
 """
 
@@ -486,6 +495,193 @@ def plot_shininess(header, rows, metric, colors, out_dir, written):
     save(fig, out_dir, "shininess_error.png", written)
 
 
+# ---- The many-light part (bench/many_lights.h): its own file, its own columns -------------
+
+MANY_LIGHTS_TEXT_COLUMNS = {"scene", "part", "light_kind", "method", "note"}
+MANY_LIGHTS_REQUIRED = {"scene", "part", "lights", "method", "error_budget", "binning_s_median",
+                        "shading_s_median", "total_s_median", "pixel_lights_per_s", "max_error_vs_dense"}
+
+
+def is_many_lights_file(path):
+    """Whether the file is the many-light part's (its column row names error_budget)."""
+    try:
+        with open(path, newline="") as f:
+            for line in f:
+                if not line.startswith("#") and line.strip():
+                    return "error_budget" in next(csv.reader([line]))
+    except OSError:
+        return False
+    return False
+
+
+def read_many_lights(path):
+    """Returns (header dict, measured rows with numbers parsed, None where empty)."""
+    header, lines = {}, []
+    try:
+        with open(path, newline="") as f:
+            for line in f:
+                if line.startswith("#"):
+                    key, sep, value = line[1:].partition("=")
+                    if sep:
+                        header[key.strip()] = value.strip()
+                elif line.strip():
+                    lines.append(line)
+    except OSError as e:
+        raise ResultsError(f"{path}: cannot read: {e.strerror}")
+    reader = csv.DictReader(lines)
+    missing = MANY_LIGHTS_REQUIRED - set(reader.fieldnames or [])
+    if missing:
+        raise ResultsError(f"{path}: missing columns {', '.join(sorted(missing))}")
+    rows = []
+    for number, raw in enumerate(reader, start=1):
+        row = {}
+        for key, text in raw.items():
+            if key in MANY_LIGHTS_TEXT_COLUMNS or key is None:
+                row[key] = text
+            elif text is None or text == "":
+                row[key] = None
+            else:
+                try:
+                    row[key] = float(text)
+                except ValueError:
+                    raise ResultsError(f"{path}: row {number}: column {key}: '{text}' is not a number")
+        if row.get("pixel_lights_per_s"):
+            rows.append(row)
+    if not rows:
+        raise ResultsError(f"{path}: a column row but no measured rows")
+    return header, rows
+
+
+def budget_label(row):
+    if row["method"] == "dense":
+        return "dense (culling off)"
+    e = row["error_budget"]
+    if e == 0:
+        return "E = 0"
+    for denominator in (255, 510):
+        steps = e * denominator
+        if abs(steps - round(steps)) < 1e-6:
+            return f"E = {round(steps)}/{denominator}"
+    return f"E = {e:g}"
+
+
+def budget_order(row):
+    return -1.0 if row["method"] == "dense" else row["error_budget"]
+
+
+def many_lights_labels(rows):
+    """The methods in order (dense, then E rising) with a color each."""
+    seen = {}
+    for r in sorted(rows, key=budget_order):
+        seen.setdefault(budget_label(r), budget_order(r))
+    labels = sorted(seen, key=seen.get)
+    palette = ["black"] + list(plt.get_cmap("viridis")(i / max(1, len(labels) - 1)) for i in range(len(labels) - 1))
+    return labels, dict(zip(labels, palette))
+
+
+def plot_many_lights_throughput(header, rows, scene, out_dir, written):
+    labels, colors = many_lights_labels(rows)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for label in labels:
+        points = sorted((r["lights"], r["pixel_lights_per_s"]) for r in rows if budget_label(r) == label)
+        if not points:
+            continue
+        ax.plot([p[0] for p in points], [p[1] for p in points], marker="o", color=colors[label],
+                linestyle="--" if label.startswith("dense") else "-", label=label)
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xlabel("lights L")
+    ax.set_ylabel("pixel-lights/s (frame pixels × all L lights / (binning + shading))")
+    width, height = int(rows[0]["width"]), int(rows[0]["height"])
+    ax.set_title(f"Many lights, {scene}, {width}×{height}: culled within E against dense", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.text(0.01, -0.04, machine_caption(header), fontsize=7, alpha=0.7)
+    save(fig, out_dir, f"many_lights_throughput_{scene}.png", written)
+
+
+def plot_many_lights_split(header, rows, scene, out_dir, written):
+    """Per L, a stacked bar per method: shading (device time) under binning (wall)."""
+    labels, colors = many_lights_labels(rows)
+    lights = sorted({r["lights"] for r in rows})
+    fig, axes = plt.subplots(1, len(lights), figsize=(2.6 * len(lights) + 1, 4.2), squeeze=False)
+    for ax, l in zip(axes[0], lights):
+        at = [r for r in rows if r["lights"] == l]
+        names = [lab for lab in labels if any(budget_label(r) == lab for r in at)]
+        shading = [next(r["shading_s_median"] for r in at if budget_label(r) == lab) for lab in names]
+        binning = [next(r["binning_s_median"] or 0.0 for r in at if budget_label(r) == lab) for lab in names]
+        x = range(len(names))
+        ax.bar(x, shading, color=[colors[n] for n in names], label="shading")
+        ax.bar(x, binning, bottom=shading, color="white", edgecolor=[colors[n] for n in names], hatch="///",
+               label="binning")
+        for i, (s, b) in enumerate(zip(shading, binning)):
+            if s + b > 0 and b > 0:
+                ax.text(i, s + b, f"{100 * b / (s + b):.0f}%", ha="center", va="bottom", fontsize=7)
+        ax.set_xticks(list(x))
+        ax.set_xticklabels([n.replace("dense (culling off)", "dense").replace("E = ", "") for n in names],
+                           rotation=60, fontsize=7)
+        ax.set_title(f"L = {int(l)}", fontsize=9)
+        ax.tick_params(axis="y", labelsize=7)
+    axes[0][0].set_ylabel("seconds per frame (median)")
+    handles = [plt.Rectangle((0, 0), 1, 1, color="grey"),
+               plt.Rectangle((0, 0), 1, 1, facecolor="white", edgecolor="grey", hatch="///")]
+    fig.legend(handles, ["shading kernel", "binning (its share of the frame above the bar)"], loc="lower center",
+               bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=8)
+    fig.suptitle(f"Many lights, {scene}: where a frame's time goes (bars: dense, then E)", fontsize=10, y=1.02)
+    fig.tight_layout()
+    fig.text(0.01, -0.14, machine_caption(header), fontsize=7, alpha=0.7)
+    save(fig, out_dir, f"many_lights_time_split_{scene}.png", written)
+
+
+def plot_many_lights_error(header, rows, scene, out_dir, written):
+    """The many-light points on speed against accuracy: each L a line through its budgets."""
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    lights = sorted({r["lights"] for r in rows})
+    cmap = plt.get_cmap("plasma")
+    for i, l in enumerate(lights):
+        at = sorted((r for r in rows if r["lights"] == l and r["method"] == "culled"
+                     and r.get("max_error_vs_dense") is not None), key=budget_order)
+        if not at:
+            continue
+        color = cmap(i / max(1, len(lights) - 1) * 0.85)
+        xs = [r["pixel_lights_per_s"] for r in at]
+        ys = [max(r["max_error_vs_dense"], EXACT_FLOOR) for r in at]
+        ax.plot(xs, ys, marker="o", color=color, label=f"L = {int(l)}, culled")
+        for r, x, y in zip(at, xs, ys):
+            ax.annotate(budget_label(r).replace("E = ", ""), (x, y), fontsize=6, xytext=(3, 3),
+                        textcoords="offset points")
+        dense = [r for r in rows if r["lights"] == l and r["method"] == "dense"]
+        if dense:
+            ax.plot([dense[0]["pixel_lights_per_s"]], [EXACT_FLOOR], marker="s", color=color, linestyle="none")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("pixel-lights/s (all L lights, binning + shading)")
+    ax.set_ylabel("max error against the dense image")
+    ax.axhline(EXACT_FLOOR, color="grey", linewidth=0.5)
+    ax.text(ax.get_xlim()[0], EXACT_FLOOR, " exact (squares: dense)", fontsize=7, va="bottom")
+    ax.set_title(f"Many lights, {scene}: speed against accuracy, a line per L through E", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.text(0.01, -0.04, machine_caption(header), fontsize=7, alpha=0.7)
+    save(fig, out_dir, f"many_lights_error_vs_throughput_{scene}.png", written)
+
+
+def plot_many_lights(path, out_dir, only_scene=None):
+    """Draws the many-light charts of one file; returns the paths written."""
+    header, rows = read_many_lights(path)
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    sweep = [r for r in rows if r["part"] == "many-lights"]
+    for scene in sorted({r["scene"] for r in sweep}):
+        if only_scene and scene != only_scene:
+            continue
+        at = [r for r in sweep if r["scene"] == scene]
+        plot_many_lights_throughput(header, at, scene, out_dir, written)
+        plot_many_lights_split(header, at, scene, out_dir, written)
+        plot_many_lights_error(header, at, scene, out_dir, written)
+    return written
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description="Draw the benchmark charts from a results CSV.")
     parser.add_argument("results", help="the CSV the benchmark program wrote")
@@ -505,6 +701,19 @@ def main(argv):
             print(f"plot.py: --error-lights wants light counts separated by commas, not '{args.error_lights}'",
                   file=sys.stderr)
             return 2
+
+    if is_many_lights_file(args.results):
+        try:
+            written = plot_many_lights(args.results, args.out, args.scene)
+        except ResultsError as e:
+            print(f"plot.py: {e}", file=sys.stderr)
+            return 1
+        if not written:
+            print(f"plot.py: {args.results}: no many-light rows match the scene asked for", file=sys.stderr)
+            return 1
+        for path in written:
+            print(path)
+        return 0
 
     try:
         header, rows = read_results(args.results)

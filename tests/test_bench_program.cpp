@@ -5,6 +5,7 @@
 #include "bench/bench_runner.h"
 #include "bench/bench_scenes.h"
 #include "bench/csv_writer.h"
+#include "bench/many_lights.h"
 #include "bench/measurement.h"
 #include "bench/pixel_sample.h"
 #include "cli/cli.h"
@@ -84,6 +85,8 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(defaults.plot);
     CHECK(defaults.shininess == std::vector<double>{1, 8, 32, 96.078431, 128, 300});
     CHECK(std::count(defaults.parts.begin(), defaults.parts.end(), BenchPart::shininess) == 1);
+    CHECK(std::count(defaults.parts.begin(), defaults.parts.end(), BenchPart::many_lights) == 1);
+    CHECK(defaults.many_lights == std::vector<int>{256, 1024, 4096, 16384, 65536});
 
     // Without --out, a quick run writes to a temporary folder, not over the committed results.
     CHECK(parse({"--quick"}).out_dir == std::filesystem::temp_directory_path() / "phongcl-bench-quick");
@@ -92,6 +95,7 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(quick.quick);
     CHECK(quick.lights == std::vector<int>{1, 8});
     CHECK(quick.shininess == std::vector<double>{32, 96.078431});
+    CHECK(quick.many_lights == std::vector<int>{16, 64});
     CHECK(quick.min_repetitions == 1);
     CHECK(quick.max_repetitions == 1);
     CHECK_FALSE(quick.plot);
@@ -113,6 +117,12 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(shininess.parts == std::vector<BenchPart>{BenchPart::shininess});
     CHECK(shininess.shininess == std::vector<double>{0, 2.5, 1000});
     CHECK(std::string(to_string(BenchPart::shininess)) == "shininess");
+
+    const BenchOptions many = parse({"--parts", "many-lights", "--many-lights", "256,4096", "--many-lights-limit", "3"});
+    CHECK(many.parts == std::vector<BenchPart>{BenchPart::many_lights});
+    CHECK(many.many_lights == std::vector<int>{256, 4096});
+    CHECK(many.many_lights_run_limit_seconds == 3);
+    CHECK(std::string(to_string(BenchPart::many_lights)) == "many-lights");
 }
 
 TEST_CASE("benchmark options: a bad value names its option and what it wants", "[bench]") {
@@ -133,6 +143,8 @@ TEST_CASE("benchmark options: a bad value names its option and what it wants", "
     CHECK_THROWS_WITH(parse({"--shininess", "nan"}), Catch::Contains("--shininess"));
     CHECK_THROWS_WITH(parse({"--shininess", ","}), Catch::Contains("--shininess"));
     CHECK_THROWS_WITH(parse({"--fast"}), Catch::Contains("unknown option --fast"));
+    CHECK_THROWS_WITH(parse({"--many-lights", "0"}), Catch::Contains("--many-lights"));
+    CHECK_THROWS_WITH(parse({"--parts", "many"}), Catch::Contains("many-lights"));
 }
 
 TEST_CASE("pixel samples are nested, sorted, distinct, and hold the frame's own pixels", "[bench]") {
@@ -301,6 +313,78 @@ TEST_CASE("a point over the budget is reported with its reason, and so is every 
     }
 }
 
+namespace {
+
+double field_number(const std::vector<std::string>& row, const std::vector<std::string>& columns,
+                    const std::string& name) {
+    const std::string& text = row[column(columns, name)];
+    return text.empty() ? NAN : std::atof(text.c_str());
+}
+
+// What every many-light results file must hold: its columns; at each of `lights` on both
+// scenes a dense row and one per budget, all measured (a small frame fits every limit); the
+// fallback check's four rows; every measured error within E + 2^-12; a culled row's kept
+// lights no more than L.
+void check_many_lights_rows(const CsvContents& csv, const std::vector<int>& lights) {
+    REQUIRE(csv.columns == many_lights_columns());
+    const auto& c = csv.columns;
+    std::multiset<std::string> points;
+    int fallback_rows = 0;
+    for (const auto& row : csv.rows) {
+        const std::string& scene = row[column(c, "scene")];
+        const std::string& method = row[column(c, "method")];
+        const std::string& part = row[column(c, "part")];
+        const int l = std::atoi(row[column(c, "lights")].c_str());
+        INFO(scene << " " << part << " " << method << " E = " << row[column(c, "error_budget")] << " L = " << l
+                   << ": " << row[column(c, "note")]);
+        REQUIRE(std::atoi(row[column(c, "repetitions")].c_str()) >= 1);
+        CHECK(field_number(row, c, "shading_s_median") > 0);
+        CHECK(field_number(row, c, "total_s_median") >= field_number(row, c, "shading_s_median"));
+        CHECK(field_number(row, c, "pixel_lights_per_s") > 0);
+        CHECK(row[column(c, "within_limit")] == "1");
+        const double limit = field_number(row, c, "error_limit");
+        const double e = method == "dense" ? 0.0 : field_number(row, c, "error_budget");
+        CHECK(limit == Approx(e + kManyLightsTolerance));
+        CHECK(field_number(row, c, "max_error_vs_reference") <= limit);
+        if (part == "fallback") {
+            ++fallback_rows;
+            CHECK(scene == "floor");
+            CHECK(l == 256);
+            if (method == "automatic") {
+                // Directional lights: nothing to bound. Lights that reach everywhere: tried, dense.
+                CHECK(row[column(c, "tried")] == (row[column(c, "light_kind")] == "point" ? "1" : "0"));
+                CHECK(row[column(c, "culled")] == "0");
+                CHECK(field_number(row, c, "max_error_vs_dense") == 0);
+            }
+            continue;
+        }
+        CHECK(part == "many-lights");
+        points.insert(scene + " " + std::to_string(l) + " " + method);
+        if (method == "dense") {
+            CHECK(row[column(c, "error_budget")].empty());
+            CHECK(field_number(row, c, "shading_ratio") == 1);
+            continue;
+        }
+        REQUIRE(method == "culled");
+        CHECK(row[column(c, "culled")] == "1");
+        CHECK(field_number(row, c, "max_error_vs_dense") <= limit);
+        CHECK(field_number(row, c, "largest_dropped_bound") <= e);
+        CHECK(field_number(row, c, "mean_kept") <= l);
+        CHECK(field_number(row, c, "shading_ratio") > 0);
+        // E = 0 keeps the dense image bit for bit.
+        if (e == 0) CHECK(field_number(row, c, "max_error_vs_dense") == 0);
+    }
+    CHECK(fallback_rows == 4);
+    for (const char* scene : {"floor", "bunny"})
+        for (int l : lights) {
+            INFO(scene << " L = " << l);
+            CHECK(points.count(std::string(scene) + " " + std::to_string(l) + " dense") == 1);
+            CHECK(points.count(std::string(scene) + " " + std::to_string(l) + " culled") == 4);
+        }
+}
+
+}  // namespace
+
 TEST_CASE("phongcl_bench --quick measures every method and writes them all to its results file", "[bench]") {
     testing::TempFolder folder;
     const fs::path out = folder.path / "results";
@@ -382,6 +466,15 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
             for (const char* q : {"32", "96.078431"}) expected.insert({m.name, q});
     CHECK(shininess_points == expected);
     if (test_runtime().description().compute_units > 1) CHECK(thread_counts.count("1") == 1);
+
+    // The many-light part, in a file of its own: every row measured, each error within E + 2^-12.
+    std::ifstream many_file(out / "many_lights.csv");
+    REQUIRE(many_file);
+    const CsvContents many = read_csv(many_file, "many_lights.csv");
+    check_many_lights_rows(many, {16, 64});
+    CHECK(std::atof(header_value(many, "fma_peak_gflops").c_str()) > 0);
+    CHECK_FALSE(header_value(many, "reach_share.floor").empty());
+    CHECK_FALSE(header_value(many, "run_seconds").empty());
 }
 
 TEST_CASE("phongcl_bench refuses a bad option with exit status 2 and names it", "[bench]") {
@@ -394,4 +487,19 @@ TEST_CASE("phongcl_bench refuses a bad option with exit status 2 and names it", 
     std::ifstream log_file(folder.path / "log.txt");
     const std::string log((std::istreambuf_iterator<char>(log_file)), std::istreambuf_iterator<char>());
     CHECK(log.find("--size") != std::string::npos);
+}
+
+TEST_CASE("the many-light floor fills the frame, one light's reach covers under 5% of it, and its lights nest",
+          "[bench]") {
+    const std::unique_ptr<ManyLightScene> floor =
+        ManyLightScene::make("floor", {1920, 1080}, fs::path(PHONGCL_SCENE_DIR) / "meshes" / "stanford-bunny.obj");
+    CHECK(floor->covered_pixels() == floor->gbuffer().pixel_count());  // the floor fills the frame
+    const double reach = light_reach_share(*floor, 32, 1.0 / 510.0, 8192);
+    CHECK(reach > 0);
+    CHECK(reach < 0.05);
+    // The lights of a smaller count are the first of a larger one.
+    const ShadingInputs few = floor->inputs(4), more = floor->inputs(8);
+    REQUIRE(more.lights.size() == 8);
+    for (std::size_t k = 0; k < 4; ++k) CHECK(few.lights[k].position == more.lights[k].position);
+    CHECK_THROWS_AS(ManyLightScene::make("teapot", {64, 64}, ""), std::invalid_argument);
 }

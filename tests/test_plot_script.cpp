@@ -3,6 +3,7 @@
 // The results here are made up inside the test to exercise the script; they are no measurement.
 #include "bench/csv_writer.h"
 #include "bench/machine.h"
+#include "bench/many_lights.h"
 #include "bench/measurement.h"
 #include "bench_test_support.h"
 #include "temp_folder.h"
@@ -229,4 +230,49 @@ TEST_CASE("plot.py charts frame times where frames were timed, and only the erro
     CHECK(nonempty_png(charts / "error_vs_throughput_bunny_point_L64.png"));
     CHECK_FALSE(fs::exists(charts / "error_vs_throughput_bunny_point_L1.png"));
     CHECK_FALSE(fs::exists(charts / "error_vs_throughput_bunny_point_L256.png"));
+}
+
+TEST_CASE("plot.py draws the many-light charts from a many-light results file", "[bench]") {
+    MachineDescription machine;
+    machine.cpu_model = "Sample CPU";
+    std::ostringstream out;
+    CsvWriter csv(out, header_entries(machine), many_lights_columns());
+    for (const char* scene : {"floor", "bunny"})
+        for (int lights : {256, 1024, 4096}) {
+            for (double e : {double(NAN), 0.0, 1.0 / 510.0, 4.0 / 255.0}) {
+                ManyLightsRow r;
+                r.scene = scene;
+                r.part = "many-lights";
+                r.light_kind = "point";
+                r.lights = lights;
+                r.width = 320;
+                r.height = 240;
+                r.method = std::isnan(e) ? "dense" : "culled";
+                r.error_budget = e;
+                r.repetitions = 3;
+                r.shading_s = 1e-4 * lights / (std::isnan(e) ? 1.0 : 1.0 + 100 * e);
+                r.binning_s = std::isnan(e) ? 0.0 : 0.01;
+                r.total_s = r.shading_s + r.binning_s;
+                r.pixel_lights_per_s = 320.0 * 240.0 * lights / r.total_s;
+                r.max_error_vs_dense = std::isnan(e) ? NAN : e / 2;
+                csv.write_row(many_lights_row(r));
+            }
+        }
+    ManyLightsRow skipped;  // a point not measured: no rate, nothing drawn
+    skipped.scene = "floor";
+    skipped.part = "many-lights";
+    skipped.lights = 65536;
+    skipped.method = "dense";
+    skipped.note = "not run";
+    csv.write_row(many_lights_row(skipped));
+    testing::TempFolder folder;
+    const fs::path file = folder.write("many_lights.csv", out.str());
+    const fs::path charts = folder.path / "charts";
+    REQUIRE(run_plot(file, charts) == 0);
+    for (const char* scene : {"floor", "bunny"})
+        for (const char* chart : {"many_lights_throughput_", "many_lights_time_split_", "many_lights_error_vs_throughput_"}) {
+            const std::string name = std::string(chart) + scene + ".png";
+            INFO(name);
+            CHECK(nonempty_png(charts / name));
+        }
 }
