@@ -588,12 +588,23 @@ def plot_many_lights_throughput(header, rows, scene, out_dir, written):
             continue
         ax.plot([p[0] for p in points], [p[1] for p in points], marker="o", color=colors[label],
                 linestyle="--" if label.startswith("dense") else "-", label=label)
+    # Where the dense kernel was over its limit, the rows carry its earlier L's time scaled by L.
+    extrapolated = {}
+    for r in rows:
+        if r.get("dense_extrapolated") and r.get("dense_total_s_median"):
+            extrapolated[r["lights"]] = r["width"] * r["height"] * r["lights"] / r["dense_total_s_median"]
+    measured = sorted((r["lights"], r["pixel_lights_per_s"]) for r in rows if r["method"] == "dense")
+    if extrapolated and measured:
+        points = [measured[-1]] + sorted(extrapolated.items())
+        ax.plot([p[0] for p in points], [p[1] for p in points], color="black", linestyle=":", marker="x",
+                label="dense, extrapolated (linear in L)")
     ax.set_xscale("log", base=2)
     ax.set_yscale("log")
     ax.set_xlabel("lights L")
-    ax.set_ylabel("pixel-lights/s (frame pixels × all L lights / (binning + shading))")
+    ax.set_ylabel("pixel-lights/s, all L lights counted")
     width, height = int(rows[0]["width"]), int(rows[0]["height"])
-    ax.set_title(f"Many lights, {scene}, {width}×{height}: culled within E against dense", fontsize=10)
+    ax.set_title(f"Many lights, {scene}, {width}×{height}: culled within E against dense\n"
+                 "(time = binning + shading kernel, medians)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.text(0.01, -0.04, machine_caption(header), fontsize=7, alpha=0.7)
