@@ -232,7 +232,7 @@ std::string bench_usage() {
            "                    culling within error budgets against the dense kernel, on a floor\n"
            "                    under pools of light and on the bunny; writes DIR/many_lights.csv)\n"
            "                    (default all)\n"
-           "  --size WxH        the sweep's frame (default 1920x1080)\n"
+           "  --size WxH        the sweep's and the many-light part's frame (default 1920x1080)\n"
            "  --max-lights N    sweep L = 1, 2, 4, ... up to N (default 65536)\n"
            "  --many-lights L,...  light counts of the many-lights part (default 256,1024,4096,\n"
            "                    16384,65536)\n"

@@ -30,9 +30,9 @@
 #include "scene/scene.h"
 #include "shading/shading_inputs.h"
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
-#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
