@@ -10,7 +10,10 @@ namespace phongcl::bench {
 
 namespace {
 
+// These methods measure the kernels themselves: every light at every pixel. Light culling
+// has its own part (bench/many_lights.h), which sets its options itself.
 std::function<std::unique_ptr<Shader>(ClRuntime&, int)> opencl(ClShaderOptions options) {
+    options.culling = LightCulling::off;
     return [options](ClRuntime& runtime, int) { return std::make_unique<ClShader>(runtime, options); };
 }
 

@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
         }
         auto add_shader_case = [&](const std::string& name, int lights, ShadingInputs inputs,
                                    ClShaderOptions options, const GBuffer* target = nullptr) {
+            options.culling = LightCulling::off;  // the kernels themselves, every light at every pixel
             auto shader = std::make_shared<ClShader>(runtime, options);
             auto shared_inputs = std::make_shared<ShadingInputs>(std::move(inputs));
             Case c;

@@ -190,8 +190,10 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         }
         last_culling_.tried = true;
         last_culling_.culled = culled;
-        last_culling_.mean_kept = lists.mean_kept;
-        last_culling_.mean_kept_fraction = lists.mean_kept_fraction;
+        // Given up: every light is shaded at every pixel.
+        last_culling_.mean_kept = lists.gave_up ? double(plan.point_count + plan.spot_count + plan.directional_count)
+                                                : lists.mean_kept;
+        last_culling_.mean_kept_fraction = lists.gave_up ? 1.0 : lists.mean_kept_fraction;
         last_culling_.largest_dropped_bound = lists.largest_dropped_bound;
         last_culling_.lit_tiles = lists.lit_tiles;
         last_culling_.binning_seconds =

@@ -273,6 +273,8 @@ double largest_cos_by_offset(const Cone& cone, double chord, double offset_min, 
 // Below this distance, in tile radii, the cones of L from the tile are wide enough that the
 // offset bounds are weak, and both are worked out (each is an upper bound: the least wins).
 constexpr double kNearRadii = 4.0;
+// |U − a| above which a tile's normals or mirrored views count as spread (about 6 degrees).
+constexpr double kWideChord = 0.1;
 
 glm::dvec3 bound_on(const PhongclLight& light, LightLoop kind, const PreparedTile& tile, const CullingModel& model) {
     if (!tile.lit) return glm::dvec3(0.0);
@@ -297,7 +299,10 @@ glm::dvec3 bound_on(const PhongclLight& light, LightLoop kind, const PreparedTil
                                         light_distance, d_min);
         highlight_base = largest_cos_by_offset(tile.mirrors, tile.mirror_chord, tile.mirror_offset_min, tile,
                                                light_position, light_distance, d_min);
-        const bool near = d_min < kNearRadii * tile.radius;
+        // Near the tile, or over a curved one (its N or M spread wide, so the offsets bound
+        // little), the cones are worked out too.
+        const bool near = d_min < kNearRadii * tile.radius || tile.normal_chord > kWideChord ||
+                          tile.mirror_chord > kWideChord;
         if (kind == LightLoop::spot || near) {
             const Cone to_light = directions_between(tile.center, tile.radius, light_position, false);
             if (kind == LightLoop::spot) {
