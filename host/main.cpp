@@ -64,6 +64,10 @@ RenderOptions render_options(const CliOptions& options) {
     render.error_budget = options.error_budget;
     if (options.error_budget > 0.0 && render.method != ShadingMethod::phong)
         throw UsageError("--error-budget applies to --method phong only (the kernels' per-pixel lighting)");
+    // Gouraud and flat interpolate colours clamped per point: there is no sum before the clamp.
+    if (options.hdr && render.method != ShadingMethod::phong && render.method != ShadingMethod::reference)
+        throw UsageError("--hdr needs per-pixel lighting (--method phong or reference): " + options.method +
+                         " interpolates colours already clamped");
     if (render.method == ShadingMethod::reference && options.kernel != "exact")
         throw UsageError("--kernel " + options.kernel + ": --method reference runs no kernel");
     return render;

@@ -72,3 +72,12 @@ TEST_CASE("The error budget option is parsed, bounded to [0, 1], and refused whe
     CHECK(run_cli("render --help").output.find("--error-budget E") != std::string::npos);
     CHECK(run_cli("shade --help").output.find("--error-budget E") != std::string::npos);
 }
+
+TEST_CASE("HDR output with Gouraud or flat shading is the user's mistake, said as such", "[cli]") {
+    for (const char* method : {"gouraud", "flat"}) {
+        INFO(method);
+        const auto result = run_cli(std::string("render " PHONGCL_SCENE_DIR "/default.json -o unused.exr --hdr --method ") + method);
+        CHECK(result.exit_code == 2);
+        CHECK(result.output.find("--hdr needs per-pixel lighting") != std::string::npos);
+    }
+}
