@@ -60,8 +60,9 @@ class ResultsError(Exception):
     """The results file cannot be used: the message names the file and the reason."""
 
 
-def read_results(path):
-    """Returns (header dict, list of row dicts with numbers parsed, None where empty)."""
+def read_table(path, required, text_columns, integer_columns, row_word):
+    """Reads a results file: '# key = value' header lines, then a CSV column row and its rows.
+    Returns (header dict, row dicts with numbers parsed, None where empty)."""
     header = {}
     lines = []
     try:
@@ -78,25 +79,31 @@ def read_results(path):
     if not lines:
         raise ResultsError(f"{path}: no column row and no measurements")
     reader = csv.DictReader(lines)
-    missing = REQUIRED_COLUMNS - set(reader.fieldnames or [])
+    missing = required - set(reader.fieldnames or [])
     if missing:
         raise ResultsError(f"{path}: missing columns {', '.join(sorted(missing))}")
     rows = []
     for number, raw in enumerate(reader, start=1):
         row = {}
         for key, text in raw.items():
-            if key in TEXT_COLUMNS or key is None:
+            if key in text_columns or key is None:
                 row[key] = text
             elif text is None or text == "":
                 row[key] = None
             else:
                 try:
-                    row[key] = int(text) if key in INTEGER_COLUMNS else float(text)
+                    row[key] = int(text) if key in integer_columns else float(text)
                 except ValueError:
-                    raise ResultsError(f"{path}: measurement {number}: column {key}: '{text}' is not a number")
-        # A row without a rate (an interrupted measurement) has nothing to draw.
-        if row.get("pixel_lights_per_s") and row["pixel_lights_per_s"] > 0:
-            rows.append(row)
+                    raise ResultsError(f"{path}: {row_word} {number}: column {key}: '{text}' is not a number")
+        rows.append(row)
+    return header, rows
+
+
+def read_results(path):
+    """Returns (header dict, list of row dicts with numbers parsed, None where empty)."""
+    header, rows = read_table(path, REQUIRED_COLUMNS, TEXT_COLUMNS, INTEGER_COLUMNS, "measurement")
+    # A row without a rate (an interrupted measurement) has nothing to draw.
+    rows = [row for row in rows if row.get("pixel_lights_per_s") and row["pixel_lights_per_s"] > 0]
     if not rows:
         raise ResultsError(f"{path}: a column row but no measured rates")
     return header, rows
@@ -516,37 +523,8 @@ def is_many_lights_file(path):
 
 def read_many_lights(path):
     """Returns (header dict, measured rows with numbers parsed, None where empty)."""
-    header, lines = {}, []
-    try:
-        with open(path, newline="") as f:
-            for line in f:
-                if line.startswith("#"):
-                    key, sep, value = line[1:].partition("=")
-                    if sep:
-                        header[key.strip()] = value.strip()
-                elif line.strip():
-                    lines.append(line)
-    except OSError as e:
-        raise ResultsError(f"{path}: cannot read: {e.strerror}")
-    reader = csv.DictReader(lines)
-    missing = MANY_LIGHTS_REQUIRED - set(reader.fieldnames or [])
-    if missing:
-        raise ResultsError(f"{path}: missing columns {', '.join(sorted(missing))}")
-    rows = []
-    for number, raw in enumerate(reader, start=1):
-        row = {}
-        for key, text in raw.items():
-            if key in MANY_LIGHTS_TEXT_COLUMNS or key is None:
-                row[key] = text
-            elif text is None or text == "":
-                row[key] = None
-            else:
-                try:
-                    row[key] = float(text)
-                except ValueError:
-                    raise ResultsError(f"{path}: row {number}: column {key}: '{text}' is not a number")
-        if row.get("pixel_lights_per_s"):
-            rows.append(row)
+    header, rows = read_table(path, MANY_LIGHTS_REQUIRED, MANY_LIGHTS_TEXT_COLUMNS, set(), "row")
+    rows = [row for row in rows if row.get("pixel_lights_per_s")]
     if not rows:
         raise ResultsError(f"{path}: a column row but no measured rows")
     return header, rows
