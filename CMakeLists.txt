@@ -166,6 +166,7 @@ if(PHONGCL_BUILD_TESTS)
         nlohmann_json::nlohmann_json)
     target_compile_definitions(phongcl_tests PRIVATE
         PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes"
+        PHONGCL_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
         PHONGCL_HOST_DIR="${CMAKE_SOURCE_DIR}/host"
         PHONGCL_CLI="$<TARGET_FILE:phongcl>")
     add_dependencies(phongcl_tests phongcl)
@@ -292,4 +293,10 @@ if(PHONGCL_BUILD_TESTS)
         endif()
     endforeach()
     catch_discover_tests(phongcl_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow COST 200)
+endif()
+
+######## Fuzz targets (libFuzzer, clang only): scripts/run-fuzzers.sh builds and runs them
+option(PHONGCL_BUILD_FUZZERS "Build the libFuzzer targets for the input readers (needs clang)" OFF)
+if(PHONGCL_BUILD_FUZZERS)
+    add_subdirectory(fuzz)
 endif()

@@ -11,6 +11,7 @@ packages=(
     libopenimageio-dev openimageio-tools          # image I/O; idiff/oiiotool for comparisons
     nlohmann-json3-dev                            # scene files
     catch2                                        # tests (2.13)
+    clang                                         # fuzz targets (libFuzzer): scripts/run-fuzzers.sh
     python3-matplotlib                            # benchmark charts
 )
 

@@ -121,3 +121,12 @@ TEST_CASE("Only a regular file is read as a G-buffer", "[gbuffer][robust]") {
     TempFolder folder;
     CHECK_THAT(gbuffer_error(folder.path).reason(), Catch::Contains("is a directory"));
 }
+
+TEST_CASE("An attribute whose size passes the end of the file is refused before OpenEXR allocates it", "[gbuffer][robust]") {
+    // Found by fuzz/fuzz_gbuffer: a 7 KB file whose Software string claims 1.9 GB; OpenEXR
+    // allocated that much before finding the file too short.
+    const InputError e = gbuffer_error(PHONGCL_TEST_DATA_DIR "/fuzz/gbuffer_attribute_past_end.exr");
+    CHECK(e.where() == "attribute Software");
+    CHECK_THAT(e.reason(), Catch::Contains("claims 1979711580 bytes of string, more than the 6750 bytes left"));
+    CHECK_THAT(e.reason(), Catch::Contains("a damaged or truncated OpenEXR file"));
+}

@@ -8,7 +8,9 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -39,6 +41,54 @@ struct FilePixel {
     float mask;
 };
 static_assert(sizeof(FilePixel) == 32, "FilePixel must match the file's native pixel layout");
+
+
+// OpenEXR allocates each header attribute at the size the file claims before reading it: a
+// damaged 7 KB file claiming a 1.9 GB string made the reader take 2 GB of memory (found by
+// fuzz/fuzz_gbuffer). Walks the headers' attributes first and refuses one whose size passes the
+// end of the file. Anything else it cannot follow (not the OpenEXR magic, a name without its
+// NUL, a file that ends early) is left to OpenEXR to report.
+void require_attribute_sizes_within_file(const std::filesystem::path& path, const std::string& file) {
+    std::error_code error;
+    const std::uintmax_t file_bytes = std::filesystem::file_size(path, error);
+    if (error) return;
+    std::ifstream in(path, std::ios::binary);
+    unsigned char start[8];
+    if (!in.read(reinterpret_cast<char*>(start), 8)) return;
+    if (start[0] != 0x76 || start[1] != 0x2f || start[2] != 0x31 || start[3] != 0x01) return;
+    const bool multipart = (start[5] & 0x10) != 0;  // version field bit 12
+    // A name or a type: at most 255 characters and its NUL; false when it cannot be read.
+    const auto read_word = [&in](std::string& word) {
+        word.clear();
+        for (char c; in.get(c);) {
+            if (c == '\0') return true;
+            if (word.size() == 255) return false;
+            word += c;
+        }
+        return false;
+    };
+    std::string name, type;
+    while (true) {
+        if (!read_word(name)) return;
+        if (name.empty()) {  // the end of one header
+            if (!multipart || in.peek() == 0 || !in) return;  // an empty header ends the list
+            continue;
+        }
+        if (!read_word(type)) return;
+        unsigned char size_bytes[4];
+        if (!in.read(reinterpret_cast<char*>(size_bytes), 4)) return;
+        const std::int32_t size = std::int32_t(std::uint32_t(size_bytes[0]) | std::uint32_t(size_bytes[1]) << 8 |
+                                               std::uint32_t(size_bytes[2]) << 16 | std::uint32_t(size_bytes[3]) << 24);
+        const std::streamoff position = in.tellg();
+        if (position < 0) return;
+        const std::uintmax_t left = file_bytes - std::uintmax_t(position);
+        if (size < 0 || std::uintmax_t(size) > left)
+            throw InputError(file, "attribute " + name,
+                             "its header claims " + std::to_string(size) + " bytes of " + type + ", more than the " +
+                                 std::to_string(left) + " bytes left in the file (a damaged or truncated OpenEXR file)");
+        in.seekg(size, std::ios::cur);
+    }
+}
 
 }  // namespace
 
@@ -95,6 +145,7 @@ void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const
 GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {
     const std::string file = path.string();
     require_regular_file(path, "G-buffer");
+    require_attribute_sizes_within_file(path, file);
     auto in = oiio::ImageInput::open(file);
     if (!in) throw InputError(file, "", "cannot read as an image: " + oiio::geterror());
     const oiio::ImageSpec& spec = in->spec();
