@@ -70,6 +70,20 @@ struct Job {
     double shininess = kBenchShininess;  // of the scene's one material
 };
 
+// Ends a results file written under `partial_path`: the run's closing entries, then the
+// rename that makes it whole, so an interrupted run never leaves a file that looks finished.
+// Returns the run's seconds.
+double finish_results_file(CsvWriter& csv, std::ofstream& file, std::chrono::steady_clock::time_point start,
+                           const fs::path& partial_path, const fs::path& csv_path) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    csv.write_entry("load_average_end", load_average());
+    csv.write_entry("run_seconds", format_number(elapsed));
+    file.close();
+    if (!file) throw std::runtime_error("cannot finish writing " + partial_path.string());
+    fs::rename(partial_path, csv_path);
+    return elapsed;
+}
+
 std::vector<const Method*> selected_methods(const BenchOptions& o) {
     std::vector<const Method*> methods;
     for (const Method& m : all_methods())
@@ -293,12 +307,7 @@ int run_many_lights_part(const BenchOptions& o, ClRuntime& runtime, const Ceilin
         [&](const ManyLightsRow& row) { csv.write_row(many_lights_row(row)), ++rows; }, &progress);
     progress.finish();
     for (const auto& [key, value] : summary.header) csv.write_entry(key, value);
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    csv.write_entry("load_average_end", load_average());
-    csv.write_entry("run_seconds", format_number(elapsed));
-    file.close();
-    if (!file) throw std::runtime_error("cannot finish writing " + partial_path.string());
-    fs::rename(partial_path, csv_path);
+    const double elapsed = finish_results_file(csv, file, start, partial_path, csv_path);
     std::fprintf(stderr, "phongcl_bench: %zu many-light rows in %s after %s\n", rows, csv_path.c_str(),
                  format_duration(elapsed).c_str());
     int status = 0;
@@ -393,12 +402,7 @@ int run_classic_parts(const BenchOptions& o, ClRuntime& runtime, const Ceilings&
     std::fprintf(stderr, "phongcl_bench: at the end, FMA peak %.0f GFLOP/s, copy bandwidth %.0f GB/s\n",
                  ceilings_end.fma.rate, ceilings_end.copy.rate);
 
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    csv.write_entry("load_average_end", load_average());
-    csv.write_entry("run_seconds", format_number(elapsed));
-    file.close();
-    if (!file) throw std::runtime_error("cannot finish writing " + partial_path.string());
-    fs::rename(partial_path, csv_path);
+    const double elapsed = finish_results_file(csv, file, start, partial_path, csv_path);
     std::fprintf(stderr, "phongcl_bench: %zu rows in %s after %s (load average %s at the start, %s at the end)\n",
                  rows, csv_path.c_str(), format_duration(elapsed).c_str(), load_start.c_str(), load_average().c_str());
 

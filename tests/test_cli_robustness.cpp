@@ -170,6 +170,24 @@ TEST_CASE("An interrupt removes the temporary file in flight and exits 128 + the
     }
 }
 
+namespace {
+
+// Whether `pid` catches `signal`, read from the SigCgt mask of /proc/PID/status, polled for up
+// to 20 s.
+bool wait_for_handler(pid_t pid, int signal) {
+    for (int attempt = 0; attempt < 2000; ++attempt) {
+        std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+        for (std::string line; std::getline(status, line);)
+            if (line.rfind("SigCgt:", 0) == 0 &&
+                (std::stoull(line.substr(7), nullptr, 16) >> (signal - 1) & 1ull) != 0)
+                return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+}
+
+}  // namespace
+
 TEST_CASE("phongcl interrupted during a render exits 130 and leaves the earlier image intact", "[cli][robust]") {
     TempFolder folder;
     // 200 lights on a frame-filling sphere, by the single-threaded reference shader: seconds,
@@ -186,7 +204,10 @@ TEST_CASE("phongcl interrupted during a render exits 130 and leaves the earlier 
     argv.push_back(nullptr);
     pid_t child = 0;
     REQUIRE(::posix_spawn(&child, program.c_str(), nullptr, nullptr, argv.data(), environ) == 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    // Interrupt only once the handler is installed: before main() the default action would
+    // kill the process, and loading the libraries can take a second on a busy machine.
+    REQUIRE(wait_for_handler(child, SIGINT));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     ::kill(child, SIGINT);
     int status = 0;
     REQUIRE(::waitpid(child, &status, 0) == child);

@@ -91,6 +91,14 @@ ClShader::ClShader(ClRuntime& runtime, ClShaderOptions options) : runtime_(runti
 
 ClShader::~ClShader() = default;
 
+double ClShader::power_error_of(PowerApproximation power, float shininess) {
+    // A scan of 2^16 + 1 points per shininess: once per shader, not once per frame.
+    const auto key = std::make_pair(int(power), shininess);
+    const auto known = power_errors_.find(key);
+    if (known != power_errors_.end()) return known->second;
+    return power_errors_[key] = largest_power_error(power, shininess);
+}
+
 void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const ShadeRequest& request,
                      ShadedImage& out) {
     out.allocate(gbuffer.width, gbuffer.height, request);
@@ -175,7 +183,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         model.power = power_approximation_of(options_.variant);
         if (model.power != PowerApproximation::exact)
             for (const PhongclMaterial& m : plan.materials)
-                model.power_error = std::max(model.power_error, largest_power_error(model.power, m.specular.s[3]));
+                model.power_error = std::max(model.power_error, power_error_of(model.power, m.specular.s[3]));
         LightArray array{&plan.lights, plan.directional_count, plan.point_count, plan.spot_count};
         if (!culling_pool_) culling_pool_ = std::make_unique<WorkerPool>(int(std::thread::hardware_concurrency()) - 1);
         const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;

@@ -7,7 +7,9 @@
 #include "shading/light_culling.h"
 #include "shading/shader.h"
 
+#include <map>
 #include <memory>
+#include <utility>
 
 namespace phongcl {
 
@@ -55,6 +57,10 @@ private:
     std::string last_build_options_;
     double last_kernel_seconds_ = 0.0;
     double last_packing_seconds_ = 0.0;
+    // light_bound's allowance for an approximate power, per (power method, shininess).
+    double power_error_of(PowerApproximation power, float shininess);
+    std::map<std::pair<int, float>, double> power_errors_;
+
     CullingReport last_culling_;
     AlignedVector<PhongclItemBounds> item_records_;  // bound_work_items's records, reused between frames
     std::unique_ptr<HalfGBufferPacker> packer_;  // made on the first half_gbuffer shade()
