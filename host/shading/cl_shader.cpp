@@ -86,7 +86,7 @@ cl::Buffer copy_to_device(cl::Context& context, const std::vector<T>& data) {
 
 ClShader::ClShader(ClRuntime& runtime, ClShaderOptions options) : runtime_(runtime), options_(std::move(options)) {
     if (!(options_.error_budget >= 0.0) || !std::isfinite(options_.error_budget))
-        throw std::invalid_argument("ClShader: the error budget must be finite and >= 0");
+        throw InternalError("ClShader: the error budget must be finite and >= 0");
 }
 
 ClShader::~ClShader() = default;
@@ -107,7 +107,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     last_culling_ = CullingReport{};
     const std::size_t pixels = gbuffer.pixel_count();
     if (pixels > std::numeric_limits<cl_uint>::max() - 64)
-        throw std::invalid_argument("ClShader: a G-buffer of more than 2^32 - 64 pixels is not supported");
+        throw InternalError("ClShader: a G-buffer of more than 2^32 - 64 pixels is not supported");
 
     const std::size_t max_constant = runtime_.device().getInfo<CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE>();
     const KernelPlan plan = plan_shading_kernel(inputs, request, options_, max_constant);

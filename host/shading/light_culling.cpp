@@ -1,6 +1,7 @@
 // Stage 4, shading: tiled light culling; see light_culling.h for the guarantee.
 #include "shading/light_culling.h"
 
+#include "errors.h"
 #include "support/worker_pool.h"
 
 #include <algorithm>
@@ -106,7 +107,7 @@ std::size_t TileGrid::tile_of_item(std::size_t item) const {
 
 TileGrid make_tile_grid(int width, int height, unsigned tile_size) {
     if (width <= 0 || height <= 0 || tile_size == 0)
-        throw std::invalid_argument("make_tile_grid: an empty frame or tile");
+        throw InternalError("make_tile_grid: an empty frame or tile");
     TileGrid grid;
     grid.width = width;
     grid.height = height;
@@ -412,8 +413,8 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
                            const CullingModel& model, double error_budget, WorkerPool* pool,
                            double give_up_fraction) {
     if (!(error_budget >= 0.0) || error_budget == std::numeric_limits<double>::infinity())
-        throw std::invalid_argument("cull_lights: the error budget must be finite and >= 0");
-    if (tiles.size() != grid.tile_count()) throw std::invalid_argument("cull_lights: one bound per tile");
+        throw InternalError("cull_lights: the error budget must be finite and >= 0");
+    if (tiles.size() != grid.tile_count()) throw InternalError("cull_lights: one bound per tile");
     const std::vector<PhongclLight>& all = *lights.lights;
     const std::size_t light_count = std::size_t(lights.directional) + lights.point + lights.spot;
     const unsigned coarse_x = (grid.tiles_x + kCoarseFactor - 1) / kCoarseFactor;
