@@ -64,6 +64,8 @@ add_library(phongcl_core STATIC
     host/scene/json_fields.cpp
     host/scene/scene_loader.cpp
     host/scene/camera_matrices.cpp
+    host/scene/animation_reader.cpp
+    host/scene/animation.cpp
     host/scene/obj_loader.cpp
     host/input_file.cpp
     host/temp_files.cpp
@@ -96,9 +98,12 @@ add_library(phongcl_core STATIC
     # image
     host/image/image_io.cpp
     host/image/image_compare.cpp
+    host/image/frame_pattern.cpp
+    host/image/background_image_writer.cpp
     # render (the pipeline end to end)
     host/render/frame_pipeline.cpp
     host/render/renderer.cpp
+    host/render/frame_sequence.cpp
     # command line
     host/cli/cli.cpp
 )
@@ -130,6 +135,8 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_cli_robustness.cpp
         tests/test_image_io.cpp
         tests/test_render.cpp
+        tests/test_frame_sequence.cpp
+        tests/test_frame_sequence_cli.cpp
         tests/test_scene.cpp
         tests/test_scene_robustness.cpp
         tests/test_obj_loader.cpp

@@ -20,7 +20,13 @@ enum : int { kFree = 0, kClaimed = 1, kReady = 2 };
 std::atomic<int> slot_state[kSlots];
 char slot_path[kSlots][kMaxPath];
 
+// Set while a DeferredInterrupt lives; then the first signal is kept in deferred_signal.
+std::atomic<bool> deferring{false};
+std::atomic<int> deferred_signal{0};
+
 extern "C" void remove_temporaries_and_exit(int signal_number) {
+    int none = 0;
+    if (deferring.load() && deferred_signal.compare_exchange_strong(none, signal_number)) return;
     for (int i = 0; i < kSlots; ++i)
         if (slot_state[i].load() == kReady) ::unlink(slot_path[i]);  // async-signal-safe
     ::_exit(128 + signal_number);
@@ -32,9 +38,20 @@ void install_interrupt_cleanup() {
     struct sigaction action {};
     action.sa_handler = remove_temporaries_and_exit;
     sigemptyset(&action.sa_mask);
+    // A deferred signal returns to the program: its reads and writes resume rather than fail.
+    action.sa_flags = SA_RESTART;
     ::sigaction(SIGINT, &action, nullptr);
     ::sigaction(SIGTERM, &action, nullptr);
 }
+
+DeferredInterrupt::DeferredInterrupt() {
+    deferred_signal.store(0);
+    deferring.store(true);
+}
+
+DeferredInterrupt::~DeferredInterrupt() { deferring.store(false); }
+
+int DeferredInterrupt::signal() const { return deferred_signal.load(); }
 
 InFlightTemporary::InFlightTemporary(const std::filesystem::path& path) {
     const std::string text = path.string();

@@ -13,6 +13,20 @@ namespace phongcl {
 // (130, 143), as a shell reports a program killed by it; the earlier target stays intact.
 void install_interrupt_cleanup();
 
+// While one lives, a first SIGINT or SIGTERM does not end the program: it is recorded for
+// signal() to report, so a loop of many outputs (a sequence's frames) can stop between two of
+// them with every file it wrote whole. A second signal ends the program as above.
+class DeferredInterrupt {
+public:
+    DeferredInterrupt();
+    ~DeferredInterrupt();
+    DeferredInterrupt(const DeferredInterrupt&) = delete;
+    DeferredInterrupt& operator=(const DeferredInterrupt&) = delete;
+
+    // The signal received since construction, or 0.
+    int signal() const;
+};
+
 // Registers `path` for removal on an interrupt while this object lives.
 class InFlightTemporary {
 public:

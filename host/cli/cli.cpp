@@ -3,6 +3,7 @@
 
 #include "shading/kernel_variants.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 
@@ -43,6 +44,23 @@ int parse_int(const std::string& option, const std::string& text) {
     return int(value);
 }
 
+// A sequence of 1 to a million frames (half an hour's film at 60 frames/s is 108,000).
+int parse_frames(const std::string& option, const std::string& text) {
+    char* end = nullptr;
+    const long value = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || value < 1 || value > 1000000)
+        throw UsageError(option + " wants a whole number of frames from 1 to 1000000, not '" + text + "'");
+    return int(value);
+}
+
+double parse_angle(const std::string& option, const std::string& text) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(value) || std::abs(value) > 1e6)
+        throw UsageError(option + " wants an angle in degrees (e.g. 360, or -90), not '" + text + "'");
+    return value;
+}
+
 double parse_double(const std::string& option, const std::string& text) {
     char* end = nullptr;
     const double value = std::strtod(text.c_str(), &end);
@@ -64,7 +82,12 @@ std::string usage(std::optional<Subcommand> subcommand) {
                            "  --method M          ") + kMethods + "\n" + kernel_help() +
                "  --device D          OpenCL device: P:D indices or part of its name (see `phongcl info`)\n"
                "  --hdr               float formats store the sum before the clamp\n"
-               "  --gbuffer FILE.exr  also save the G-buffer\n" + kErrorBudget;
+               "  --gbuffer FILE.exr  also save the G-buffer\n" + kErrorBudget +
+               "  --frames N          render N frames in one process; OUT is a pattern with one frame\n"
+               "                      number field, e.g. out_%04d.png (frame 7: out_0007.png); the scene's\n"
+               "                      animation keys (docs/scene-format.md) move the camera and lights\n"
+               "  --orbit D           with --frames: turn the camera D degrees about its target over the\n"
+               "                      sequence, D*k/N at frame k (360: a loop)\n";
     case Subcommand::shade:
         return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
                "  --scene SCENE       the scene whose lights and materials shade the G-buffer\n"
@@ -114,6 +137,8 @@ CliOptions parse_command_line(const std::vector<std::string>& args) {
         else if (arg == "--method") options.method = value();
         else if (arg == "--kernel") options.kernel = value();
         else if (arg == "--hdr") options.hdr = true;
+        else if (arg == "--frames") options.frames = parse_frames(arg, value());
+        else if (arg == "--orbit") options.orbit_degrees = parse_angle(arg, value());
         else if (arg == "--fail") options.fail_threshold = parse_double(arg, value());
         else if (arg == "--error-budget") {
             options.error_budget = parse_double(arg, value());
@@ -133,6 +158,10 @@ CliOptions parse_command_line(const std::vector<std::string>& args) {
         expect_positional(1, "one scene file");
         if (options.output.empty()) throw UsageError("render needs -o OUT" + help_hint);
         options.input = positional[0];
+        if (options.orbit_degrees && !options.frames)
+            throw UsageError("--orbit turns the camera over a sequence: it needs --frames N" + help_hint);
+        if (options.frames && !options.gbuffer_output.empty())
+            throw UsageError("--gbuffer saves one frame's G-buffer: not with --frames" + help_hint);
         break;
     case Subcommand::shade:
         expect_positional(1, "one G-buffer file");

@@ -26,6 +26,8 @@ struct CliOptions {
     bool hdr = false;                   // --hdr: float formats get the sum before the clamp
     double fail_threshold = 1.0 / 255;  // compare --fail
     double error_budget = 0.0;          // render/shade --error-budget: light culling's error per pixel and channel
+    std::optional<int> frames;          // render --frames N: a sequence, -o a pattern such as out_%04d.png
+    std::optional<double> orbit_degrees;  // render --orbit D: the camera turns D degrees about its target
 };
 
 // Throws UsageError on anything it does not understand.

@@ -50,6 +50,14 @@ double grid_triangles(int subdivisions) { return 2.0 * double(subdivisions) * do
 
 }  // namespace
 
+int sphere_segments_of(const Scene& scene, std::size_t index) {
+    const Object& object = scene.objects[index];
+    return std::clamp(object.tessellation ? checked_level(scene, index, kMinSphereSegments, kMaxSphereSegments)
+                                          : sphere_segments_for_view(scene.camera, scene.image.width,
+                                                                     scene.image.height, object.transform),
+                      kMinSphereSegments, kMaxSphereSegments);
+}
+
 std::vector<Mesh> build_scene_meshes(const Scene& scene, const MeshFileLoader& load_mesh) {
     std::vector<Mesh> meshes;
     meshes.reserve(scene.objects.size());
@@ -58,11 +66,7 @@ std::vector<Mesh> build_scene_meshes(const Scene& scene, const MeshFileLoader& l
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const Object& object = scene.objects[i];
         if (object.mesh == "sphere") {
-            const int segments = std::clamp(object.tessellation
-                                                ? checked_level(scene, i, kMinSphereSegments, kMaxSphereSegments)
-                                                : sphere_segments_for_view(scene.camera, scene.image.width,
-                                                                           scene.image.height, object.transform),
-                                            kMinSphereSegments, kMaxSphereSegments);
+            const int segments = sphere_segments_of(scene, i);
             count_triangles(scene, i, 2.0 * segments * std::max(2, segments / 2), triangles);
             meshes.push_back(make_sphere(segments));
         } else if (object.mesh == "plane") {

@@ -11,6 +11,10 @@
 
 namespace phongcl {
 
+// The segments of the sphere scene.objects[index]: its tessellation, or the view's choice
+// (sphere_segments_for_view), which changes with the camera.
+int sphere_segments_of(const Scene& scene, std::size_t index);
+
 using MeshFileLoader = std::function<Mesh(const std::filesystem::path&)>;
 
 // One Mesh per scene object, parallel to scene.objects:

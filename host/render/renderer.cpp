@@ -12,18 +12,12 @@
 
 namespace phongcl {
 
-namespace {
-
-// The shader that lights every point of a frame: the reference for --method reference, else
-// the OpenCL kernel variant the options name (which lights Gouraud's and flat's points too).
-std::unique_ptr<Shader> shader_for(ClRuntime& runtime, const RenderOptions& options) {
+std::unique_ptr<Shader> make_shader(ClRuntime& runtime, const RenderOptions& options) {
     if (options.method == ShadingMethod::reference) return std::make_unique<ReferenceShader>();
     ClShaderOptions shader = options_for_variant(options.kernel);
     shader.error_budget = options.error_budget;
     return std::make_unique<ClShader>(runtime, shader);
 }
-
-}  // namespace
 
 std::optional<ShadingMethod> shading_method_from_name(const std::string& name) {
     if (name == "phong") return ShadingMethod::phong;
@@ -53,7 +47,7 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
     frame.inputs = make_shading_inputs(scene, view.camera.view_from_world, table);
 
     FramePipeline pipeline;
-    pipeline.render(view, lighting_rate_of(options.method), *shader_for(runtime, options), frame.inputs, request,
+    pipeline.render(view, lighting_rate_of(options.method), *make_shader(runtime, options), frame.inputs, request,
                     frame.image);
     frame.gbuffer = std::move(pipeline.gbuffer());  // empty unless the frame was lit per pixel
     return frame;
@@ -77,7 +71,7 @@ ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, cons
     inputs.near = camera.near;
     inputs.far = camera.far;
     ShadedImage image;
-    FramePipeline().shade_gbuffer(gbuffer, *shader_for(runtime, options), inputs, request, image);
+    FramePipeline().shade_gbuffer(gbuffer, *make_shader(runtime, options), inputs, request, image);
     return image;
 }
 

@@ -10,6 +10,7 @@
 #include "shading/shaded_image.h"
 #include "shading/shading_inputs.h"
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -33,6 +34,10 @@ struct RenderOptions {
     // Gouraud's and flat's points are lit densely.
     double error_budget = 0.0;
 };
+
+// The shader that lights every point of a frame: the reference for --method reference, else
+// the OpenCL kernel variant the options name (which lights Gouraud's and flat's points too).
+std::unique_ptr<Shader> make_shader(ClRuntime& runtime, const RenderOptions& options);
 
 // Where `method` evaluates the lighting equation (phong and reference per pixel).
 LightingRate lighting_rate_of(ShadingMethod method);

@@ -112,6 +112,36 @@ struct Object {
     float crease_angle_degrees = 180.0f; // normals split across edges sharper than this; 180 = smooth
 };
 
+// One key of the camera's path through a sequence: where it is at `time`, 0 the sequence's
+// first frame and 1 its last. A key that leaves a value out takes the scene camera's.
+struct CameraKey {
+    float time = 0.0f;
+    glm::vec3 eye{0.0f, 0.0f, 5.0f};
+    glm::vec3 target{0.0f, 0.0f, 0.0f};
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    float fovy = 45.0f;
+};
+
+// One key of a light's path: its position (w as the light's own) at `time`.
+struct LightKey {
+    float time = 0.0f;
+    glm::vec4 position{0.0f, 0.0f, 1.0f, 0.0f};
+};
+
+struct LightTrack {
+    std::size_t light = 0;  // index into Scene::lights
+    std::vector<LightKey> keys;  // times strictly increasing, in [0, 1]
+};
+
+// What changes over a sequence (`phongcl render --frames`); see scene/animation.h. Empty for
+// a still scene, and a single render ignores it.
+struct Animation {
+    std::vector<CameraKey> camera;  // times strictly increasing, in [0, 1]
+    std::vector<LightTrack> lights; // at most one track per light
+
+    bool empty() const { return camera.empty() && lights.empty(); }
+};
+
 struct Scene {
     std::filesystem::path source;  // the file it came from, for messages
     ImageSettings image;
@@ -122,6 +152,7 @@ struct Scene {
     std::vector<std::string> material_names;  // parallel to materials ("" for inline)
     std::vector<Light> lights;
     std::vector<Object> objects;
+    Animation animation;
 };
 
 // Reads and validates a scene file. Throws InputError naming the file, the JSON path of the

@@ -1,6 +1,7 @@
 // Stage 1, the scene: reads a scene file into a Scene, checking every value against what
 // OpenGL's fixed function allows, so the later stages can trust what they are given.
 #include "input_file.h"
+#include "scene/animation_reader.h"
 #include "scene/camera_matrices.h"
 #include "scene/json_fields.h"
 #include "scene/scene.h"
@@ -33,7 +34,7 @@ public:
         Scene scene;
         scene.source = source_;
         fields_.expect_object(root_, "",
-                              {"image", "camera", "lightModel", "depthCue", "materials", "lights", "objects"});
+                              {"image", "camera", "lightModel", "depthCue", "materials", "lights", "objects", "animation"});
         if (auto* v = find_member(root_, "image")) scene.image = read_image(*v, "image");
         scene_width_ = scene.image.width;
         scene_height_ = scene.image.height;
@@ -51,6 +52,13 @@ public:
             for (std::size_t i = 0; i < v->size(); ++i)
                 scene.objects.push_back(read_object((*v)[i], element_path("objects", i), scene));
         }
+        // Keys are checked as the camera is, so a key the scene camera's checks would refuse
+        // is refused by name before any frame is rendered.
+        if (auto* v = find_member(root_, "animation"))
+            scene.animation = read_animation(*v, "animation", scene, fields_,
+                                             [this](const Camera& camera, const Json& node, const std::string& path) {
+                                                 check_view(camera, node, path);
+                                             });
         return scene;
     }
 
@@ -96,6 +104,13 @@ private:
             if ((*camera.ortho)[0] == (*camera.ortho)[1]) fields_.fail(ortho_path, "left and right must differ");
             if ((*camera.ortho)[2] == (*camera.ortho)[3]) fields_.fail(ortho_path, "bottom and top must differ");
         }
+        check_view(camera, node, path);
+        return camera;
+    }
+
+    // The look-at and the projection of `camera` (read from `node` at `path`, which names the
+    // key to blame) must be well defined in float.
+    void check_view(const Camera& camera, const Json& node, const std::string& path) const {
         // Decided in double, so that a float overflow or underflow is not mistaken for a zero
         // or parallel vector; then the float matrices the renderer builds must be finite.
         const glm::dvec3 view_d = glm::dvec3(camera.target) - glm::dvec3(camera.eye);
@@ -139,7 +154,6 @@ private:
                                  " leaves a float depth no precision (it cannot order depths between far/2 and "
                                  "far); keep far / near below about 1e7");
         }
-        return camera;
     }
 
     LightModel read_light_model(const Json& node, const std::string& path) const {
