@@ -209,10 +209,12 @@ if(PHONGCL_BUILD_BENCH)
         bench/bench_runner.cpp
         bench/bench_scenes.cpp
         bench/many_lights.cpp
+        bench/frames.cpp
         bench/pixel_sample.cpp
         bench/thread_child.cpp
     )
-    target_link_libraries(phongcl_bench_harness PUBLIC phongcl_bench_support PRIVATE phongcl_warnings)
+    target_link_libraries(phongcl_bench_harness PUBLIC phongcl_bench_support
+                          PRIVATE nlohmann_json::nlohmann_json phongcl_warnings)
 
     # phongcl_bench: the one benchmark program (issue 5); see bench/NOTES.md and the README.
     add_executable(phongcl_bench bench/bench_main.cpp)
@@ -220,7 +222,9 @@ if(PHONGCL_BUILD_BENCH)
     target_compile_definitions(phongcl_bench PRIVATE
         PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes"
         PHONGCL_PLOT_SCRIPT="${CMAKE_SOURCE_DIR}/bench/plot.py"
-        PHONGCL_BENCH_RESULTS_DIR="${CMAKE_SOURCE_DIR}/bench/results")
+        PHONGCL_BENCH_RESULTS_DIR="${CMAKE_SOURCE_DIR}/bench/results"
+        PHONGCL_CLI_PATH="$<TARGET_FILE:phongcl>")  # the frame part spawns it
+    add_dependencies(phongcl_bench phongcl)
 
     add_executable(phongcl_bench_ceilings bench/ceilings_main.cpp)
     target_link_libraries(phongcl_bench_ceilings PRIVATE phongcl_bench_support phongcl_warnings)

@@ -11,6 +11,7 @@
 #include "bench/bench_scenes.h"
 #include "bench/ceilings.h"
 #include "bench/csv_writer.h"
+#include "bench/frames.h"
 #include "bench/kernel_costs.h"
 #include "bench/machine.h"
 #include "bench/many_lights.h"
@@ -21,6 +22,7 @@
 #include "errors.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -328,6 +330,66 @@ int run_many_lights_part(const BenchOptions& o, ClRuntime& runtime, const Ceilin
     return status;
 }
 
+// The frame part: OUT/frames.csv (bench/frames.h) and its chart. 0, or kExitFailed when the
+// chart failed.
+int run_frames_part(const BenchOptions& o, ClRuntime& runtime, const Ceilings& ceilings,
+                    const std::string& load_start, int opencl_threads) {
+    const auto start = std::chrono::steady_clock::now();
+    FramesSettings settings;
+    settings.size = o.size;
+    settings.lights = o.frame_lights;
+    settings.frames = o.sequence_frames;
+    if (o.quick) settings.repetitions = settings.png_repetitions = settings.process_runs = 1;
+    settings.cli = PHONGCL_CLI_PATH;
+    settings.scratch = fs::temp_directory_path() / ("phongcl-bench-frames-" + std::to_string(::getpid()));
+    const fs::path csv_path = o.out_dir / "frames.csv";
+    const fs::path partial_path = o.out_dir / "frames.csv.partial";
+    std::ofstream file(partial_path);
+    if (!file) throw std::runtime_error("cannot write " + partial_path.string());
+    auto header = header_entries(describe_machine(runtime, ceilings));
+    header.emplace_back("threads_opencl", std::to_string(opencl_threads));
+    header.emplace_back("load_average_start", load_start);
+    char text[300];
+    std::snprintf(text, sizeof text,
+                  "%d passes over the sequence without files after a 2-frame warm-up, %d PNG sequences, %d "
+                  "processes after one warm-up, per light count%s",
+                  settings.repetitions, settings.png_repetitions, settings.process_runs, o.quick ? " (--quick)" : "");
+    header.emplace_back("budget", text);
+    header.emplace_back("note.times",
+                        "raster_ms: eye space + rasterization, shade_ms: the shader's call (wall), medians per "
+                        "frame; encode_ms: the writer thread's PNG encode and write per frame; png_sequence_ms: "
+                        "wall time per frame of the PNG sequence, encode overlapped; process_ms: one `phongcl "
+                        "render` to PNG, start to exit (platform, kernel from the cache, mesh, one frame, file)");
+    CsvWriter csv(file, header, frames_columns());
+    std::cerr << "phongcl_bench: the frame part\n";
+    ProgressLine progress(double(settings.lights.size()));
+    const auto entries = run_frames(runtime, settings, fs::path(PHONGCL_SCENE_DIR) / "meshes" / "stanford-bunny.obj",
+                                    [&](const FramesRow& row) {
+                                        csv.write_row(frames_row(row));
+                                        char label[160];
+                                        std::snprintf(label, sizeof label,
+                                                      "frames: L = %d, %.1f frames/s raster + shade, %.1f PNG, "
+                                                      "process %.0f ms",
+                                                      row.lights, row.raster_shade_fps, row.png_sequence_fps,
+                                                      row.process_ms);
+                                        progress.advance(1.0, label);
+                                    });
+    progress.finish();
+    for (const auto& [key, value] : entries) csv.write_entry(key, value);
+    const double elapsed = finish_results_file(csv, file, start, partial_path, csv_path);
+    std::fprintf(stderr, "phongcl_bench: frame rows in %s after %s\n", csv_path.c_str(), format_duration(elapsed).c_str());
+    if (o.plot) {
+        const std::string command = "'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv_path.string() + "' --out '" +
+                                    o.out_dir.string() + "' > /dev/null";
+        const int plotted = std::system(command.c_str());
+        if (!WIFEXITED(plotted) || WEXITSTATUS(plotted) != 0) {
+            std::cerr << "phongcl_bench: bench/plot.py failed on " << csv_path << "\n";
+            return kExitFailed;
+        }
+    }
+    return 0;
+}
+
 // The parts that write OUT/results.csv (threads, sweep, shininess, resolution): 0, or kExitFailed.
 int run_classic_parts(const BenchOptions& o, ClRuntime& runtime, const Ceilings& ceilings,
                       const CeilingOptions& ceiling_options, const std::string& load_start, int opencl_threads,
@@ -447,6 +509,8 @@ int run(const BenchOptions& o) {
                                                     host_threads));
     if (has_part(o, BenchPart::many_lights) && !child_mode)
         status = std::max(status, run_many_lights_part(o, runtime, ceilings, load_start, opencl_threads));
+    if (has_part(o, BenchPart::frames) && !child_mode)
+        status = std::max(status, run_frames_part(o, runtime, ceilings, load_start, opencl_threads));
     return status;
 }
 

@@ -49,6 +49,7 @@ const char* to_string(BenchPart part) {
     case BenchPart::shininess: return "shininess";
     case BenchPart::resolution: return "resolution";
     case BenchPart::many_lights: return "many-lights";
+    case BenchPart::frames: return "frames";
     }
     return "sweep";
 }
@@ -115,6 +116,8 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
             o.min_repetitions = o.max_repetitions = 1;
             o.point_budget_seconds = 60;
             o.many_lights = {16, 64};
+            o.frame_lights = {1, 8};
+            o.sequence_frames = 4;
             o.plot = false;
         } else if (arg == "--methods") {
             o.methods.clear();
@@ -151,11 +154,12 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
                 else if (p == "shininess") o.parts.push_back(BenchPart::shininess);
                 else if (p == "resolution") o.parts.push_back(BenchPart::resolution);
                 else if (p == "many-lights") o.parts.push_back(BenchPart::many_lights);
+                else if (p == "frames") o.parts.push_back(BenchPart::frames);
                 else throw UsageError("--parts: '" + p +
-                                      "' is none of threads, sweep, shininess, resolution, many-lights");
+                                      "' is none of threads, sweep, shininess, resolution, many-lights, frames");
             }
             if (o.parts.empty())
-                throw UsageError("--parts wants threads, sweep, shininess, resolution and/or many-lights");
+                throw UsageError("--parts wants threads, sweep, shininess, resolution, many-lights and/or frames");
         } else if (arg == "--size") {
             o.size = parse_frame_size(value(), arg);
         } else if (arg == "--max-lights") {
@@ -166,6 +170,12 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
             if (o.many_lights.empty()) throw UsageError("--many-lights wants light counts separated by commas");
         } else if (arg == "--many-lights-limit") {
             o.many_lights_run_limit_seconds = parse_positive(value(), arg);
+        } else if (arg == "--frame-lights") {
+            o.frame_lights.clear();
+            for (const std::string& l : split_list(value())) o.frame_lights.push_back(parse_count(l, arg, 1 << 16));
+            if (o.frame_lights.empty()) throw UsageError("--frame-lights wants light counts separated by commas");
+        } else if (arg == "--sequence-frames") {
+            o.sequence_frames = parse_count(value(), arg, 10000);
         } else if (arg == "--scaling-lights") {
             o.scaling_lights = parse_count(value(), arg, 1 << 20);
         } else if (arg == "--resolutions") {
@@ -230,14 +240,19 @@ std::string bench_usage() {
            "  --parts P,...     threads (1 vs all PoCL threads), sweep (against L), shininess\n"
            "                    (against the material's exponent q), resolution, many-lights (light\n"
            "                    culling within error budgets against the dense kernel, on a floor\n"
-           "                    under pools of light and on the bunny; writes DIR/many_lights.csv)\n"
-           "                    (default all)\n"
-           "  --size WxH        the sweep's and the many-light part's frame (default 1920x1080)\n"
+           "                    under pools of light and on the bunny; writes DIR/many_lights.csv),\n"
+           "                    frames (a sequence of the bunny in one process: raster, shade and PNG\n"
+           "                    encode per frame, against a `phongcl render` process per frame; writes\n"
+           "                    DIR/frames.csv) (default all)\n"
+           "  --size WxH        the sweep's, the many-light part's and the frame part's frame (default\n"
+           "                    1920x1080)\n"
            "  --max-lights N    sweep L = 1, 2, 4, ... up to N (default 65536)\n"
            "  --many-lights L,...  light counts of the many-lights part (default 256,1024,4096,\n"
            "                    16384,65536)\n"
            "  --many-lights-limit S  seconds one run of a many-lights method may take before larger L\n"
            "                    are skipped for it (default 10)\n"
+           "  --frame-lights L,...  point-light counts of the frames part (default 1,2,4,8,16,32,64)\n"
+           "  --sequence-frames N  frames of each of its sequences, a 360 degree orbit (default 24)\n"
            "  --scaling-lights N  L of the threads, shininess and resolution parts (default 64)\n"
            "  --shininess Q,...  q of the shininess part, 0 to 1000 (default 1,8,32,96.078431,\n"
            "                    128,300; every other part uses 32)\n"

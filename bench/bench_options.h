@@ -17,7 +17,7 @@ struct FrameSize {
 // The parts of one run, in the order they run: one PoCL thread against two first (it starts
 // a child process), then the sweep over the number of lights, then the material's shininess,
 // then the frame sizes.
-enum class BenchPart { threads, sweep, shininess, resolution, many_lights };
+enum class BenchPart { threads, sweep, shininess, resolution, many_lights, frames };
 
 const char* to_string(BenchPart part);
 
@@ -33,7 +33,7 @@ struct BenchOptions {
     std::vector<LightKind> light_kinds{LightKind::point, LightKind::directional, LightKind::spot};
     std::vector<std::string> scenes{"synthetic", "bunny"};
     std::vector<BenchPart> parts{BenchPart::threads, BenchPart::sweep, BenchPart::shininess, BenchPart::resolution,
-                                 BenchPart::many_lights};
+                                 BenchPart::many_lights, BenchPart::frames};
     FrameSize size{1920, 1080};                     // the sweep's frame
     std::vector<int> lights = light_counts(65536);  // the sweep's light counts
     // Lights of the scaling parts (resolution, threads): enough that every method's cost is
@@ -55,6 +55,10 @@ struct BenchOptions {
     // method's run may take before the part stops raising L for it.
     std::vector<int> many_lights{256, 1024, 4096, 16384, 65536};
     double many_lights_run_limit_seconds = 10.0;
+    // The frame part (bench/frames.h), the bunny on `size`: its point-light counts and the
+    // frames of each sequence.
+    std::vector<int> frame_lights{1, 2, 4, 8, 16, 32, 64};
+    int sequence_frames = 24;
     std::filesystem::path out_dir;       // where results.csv (and the charts) go
     std::string csv_name = "results.csv";
     bool plot = true;                    // run bench/plot.py on the results at the end

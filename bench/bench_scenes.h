@@ -53,6 +53,8 @@ public:
     // The geometry stage for one frame: the mesh moved into eye space (points into this object).
     ViewGeometry view() const;
     const glm::vec3& background() const { return inputs_.background; }
+    // The scene the bunny's frame was rasterized from (empty for the synthetic frame).
+    const Scene& scene() const { return scene_; }
     std::size_t triangle_count() const;
     std::size_t vertex_count() const;
 

@@ -31,6 +31,13 @@ A many-light file (bench/many_lights.h: its column row names error_budget) gets 
                                        max error against the dense image against throughput,
                                        a line per L through its budgets
 
+A frame-part file (bench/frames.h: its column row names png_sequence_ms) gets two charts:
+
+  frames_per_second.png            frames/s against L: the sequence's raster + shade, the PNG
+                                   sequence (encode overlapped), one `phongcl render` per frame
+  frames_time_split.png            per L, the sequence's frame as raster + shade, beside the
+                                   writer thread's encode per frame and the PNG sequence's wall time
+
 Runs on Debian's python3-matplotlib (and the numpy it brings); hence /usr/bin/python3.
 """
 
@@ -671,6 +678,73 @@ def plot_many_lights(path, out_dir, only_scene=None):
     return written
 
 
+# ---- The frame part (bench/frames.h): a sequence in one process against a process per frame --
+
+FRAMES_REQUIRED = {"lights", "width", "height", "raster_ms", "shade_ms", "raster_shade_ms", "encode_ms",
+                   "png_sequence_ms", "process_ms"}
+
+
+def is_frames_file(path):
+    """Whether the file is the frame part's (its column row names png_sequence_ms)."""
+    try:
+        with open(path, newline="") as f:
+            for line in f:
+                if not line.startswith("#") and line.strip():
+                    return "png_sequence_ms" in next(csv.reader([line]))
+    except OSError:
+        return False
+    return False
+
+
+def plot_frames(path, out_dir):
+    header, rows = read_table(path, FRAMES_REQUIRED, {"scene"}, set(), "row")
+    rows = sorted((r for r in rows if r.get("raster_shade_ms")), key=lambda r: r["lights"])
+    if not rows:
+        raise ResultsError(f"{path}: a column row but no measured rows")
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    lights = [r["lights"] for r in rows]
+    size = f"{int(rows[0]['width'])}×{int(rows[0]['height'])}"
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(lights, [1e3 / r["raster_shade_ms"] for r in rows], marker="o", label="sequence: raster + shade")
+    ax.plot(lights, [1e3 / r["png_sequence_ms"] for r in rows], marker="s",
+            label="sequence of PNG files (encode on its own thread)")
+    ax.plot(lights, [1e3 / r["process_ms"] for r in rows], marker="x", linestyle="--",
+            label="one `phongcl render` process per frame")
+    ax.axhline(60, color="grey", linestyle=":", linewidth=1, label="60 frames/s")
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xlabel("point lights L")
+    ax.set_ylabel("frames/s (medians)")
+    ax.set_title(f"Frames of the bunny at {size}, orbiting: in one process against a process each", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.text(0.01, -0.04, machine_caption(header), fontsize=7, alpha=0.7)
+    save(fig, out_dir, "frames_per_second.png", written)
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    x = list(range(len(rows)))
+    raster = [r["raster_ms"] for r in rows]
+    shade = [r["shade_ms"] for r in rows]
+    ax.bar([i - 0.2 for i in x], raster, width=0.4, color="tab:blue", label="raster (rendering thread)")
+    ax.bar([i - 0.2 for i in x], shade, width=0.4, bottom=raster, color="tab:orange", label="shade (rendering thread)")
+    ax.bar([i + 0.2 for i in x], [r["encode_ms"] for r in rows], width=0.4, color="tab:green",
+           label="PNG encode + write (writer thread)")
+    ax.plot(x, [r["png_sequence_ms"] for r in rows], color="black", marker="o", linestyle="-",
+            label="PNG sequence, wall time per frame")
+    ax.set_xticks(x)
+    ax.set_xticklabels([str(int(l)) for l in lights])
+    ax.set_xlabel("point lights L")
+    ax.set_ylabel("milliseconds per frame (medians)")
+    ax.set_title(f"Where a frame's time goes, bunny at {size}", fontsize=10)
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.text(0.01, -0.04, machine_caption(header), fontsize=7, alpha=0.7)
+    save(fig, out_dir, "frames_time_split.png", written)
+    return written
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description="Draw the benchmark charts from a results CSV.")
     parser.add_argument("results", help="the CSV the benchmark program wrote")
@@ -690,6 +764,16 @@ def main(argv):
             print(f"plot.py: --error-lights wants light counts separated by commas, not '{args.error_lights}'",
                   file=sys.stderr)
             return 2
+
+    if is_frames_file(args.results):
+        try:
+            written = plot_frames(args.results, args.out)
+        except ResultsError as e:
+            print(f"plot.py: {e}", file=sys.stderr)
+            return 1
+        for path in written:
+            print(path)
+        return 0
 
     if is_many_lights_file(args.results):
         try:

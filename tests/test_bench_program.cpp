@@ -5,6 +5,7 @@
 #include "bench/bench_runner.h"
 #include "bench/bench_scenes.h"
 #include "bench/csv_writer.h"
+#include "bench/frames.h"
 #include "bench/many_lights.h"
 #include "bench/measurement.h"
 #include "bench/pixel_sample.h"
@@ -87,6 +88,9 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(std::count(defaults.parts.begin(), defaults.parts.end(), BenchPart::shininess) == 1);
     CHECK(std::count(defaults.parts.begin(), defaults.parts.end(), BenchPart::many_lights) == 1);
     CHECK(defaults.many_lights == std::vector<int>{256, 1024, 4096, 16384, 65536});
+    CHECK(std::count(defaults.parts.begin(), defaults.parts.end(), BenchPart::frames) == 1);
+    CHECK(defaults.frame_lights == std::vector<int>{1, 2, 4, 8, 16, 32, 64});
+    CHECK(defaults.sequence_frames == 24);
 
     // Without --out, a quick run writes to a temporary folder, not over the committed results.
     CHECK(parse({"--quick"}).out_dir == std::filesystem::temp_directory_path() / "phongcl-bench-quick");
@@ -96,6 +100,8 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(quick.lights == std::vector<int>{1, 8});
     CHECK(quick.shininess == std::vector<double>{32, 96.078431});
     CHECK(quick.many_lights == std::vector<int>{16, 64});
+    CHECK(quick.frame_lights == std::vector<int>{1, 8});
+    CHECK(quick.sequence_frames == 4);
     CHECK(quick.min_repetitions == 1);
     CHECK(quick.max_repetitions == 1);
     CHECK_FALSE(quick.plot);
@@ -123,6 +129,11 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(many.many_lights == std::vector<int>{256, 4096});
     CHECK(many.many_lights_run_limit_seconds == 3);
     CHECK(std::string(to_string(BenchPart::many_lights)) == "many-lights");
+    const BenchOptions frames = parse({"--parts", "frames", "--frame-lights", "2,32", "--sequence-frames", "6"});
+    CHECK(frames.parts == std::vector<BenchPart>{BenchPart::frames});
+    CHECK(frames.frame_lights == std::vector<int>{2, 32});
+    CHECK(frames.sequence_frames == 6);
+    CHECK(std::string(to_string(BenchPart::frames)) == "frames");
 }
 
 TEST_CASE("benchmark options: a bad value names its option and what it wants", "[bench]") {
@@ -475,6 +486,28 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
     CHECK(std::atof(header_value(many, "fma_peak_gflops").c_str()) > 0);
     CHECK_FALSE(header_value(many, "reach_share.floor").empty());
     CHECK_FALSE(header_value(many, "run_seconds").empty());
+
+    // The frame part, in a file of its own: a row per light count, each stage timed, and a
+    // process per frame dearer than a frame of the sequence (it starts the platform first).
+    std::ifstream frames_file(out / "frames.csv");
+    REQUIRE(frames_file);
+    const CsvContents frames = read_csv(frames_file, "frames.csv");
+    REQUIRE(frames.columns == frames_columns());
+    REQUIRE(frames.rows.size() == 2);
+    const auto& fc = frames.columns;
+    for (std::size_t i = 0; i < frames.rows.size(); ++i) {
+        const auto& row = frames.rows[i];
+        CHECK(row[column(fc, "lights")] == (i == 0 ? "1" : "8"));
+        CHECK(row[column(fc, "width")] == "64");
+        CHECK(row[column(fc, "frames")] == "4");
+        for (const char* name : {"raster_ms", "shade_ms", "encode_ms", "png_sequence_ms", "process_ms"}) {
+            INFO(name);
+            CHECK(field_number(row, fc, name) > 0);
+        }
+        CHECK(field_number(row, fc, "raster_shade_fps") == Approx(1e3 / field_number(row, fc, "raster_shade_ms")));
+        CHECK(field_number(row, fc, "process_ms") > field_number(row, fc, "png_sequence_ms"));
+    }
+    CHECK_FALSE(header_value(frames, "run_seconds").empty());
 }
 
 TEST_CASE("phongcl_bench refuses a bad option with exit status 2 and names it", "[bench]") {

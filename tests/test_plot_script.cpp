@@ -2,6 +2,7 @@
 //
 // The results here are made up inside the test to exercise the script; they are no measurement.
 #include "bench/csv_writer.h"
+#include "bench/frames.h"
 #include "bench/machine.h"
 #include "bench/many_lights.h"
 #include "bench/measurement.h"
@@ -275,4 +276,33 @@ TEST_CASE("plot.py draws the many-light charts from a many-light results file", 
             INFO(name);
             CHECK(nonempty_png(charts / name));
         }
+}
+
+TEST_CASE("plot.py draws the frame part's charts from a frames results file", "[bench]") {
+    MachineDescription machine;
+    machine.cpu_model = "Sample CPU";
+    std::ostringstream out;
+    CsvWriter csv(out, header_entries(machine), frames_columns());
+    for (int lights : {1, 8, 64}) {
+        FramesRow r;
+        r.lights = lights;
+        r.width = 320;
+        r.height = 240;
+        r.frames = 24;
+        r.raster_ms = 2;
+        r.shade_ms = 0.1 * lights;
+        r.raster_shade_ms = r.raster_ms + r.shade_ms;
+        r.raster_shade_fps = 1e3 / r.raster_shade_ms;
+        r.encode_ms = 10;
+        r.png_sequence_ms = 11;
+        r.png_sequence_fps = 1e3 / r.png_sequence_ms;
+        r.process_ms = 900;
+        csv.write_row(frames_row(r));
+    }
+    testing::TempFolder folder;
+    const fs::path file = folder.write("frames.csv", out.str());
+    const fs::path charts = folder.path / "charts";
+    REQUIRE(run_plot(file, charts) == 0);
+    CHECK(nonempty_png(charts / "frames_per_second.png"));
+    CHECK(nonempty_png(charts / "frames_time_split.png"));
 }

@@ -15,7 +15,7 @@ const char* kOverview =
     "usage: phongcl <command> [options]\n"
     "\n"
     "commands:\n"
-    "  render SCENE -o OUT      render a scene file to an image\n"
+    "  render SCENE -o OUT      render a scene file to an image (--frames N: a sequence of them)\n"
     "  shade GBUFFER -o OUT --scene SCENE\n"
     "                           shade a saved G-buffer (OpenEXR) with a scene's lights and materials\n"
     "  compare A B              report how two images differ\n"

@@ -1,0 +1,59 @@
+// Benchmarks, the frame part: a sequence rendered in one process against a process per frame.
+//
+// The bunny of the other parts (bench_scenes.h) at the part's frame size, under L point lights
+// (make_synthetic_lights), the camera orbiting it 360° over the sequence, so every frame is
+// rasterized again. At each L:
+//  - the sequence without files: FrameSequence::render for every frame, `repetitions` passes
+//    after a warm-up (which builds the kernel): medians per frame of the raster stage (eye space
+//    + rasterization), the shade stage (the shader's call) and their sum, and frames/s from it;
+//  - the PNG sequence: render_sequence writing every frame as PNG into a scratch folder, the
+//    encode on its own thread: wall time per frame, and the writer's encode time per frame;
+//  - a process per frame: `phongcl render` of the same scene (its frame 0) to one PNG,
+//    spawned `process_runs` times after one warm-up, median wall time.
+#pragma once
+
+#include "bench/bench_options.h"
+#include "cl/runtime.h"
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace phongcl::bench {
+
+struct FramesSettings {
+    FrameSize size{1920, 1080};
+    std::vector<int> lights{1, 2, 4, 8, 16, 32, 64};
+    int frames = 24;             // of each sequence: a 15° step of the orbit
+    int repetitions = 3;         // passes over the sequence without files
+    int png_repetitions = 2;     // PNG sequences
+    int process_runs = 3;        // spawned renders, after one warm-up
+    std::filesystem::path cli;   // the phongcl program
+    std::filesystem::path scratch;  // where the scene files and frames go (emptied at the end)
+};
+
+struct FramesRow {
+    int lights = 0;
+    int width = 0, height = 0;
+    int frames = 0;
+    double raster_ms = 0, shade_ms = 0, raster_shade_ms = 0;  // medians per frame
+    double raster_shade_fps = 0;                              // 1000 / raster_shade_ms
+    double encode_ms = 0;             // the writer thread's time per PNG (median over the sequences)
+    double png_sequence_ms = 0;       // wall time per frame of the PNG sequence
+    double png_sequence_fps = 0;
+    double png_over_raster_shade = 0; // png_sequence_ms / raster_shade_ms
+    double process_ms = 0;            // one `phongcl render` process, start to exit, per frame
+    double process_over_png_sequence = 0;
+};
+
+const std::vector<std::string>& frames_columns();
+std::vector<std::string> frames_row(const FramesRow& row);
+
+// Runs the part, handing each row to `sink`; the header entries describe the scene.
+std::vector<std::pair<std::string, std::string>> run_frames(ClRuntime& runtime, const FramesSettings& settings,
+                                                            const std::filesystem::path& bunny_mesh,
+                                                            const std::function<void(const FramesRow&)>& sink);
+
+}  // namespace phongcl::bench
