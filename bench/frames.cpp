@@ -6,6 +6,7 @@
 #include "bench/statistics.h"
 #include "bench/synthetic.h"
 #include "image/frame_pattern.h"
+#include "image/image_io.h"
 #include "render/frame_sequence.h"
 
 #include <nlohmann/json.hpp>
@@ -78,7 +79,7 @@ double time_process(const fs::path& cli, const fs::path& scene, const fs::path& 
 const std::vector<std::string>& frames_columns() {
     static const std::vector<std::string> columns = {
         "scene", "lights", "width", "height", "frames", "raster_ms", "shade_ms", "raster_shade_ms",
-        "raster_shade_fps", "encode_ms", "png_sequence_ms", "png_sequence_fps", "png_over_raster_shade",
+        "raster_shade_fps", "encode_ms", "png_smallest_ms", "png_fastest_ms", "png_sequence_ms", "png_sequence_fps", "png_over_raster_shade",
         "process_ms", "process_over_png_sequence"};
     return columns;
 }
@@ -87,6 +88,7 @@ std::vector<std::string> frames_row(const FramesRow& r) {
     return {"bunny", std::to_string(r.lights), std::to_string(r.width), std::to_string(r.height),
             std::to_string(r.frames), format_number(r.raster_ms), format_number(r.shade_ms),
             format_number(r.raster_shade_ms), format_number(r.raster_shade_fps), format_number(r.encode_ms),
+            format_number(r.png_smallest_ms), format_number(r.png_fastest_ms),
             format_number(r.png_sequence_ms), format_number(r.png_sequence_fps),
             format_number(r.png_over_raster_shade), format_number(r.process_ms),
             format_number(r.process_over_png_sequence)};
@@ -141,6 +143,16 @@ std::vector<std::pair<std::string, std::string>> run_frames(ClRuntime& runtime, 
         row.png_sequence_fps = 1e3 / row.png_sequence_ms;
         row.encode_ms = 1e3 * summarize(encode).median;
         row.png_over_raster_shade = row.png_sequence_ms / row.raster_shade_ms;
+        std::vector<double> smallest, fastest;
+        const fs::path alone = settings.scratch / "alone.png";
+        for (int pass = 0; pass < settings.repetitions; ++pass)
+            for (const PngCompression png : {PngCompression::smallest, PngCompression::fastest}) {
+                const auto start = Clock::now();
+                write_image(alone, image, false, png);
+                (png == PngCompression::smallest ? smallest : fastest).push_back(seconds_since(start));
+            }
+        row.png_smallest_ms = 1e3 * summarize(smallest).median;
+        row.png_fastest_ms = 1e3 * summarize(fastest).median;
 
         const fs::path scene_path = settings.scratch / ("bunny_" + std::to_string(lights) + ".json");
         std::ofstream(scene_path) << scene_file_text(scene);

@@ -41,6 +41,9 @@ struct FramesRow {
     double raster_ms = 0, shade_ms = 0, raster_shade_ms = 0;  // medians per frame
     double raster_shade_fps = 0;                              // 1000 / raster_shade_ms
     double encode_ms = 0;             // the writer thread's time per PNG (median over the sequences)
+    // One frame's PNG written alone on this thread, nothing rendering beside it, at each zlib
+    // setting (PngCompression): what the encode costs, and what the sequence's setting saves.
+    double png_smallest_ms = 0, png_fastest_ms = 0;
     double png_sequence_ms = 0;       // wall time per frame of the PNG sequence
     double png_sequence_fps = 0;
     double png_over_raster_shade = 0; // png_sequence_ms / raster_shade_ms

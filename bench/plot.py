@@ -36,7 +36,8 @@ A frame-part file (bench/frames.h: its column row names png_sequence_ms) gets tw
   frames_per_second.png            frames/s against L: the sequence's raster + shade, the PNG
                                    sequence (encode overlapped), one `phongcl render` per frame
   frames_time_split.png            per L, the sequence's frame as raster + shade, beside the
-                                   writer thread's encode per frame and the PNG sequence's wall time
+                                   writer thread's encode per frame and the PNG sequence's wall time,
+                                   with one PNG's encode alone at either zlib level
 
 Runs on Debian's python3-matplotlib (and the numpy it brings); hence /usr/bin/python3.
 """
@@ -733,6 +734,11 @@ def plot_frames(path, out_dir):
            label="PNG encode + write (writer thread)")
     ax.plot(x, [r["png_sequence_ms"] for r in rows], color="black", marker="o", linestyle="-",
             label="PNG sequence, wall time per frame")
+    if all(r.get("png_smallest_ms") for r in rows):
+        ax.plot([i + 0.2 for i in x], [r["png_smallest_ms"] for r in rows], color="tab:red", marker="_",
+                markersize=20, linestyle="none", label="one PNG alone, zlib level 6 (single renders)")
+        ax.plot([i + 0.2 for i in x], [r["png_fastest_ms"] for r in rows], color="darkgreen", marker="_",
+                markersize=20, linestyle="none", label="one PNG alone, zlib level 1 (sequences)")
     ax.set_xticks(x)
     ax.set_xticklabels([str(int(l)) for l in lights])
     ax.set_xlabel("point lights L")

@@ -500,7 +500,8 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
         CHECK(row[column(fc, "lights")] == (i == 0 ? "1" : "8"));
         CHECK(row[column(fc, "width")] == "64");
         CHECK(row[column(fc, "frames")] == "4");
-        for (const char* name : {"raster_ms", "shade_ms", "encode_ms", "png_sequence_ms", "process_ms"}) {
+        for (const char* name :
+             {"raster_ms", "shade_ms", "encode_ms", "png_smallest_ms", "png_fastest_ms", "png_sequence_ms", "process_ms"}) {
             INFO(name);
             CHECK(field_number(row, fc, name) > 0);
         }

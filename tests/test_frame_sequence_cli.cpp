@@ -181,3 +181,21 @@ TEST_CASE("An interrupted sequence stops after the frame in flight, its frames w
         }
     }
 }
+
+TEST_CASE("A sequence's fast PNG setting stores the same pixels as a single render's, as RGB", "[sequence][image]") {
+    TempFolder folder;
+    ShadedImage image;
+    image.allocate(37, 5, ShadeRequest{false, false, true});
+    for (std::size_t i = 0; i < image.pixel_count(); ++i)
+        image.rgba8[i] = std::uint32_t(i * 7 % 256) | std::uint32_t(i * 13 % 256) << 8 |
+                         std::uint32_t(i * 29 % 256) << 16 | 0xFF000000u;
+    write_image(folder.path / "small.png", image, false, PngCompression::smallest);
+    write_image(folder.path / "fast.png", image, false, PngCompression::fastest);
+    const std::vector<int> small = file_bytes(folder.path / "small.png");
+    CHECK(small == file_bytes(folder.path / "fast.png"));
+    REQUIRE(small.size() == 3 * image.pixel_count());
+    CHECK(small[3 * 20 + 0] == 20 * 7 % 256);
+    CHECK(small[3 * 20 + 1] == 20 * 13 % 256);
+    CHECK(small[3 * 20 + 2] == 20 * 29 % 256);
+    CHECK(read_rgb_image(folder.path / "fast.png").width == 37);
+}

@@ -294,6 +294,8 @@ TEST_CASE("plot.py draws the frame part's charts from a frames results file", "[
         r.raster_shade_ms = r.raster_ms + r.shade_ms;
         r.raster_shade_fps = 1e3 / r.raster_shade_ms;
         r.encode_ms = 10;
+        r.png_smallest_ms = 12;
+        r.png_fastest_ms = 6;
         r.png_sequence_ms = 11;
         r.png_sequence_fps = 1e3 / r.png_sequence_ms;
         r.process_ms = 900;

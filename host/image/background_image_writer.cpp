@@ -70,7 +70,7 @@ void BackgroundImageWriter::run() {
         const auto start = std::chrono::steady_clock::now();
         std::exception_ptr error;
         try {
-            write_image(next_path_, next_, hdr_);
+            write_image(next_path_, next_, hdr_, PngCompression::fastest);
         } catch (...) {
             error = std::current_exception();
         }

@@ -70,7 +70,7 @@ ShadeRequest request_for(const fs::path& path, bool hdr) {
     return request;
 }
 
-void write_image(const fs::path& path, const ShadedImage& image, bool hdr) {
+void write_image(const fs::path& path, const ShadedImage& image, bool hdr, PngCompression png) {
     const ImageEncoding encoding = encoding_for(path);
     if (hdr && encoding != ImageEncoding::float32)
         throw InputError(path.string(), "", "--hdr needs a float format such as .exr");
@@ -90,10 +90,13 @@ void write_image(const fs::path& path, const ShadedImage& image, bool hdr) {
     if (!out) fail("no image format writes this extension");
     if (encoding == ImageEncoding::unorm8) {
         if (image.rgba8.size() != image.pixel_count()) fail("internal: the 8-bit image was not shaded");
-        OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-        spec.alpha_channel = 3;
+        // RGB from the RGBA words (a stride of 4 bytes): the alpha is 1 everywhere, and a fourth
+        // channel made the encode a third dearer for nothing.
+        OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
+        if (png == PngCompression::fastest) spec.attribute("png:compressionLevel", 1);
         if (!out->open(temporary.string(), spec)) fail("cannot write: " + out->geterror());
-        if (!out->write_image(OIIO::TypeDesc::UINT8, image.rgba8.data())) fail("cannot write: " + out->geterror());
+        if (!out->write_image(OIIO::TypeDesc::UINT8, image.rgba8.data(), sizeof(std::uint32_t)))
+            fail("cannot write: " + out->geterror());
     } else {
         const auto& r = hdr ? image.unclamped_red : image.red;
         const auto& g = hdr ? image.unclamped_green : image.green;

@@ -22,11 +22,17 @@ ImageEncoding encoding_for(const std::filesystem::path& path);
 // The ShadeRequest that produces what writing to `path` needs (hdr: the unclamped sum).
 ShadeRequest request_for(const std::filesystem::path& path, bool hdr);
 
+// How hard zlib works on a PNG file: `smallest` is OpenImageIO's and libpng's default (level 6);
+// `fastest` (level 1) encodes a 1080p frame about twice as fast for a file about 25% larger,
+// which a sequence, bound by its encode, takes (bench/NOTES.md, "Frames").
+enum class PngCompression { smallest, fastest };
+
 // Writes RGB to `path`, format chosen by the extension. The image goes to a temporary file in
 // the same folder, renamed into place only once complete, so a failed or interrupted write
 // never leaves a half-written file. `hdr` writes the unclamped sum instead of the clamped
 // color (float formats only). Throws InputError naming the file on failure.
-void write_image(const std::filesystem::path& path, const ShadedImage& image, bool hdr = false);
+void write_image(const std::filesystem::path& path, const ShadedImage& image, bool hdr = false,
+                 PngCompression png = PngCompression::smallest);
 
 // An image file read as interleaved float RGB, for comparisons and tests.
 struct RgbImage {
