@@ -358,7 +358,9 @@ int run_frames_part(const BenchOptions& o, ClRuntime& runtime, const Ceilings& c
     header.emplace_back("note.times",
                         "raster_ms: eye space + rasterization, shade_ms: the shader's call (wall), medians per "
                         "frame; encode_ms: the writer thread's PNG encode and write per frame; png_sequence_ms: "
-                        "wall time per frame of the PNG sequence, encode overlapped; process_ms: one `phongcl "
+                        "wall time per frame of the PNG sequence, encode overlapped (png_core_writers_ms: on "
+                        "writer_threads writers); png_smallest_ms, png_fastest_ms: one frame's PNG alone at zlib "
+                        "level 6 and 1; process_ms: one `phongcl "
                         "render` to PNG, start to exit (platform, kernel from the cache, mesh, one frame, file)");
     CsvWriter csv(file, header, frames_columns());
     std::cerr << "phongcl_bench: the frame part\n";

@@ -15,6 +15,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
+#include <thread>
+
 #include <sys/wait.h>
 
 namespace phongcl::bench {
@@ -79,7 +81,7 @@ double time_process(const fs::path& cli, const fs::path& scene, const fs::path& 
 const std::vector<std::string>& frames_columns() {
     static const std::vector<std::string> columns = {
         "scene", "lights", "width", "height", "frames", "raster_ms", "shade_ms", "raster_shade_ms",
-        "raster_shade_fps", "encode_ms", "png_smallest_ms", "png_fastest_ms", "png_sequence_ms", "png_sequence_fps", "png_over_raster_shade",
+        "raster_shade_fps", "encode_ms", "png_smallest_ms", "png_fastest_ms", "png_sequence_ms", "writer_threads", "png_core_writers_ms", "png_sequence_fps", "png_over_raster_shade",
         "process_ms", "process_over_png_sequence"};
     return columns;
 }
@@ -88,8 +90,8 @@ std::vector<std::string> frames_row(const FramesRow& r) {
     return {"bunny", std::to_string(r.lights), std::to_string(r.width), std::to_string(r.height),
             std::to_string(r.frames), format_number(r.raster_ms), format_number(r.shade_ms),
             format_number(r.raster_shade_ms), format_number(r.raster_shade_fps), format_number(r.encode_ms),
-            format_number(r.png_smallest_ms), format_number(r.png_fastest_ms),
-            format_number(r.png_sequence_ms), format_number(r.png_sequence_fps),
+            format_number(r.png_smallest_ms), format_number(r.png_fastest_ms), 
+            format_number(r.png_sequence_ms), std::to_string(r.writer_threads), format_number(r.png_core_writers_ms), format_number(r.png_sequence_fps),
             format_number(r.png_over_raster_shade), format_number(r.process_ms),
             format_number(r.process_over_png_sequence)};
 }
@@ -133,13 +135,17 @@ std::vector<std::pair<std::string, std::string>> run_frames(ClRuntime& runtime, 
         row.raster_shade_fps = 1e3 / row.raster_shade_ms;
 
         const FramePattern pattern((settings.scratch / "frame_%04d.png").string(), "--scratch");
-        std::vector<double> png_wall, encode;
+        std::vector<double> png_wall, core_writers_wall, encode;
+        row.writer_threads = std::max(1, int(std::thread::hardware_concurrency()));
         for (int pass = 0; pass < settings.png_repetitions; ++pass) {
             const SequenceSummary s = render_sequence(sequence, pattern, false, nullptr, nullptr);
             png_wall.push_back(s.wall_seconds / s.frames_rendered);
             encode.push_back(s.encode_seconds / s.frames_written);
+            const SequenceSummary more = render_sequence(sequence, pattern, false, nullptr, nullptr, row.writer_threads);
+            core_writers_wall.push_back(more.wall_seconds / more.frames_rendered);
         }
         row.png_sequence_ms = 1e3 * summarize(png_wall).median;
+        row.png_core_writers_ms = 1e3 * summarize(core_writers_wall).median;
         row.png_sequence_fps = 1e3 / row.png_sequence_ms;
         row.encode_ms = 1e3 * summarize(encode).median;
         row.png_over_raster_shade = row.png_sequence_ms / row.raster_shade_ms;

@@ -7,7 +7,9 @@
 //    after a warm-up (which builds the kernel): medians per frame of the raster stage (eye space
 //    + rasterization), the shade stage (the shader's call) and their sum, and frames/s from it;
 //  - the PNG sequence: render_sequence writing every frame as PNG into a scratch folder, the
-//    encode on its own thread: wall time per frame, and the writer's encode time per frame;
+//    encode on one writer thread as `phongcl render --frames` does (and, alternating, on one
+//    per core): wall time per frame, and the writer thread's encode time per frame; then one
+//    frame's PNG written alone at either zlib level, `repetitions` times each;
 //  - a process per frame: `phongcl render` of the same scene (its frame 0) to one PNG,
 //    spawned `process_runs` times after one warm-up, median wall time.
 #pragma once
@@ -44,7 +46,9 @@ struct FramesRow {
     // One frame's PNG written alone on this thread, nothing rendering beside it, at each zlib
     // setting (PngCompression): what the encode costs, and what the sequence's setting saves.
     double png_smallest_ms = 0, png_fastest_ms = 0;
-    double png_sequence_ms = 0;       // wall time per frame of the PNG sequence
+    double png_sequence_ms = 0;       // wall time per frame of the PNG sequence (one writer thread)
+    int writer_threads = 0;           // one per core, for the comparison below
+    double png_core_writers_ms = 0;   // the same on `writer_threads` writers, alternating with it
     double png_sequence_fps = 0;
     double png_over_raster_shade = 0; // png_sequence_ms / raster_shade_ms
     double process_ms = 0;            // one `phongcl render` process, start to exit, per frame

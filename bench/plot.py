@@ -711,6 +711,9 @@ def plot_frames(path, out_dir):
     ax.plot(lights, [1e3 / r["raster_shade_ms"] for r in rows], marker="o", label="sequence: raster + shade")
     ax.plot(lights, [1e3 / r["png_sequence_ms"] for r in rows], marker="s",
             label="sequence of PNG files (encode on its own thread)")
+    if all(r.get("png_core_writers_ms") for r in rows):
+        ax.plot(lights, [1e3 / r["png_core_writers_ms"] for r in rows], marker="s", fillstyle="none",
+                linestyle="-.", label=f"sequence of PNG files, {int(rows[0]['writer_threads'])} writer threads")
     ax.plot(lights, [1e3 / r["process_ms"] for r in rows], marker="x", linestyle="--",
             label="one `phongcl render` process per frame")
     ax.axhline(60, color="grey", linestyle=":", linewidth=1, label="60 frames/s")

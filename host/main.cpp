@@ -54,6 +54,8 @@ void refuse_overwriting(const std::string& output, const char* option, const std
 
 // The memory a render holds per pixel: G-buffer, depth, shaded planes, the file's copy.
 constexpr double kRenderBytesPerPixel = 128.0;
+// A sequence also holds the frame its writer thread encodes: its shaded planes and the file's copy.
+constexpr double kWrittenFrameBytesPerPixel = 32.0;
 
 RenderOptions render_options(const CliOptions& options) {
     const std::optional<ShadingMethod> method = shading_method_from_name(options.method);
@@ -145,8 +147,8 @@ int run_render(const CliOptions& options) {
     refuse_overwriting(options.gbuffer_output, "--gbuffer", options.output, "the -o image as well");
     require_memory(options.input, "image",
                    "a " + std::to_string(scene.image.width) + "x" + std::to_string(scene.image.height) + " render",
-                   double(scene.image.width) * double(scene.image.height) * kRenderBytesPerPixel *
-                       (options.frames ? 2.0 : 1.0));  // a sequence holds the frame being written too
+                   double(scene.image.width) * double(scene.image.height) *
+                       (kRenderBytesPerPixel + (options.frames ? kWrittenFrameBytesPerPixel : 0.0)));
     // Refuses an unwritable format before any work is done.
     const ShadeRequest request = request_for(options.frames ? FramePattern(options.output, "-o").name(0) : options.output,
                                              options.hdr);

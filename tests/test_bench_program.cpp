@@ -501,7 +501,8 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
         CHECK(row[column(fc, "width")] == "64");
         CHECK(row[column(fc, "frames")] == "4");
         for (const char* name :
-             {"raster_ms", "shade_ms", "encode_ms", "png_smallest_ms", "png_fastest_ms", "png_sequence_ms", "process_ms"}) {
+             {"raster_ms", "shade_ms", "encode_ms", "png_smallest_ms", "png_fastest_ms", "png_sequence_ms",
+              "png_core_writers_ms", "process_ms", "writer_threads"}) {
             INFO(name);
             CHECK(field_number(row, fc, name) > 0);
         }

@@ -1,6 +1,8 @@
 // `phongcl render --frames`: the files a sequence writes, its refusals, and its interrupts.
 #include "support/test_runtime.h"
 #include "cli_runner.h"
+#include "errors.h"
+#include "image/background_image_writer.h"
 #include "image/image_io.h"
 #include "render/renderer.h"
 #include "scene/animation.h"
@@ -198,4 +200,42 @@ TEST_CASE("A sequence's fast PNG setting stores the same pixels as a single rend
     CHECK(small[3 * 20 + 1] == 20 * 13 % 256);
     CHECK(small[3 * 20 + 2] == 20 * 29 % 256);
     CHECK(read_rgb_image(folder.path / "fast.png").width == 37);
+}
+
+TEST_CASE("Writer threads write every image handed over whole, and report a failed write by its file",
+          "[sequence][image]") {
+    TempFolder folder;
+    auto frame = [](int k) {
+        ShadedImage image;
+        image.allocate(24, 16, ShadeRequest{false, false, true});
+        for (std::size_t i = 0; i < image.pixel_count(); ++i) image.rgba8[i] = pack_rgba8(k / 16.0f, 0.5f, 0.0f);
+        return image;
+    };
+    {
+        BackgroundImageWriter writer(false, 3, PngCompression::fastest);
+        for (int k = 0; k < 10; ++k) {
+            ShadedImage image = frame(k);
+            writer.submit(folder.path / ("w" + std::to_string(k) + ".png"), image);
+            // Handed back: empty at first, then the planes of a written frame, for reuse.
+            CHECK((image.rgba8.empty() || image.rgba8.size() == 24 * 16));
+        }
+        writer.finish();
+        CHECK(writer.images_written() == 10);
+        CHECK(writer.write_seconds() > 0);
+    }
+    for (int k = 0; k < 10; ++k) {
+        INFO("image " << k);
+        const std::vector<int> bytes = file_bytes(folder.path / ("w" + std::to_string(k) + ".png"));
+        REQUIRE(bytes.size() == 3 * 24 * 16);
+        CHECK(bytes[0] == int(quantize_unorm8(k / 16.0f)));
+        CHECK(bytes[1] == 128);
+    }
+    BackgroundImageWriter writer(false, 2, PngCompression::fastest);
+    ShadedImage image = frame(0);
+    const fs::path missing = folder.path / "missing" / "x.png";
+    writer.submit(missing, image);
+    CHECK_THROWS_AS(writer.finish(), InputError);
+    image = frame(1);
+    writer.submit(missing, image);
+    CHECK_THROWS_WITH(writer.finish(), Catch::Contains(missing.string()));
 }

@@ -297,6 +297,8 @@ TEST_CASE("plot.py draws the frame part's charts from a frames results file", "[
         r.png_smallest_ms = 12;
         r.png_fastest_ms = 6;
         r.png_sequence_ms = 11;
+        r.writer_threads = 2;
+        r.png_core_writers_ms = 14;
         r.png_sequence_fps = 1e3 / r.png_sequence_ms;
         r.process_ms = 900;
         csv.write_row(frames_row(r));

@@ -1,27 +1,25 @@
-// Stage 5, the image: one writer thread and a one-image hand-over.
+// Stage 5, the image: writer threads and a bounded hand-over.
 #include "image/background_image_writer.h"
 
-#include "image/image_io.h"
-
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
 namespace phongcl {
 
-BackgroundImageWriter::BackgroundImageWriter(bool hdr) : hdr_(hdr), thread_([this] { run(); }) {}
+BackgroundImageWriter::BackgroundImageWriter(bool hdr, int threads, PngCompression png)
+    : hdr_(hdr), threads_(std::max(1, threads)), png_(png) {
+    for (int i = 0; i < threads_; ++i) writers_.emplace_back([this] { run(); });
+}
 
 BackgroundImageWriter::~BackgroundImageWriter() {
     {
         std::unique_lock<std::mutex> lock(mutex_);
-        wait_idle(lock);
+        changed_.wait(lock, [this] { return in_flight_ == 0; });
         stopping_ = true;
     }
     changed_.notify_all();
-    thread_.join();
-}
-
-void BackgroundImageWriter::wait_idle(std::unique_lock<std::mutex>& lock) {
-    changed_.wait(lock, [this] { return !pending_ && !writing_; });
+    for (std::thread& writer : writers_) writer.join();
 }
 
 void BackgroundImageWriter::rethrow(std::unique_lock<std::mutex>& lock) {
@@ -33,18 +31,22 @@ void BackgroundImageWriter::rethrow(std::unique_lock<std::mutex>& lock) {
 
 void BackgroundImageWriter::submit(const std::filesystem::path& path, ShadedImage& image) {
     std::unique_lock<std::mutex> lock(mutex_);
-    wait_idle(lock);
+    changed_.wait(lock, [this] { return in_flight_ < threads_; });
     rethrow(lock);
-    std::swap(next_, image);
-    next_path_ = path;
-    pending_ = true;
+    queue_.push_back(Job{path, std::move(image)});
+    ++in_flight_;
+    image = ShadedImage{};
+    if (!spare_.empty()) {
+        image = std::move(spare_.back());
+        spare_.pop_back();
+    }
     lock.unlock();
     changed_.notify_all();
 }
 
 void BackgroundImageWriter::finish() {
     std::unique_lock<std::mutex> lock(mutex_);
-    wait_idle(lock);
+    changed_.wait(lock, [this] { return in_flight_ == 0; });
     rethrow(lock);
 }
 
@@ -61,25 +63,25 @@ int BackgroundImageWriter::images_written() const {
 void BackgroundImageWriter::run() {
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-        changed_.wait(lock, [this] { return pending_ || stopping_; });
-        if (!pending_) return;
-        pending_ = false;
-        writing_ = true;
+        changed_.wait(lock, [this] { return !queue_.empty() || stopping_; });
+        if (queue_.empty()) return;
+        Job job = std::move(queue_.front());
+        queue_.pop_front();
         lock.unlock();
-        // next_ is this thread's alone until writing_ is cleared: submit() waits for that.
         const auto start = std::chrono::steady_clock::now();
         std::exception_ptr error;
         try {
-            write_image(next_path_, next_, hdr_, PngCompression::fastest);
+            write_image(job.path, job.image, hdr_, png_);
         } catch (...) {
             error = std::current_exception();
         }
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         lock.lock();
-        writing_ = false;
+        --in_flight_;
         write_seconds_ += seconds;
-        if (error) error_ = error;
-        else ++written_;
+        if (!error) ++written_;
+        else if (!error_) error_ = error;
+        spare_.push_back(std::move(job.image));
         changed_.notify_all();
     }
 }

@@ -5,7 +5,6 @@
 #include "geometry/primitives.h"
 #include "geometry/scene_meshes.h"
 #include "geometry/view_geometry.h"
-#include "image/background_image_writer.h"
 #include "scene/animation.h"
 #include "scene/json_fields.h"
 
@@ -120,10 +119,11 @@ FrameStageTimes FrameSequence::render(int frame, ShadedImage& image) {
 
 SequenceSummary render_sequence(FrameSequence& sequence, const FramePattern& pattern, bool hdr,
                                 const std::function<void(const SequenceProgress&)>& on_frame,
-                                const std::function<int()>& interrupt_signal) {
+                                const std::function<int()>& interrupt_signal, int writer_threads) {
     SequenceSummary summary;
     const auto start = Clock::now();
-    BackgroundImageWriter writer(hdr);
+    // A sequence is bound by its encode (bench/NOTES.md, "Frames"): zlib's fastest level.
+    BackgroundImageWriter writer(hdr, writer_threads, PngCompression::fastest);
     ShadedImage image;
     for (int k = 0; k < sequence.frames(); ++k) {
         const FrameStageTimes times = sequence.render(k, image);

@@ -15,6 +15,7 @@
 #pragma once
 
 #include "cl/runtime.h"
+#include "image/background_image_writer.h"
 #include "image/frame_pattern.h"
 #include "render/frame_pipeline.h"
 #include "render/renderer.h"
@@ -79,17 +80,20 @@ struct SequenceSummary {
     int frames_rasterized = 0;
     double raster_seconds = 0.0;    // totals over the frames rendered
     double shade_seconds = 0.0;
-    double encode_seconds = 0.0;    // on the writer thread, overlapped with rendering
+    double encode_seconds = 0.0;    // on the writer threads (summed), overlapped with rendering
     double wall_seconds = 0.0;      // the first frame's start to the last file's rename
     int interrupted_by = 0;         // the signal that stopped the sequence early, or 0
 };
 
 // Renders every frame of `sequence` and writes frame k to pattern.name(k) (format by its
-// extension, hdr as write_image), encoding on a background thread while the next frame
-// renders. After each frame `on_frame` hears of it, and `interrupt_signal` is asked whether
-// to stop: non-zero stops after that frame, once its file and every earlier one is whole.
+// extension, hdr as write_image, PNG at PngCompression::fastest), encoding on `writer_threads`
+// background threads while the next frame renders. One by default: on the 2-core machine a
+// second writer gained nothing (bench/NOTES.md, "Frames"), as the cores were never idle. After each frame `on_frame` hears of it,
+// and `interrupt_signal` is asked whether to stop: non-zero stops after that frame, once its
+// file and every earlier one is whole.
 SequenceSummary render_sequence(FrameSequence& sequence, const FramePattern& pattern, bool hdr,
                                 const std::function<void(const SequenceProgress&)>& on_frame,
-                                const std::function<int()>& interrupt_signal);
+                                const std::function<int()>& interrupt_signal,
+                                int writer_threads = 1);
 
 }  // namespace phongcl
