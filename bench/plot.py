@@ -707,7 +707,7 @@ def plot_frames(path, out_dir):
     lights = [r["lights"] for r in rows]
     size = f"{int(rows[0]['width'])}×{int(rows[0]['height'])}"
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = plt.subplots(figsize=(9.5, 4.5))
     ax.plot(lights, [1e3 / r["raster_shade_ms"] for r in rows], marker="o", label="sequence: raster + shade")
     ax.plot(lights, [1e3 / r["png_sequence_ms"] for r in rows], marker="s",
             label="sequence of PNG files (encode on its own thread)")
@@ -723,11 +723,12 @@ def plot_frames(path, out_dir):
     ax.set_ylabel("frames/s (medians)")
     ax.set_title(f"Frames of the bunny at {size}, orbiting: in one process against a process each", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
     fig.text(0.01, -0.04, machine_caption(header), fontsize=7, alpha=0.7)
     save(fig, out_dir, "frames_per_second.png", written)
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = plt.subplots(figsize=(9.5, 4.5))
     x = list(range(len(rows)))
     raster = [r["raster_ms"] for r in rows]
     shade = [r["shade_ms"] for r in rows]
@@ -748,7 +749,8 @@ def plot_frames(path, out_dir):
     ax.set_ylabel("milliseconds per frame (medians)")
     ax.set_title(f"Where a frame's time goes, bunny at {size}", fontsize=10)
     ax.grid(True, axis="y", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
     fig.text(0.01, -0.04, machine_caption(header), fontsize=7, alpha=0.7)
     save(fig, out_dir, "frames_time_split.png", written)
     return written
