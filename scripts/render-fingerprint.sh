@@ -6,8 +6,10 @@
 #   scripts/render-fingerprint.sh OUT [EXTRA phongcl render OPTIONS...]
 #   scripts/render-fingerprint.sh --compare BEFORE AFTER
 #
-# --compare holds every PNG byte for byte and every EXR pixel for pixel (idiff with a zero
-# threshold: EXR headers carry the time they were written), and exits 1 on any difference.
+# --compare holds every PNG and EXR pixel for pixel (idiff with a zero threshold: EXR headers
+# carry the time they were written, and a PNG's bytes depend on its encoder's settings, as
+# zlib's level) and exits 1 on any difference. PNGs are RGB; a baseline made when they still
+# stored an alpha of 1 differs in every PNG (idiff counts the fourth channel): make it again.
 #
 # Lecture scenes at their own size; mesh scenes at 320x240 to keep it under a few minutes.
 # PHONGCL=path overrides the program.
@@ -15,7 +17,7 @@ set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 phongcl=${PHONGCL:-$root/build/phongcl}
-if (($# < 1)); then sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; fi
+if (($# < 1)); then sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; fi
 if [[ $1 == --compare ]]; then
     before=$2 after=$3 differing=0 compared=0
     for a in "$before"/*; do
@@ -23,7 +25,7 @@ if [[ $1 == --compare ]]; then
         compared=$((compared + 1))
         if [[ ! -f $b ]]; then echo "missing: $name"; differing=$((differing + 1)); continue; fi
         case $name in
-            *.exr) idiff -q -a -fail 0 -warn 0 "$a" "$b" >/dev/null 2>&1 || { echo "differs: $name"; differing=$((differing + 1)); } ;;
+            *.exr | *.png) idiff -q -a -fail 0 -warn 0 "$a" "$b" >/dev/null 2>&1 || { echo "differs: $name"; differing=$((differing + 1)); } ;;
             *) cmp -s "$a" "$b" || { echo "differs: $name"; differing=$((differing + 1)); } ;;
         esac
     done

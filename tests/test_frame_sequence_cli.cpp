@@ -109,6 +109,15 @@ TEST_CASE("render --frames writes every frame, each the single render of its sce
     }
 }
 
+TEST_CASE("render --help documents --frames and --orbit", "[sequence][cli]") {
+    const auto result = run_cli("render --help");
+    CHECK(result.exit_code == 0);
+    CHECK_THAT(result.output, Catch::Contains("--frames N"));
+    CHECK_THAT(result.output, Catch::Contains("out_%04d.png"));
+    CHECK_THAT(result.output, Catch::Contains("--orbit D"));
+    CHECK_THAT(run_cli("--help").output, Catch::Contains("--frames N: a sequence"));
+}
+
 TEST_CASE("render --frames refuses bad patterns, counts and keys with exit 2 and writes nothing", "[sequence][cli]") {
     TempFolder folder;
     const std::string s = quoted(folder.write("s.json", kScene));
