@@ -80,6 +80,7 @@ add_library(phongcl_core STATIC
     host/gbuffer/rasterizer.cpp
     host/gbuffer/shading_points.cpp
     host/gbuffer/gbuffer_exr.cpp
+    host/gbuffer/gbuffer_materials.cpp
     # shading
     host/shading/shading_inputs.cpp
     host/shading/reference_shader.cpp
@@ -146,6 +147,8 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_shading_points.cpp
         tests/test_gbuffer_exr.cpp
         tests/test_gbuffer_robustness.cpp
+        tests/test_gbuffer_materials.cpp
+        tests/test_back_materials.cpp
         tests/shading_test_support.cpp
         tests/shading_conditioning.cpp
         tests/test_shading_conditioning.cpp
@@ -168,6 +171,7 @@ if(PHONGCL_BUILD_TESTS)
         PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes"
         PHONGCL_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
         PHONGCL_HOST_DIR="${CMAKE_SOURCE_DIR}/host"
+        PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
         PHONGCL_CLI="$<TARGET_FILE:phongcl>")
     add_dependencies(phongcl_tests phongcl)
     # CTest's entries are made at the end of this file, once every test source is listed.

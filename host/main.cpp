@@ -91,7 +91,7 @@ int run_render(const CliOptions& options) {
     if (!options.gbuffer_output.empty()) {
         if (render.method != ShadingMethod::phong && render.method != ShadingMethod::reference)
             throw UsageError("--gbuffer needs a per-pixel method (phong or reference)");
-        save_gbuffer_exr(options.gbuffer_output, frame.gbuffer, frame.camera);
+        save_gbuffer_exr(options.gbuffer_output, frame.gbuffer, frame.camera, frame.material_names);
     }
     write_image(options.output, frame.image, options.hdr);
     std::printf("wrote %s (%dx%d, %s, kernel %s)\n", options.output.c_str(), frame.image.width, frame.image.height,
@@ -107,7 +107,8 @@ int run_shade(const CliOptions& options) {
     const ShadeRequest request = request_for(options.output, options.hdr);
     const RenderOptions render = render_options(options);
     ClRuntime runtime(options.device);
-    const ShadedImage image = shade_saved_gbuffer(runtime, file.gbuffer, file.camera, scene, render, request, options.input);
+    const ShadedImage image = shade_saved_gbuffer(runtime, file.gbuffer, file.camera, file.material_names, scene, render,
+                                                   request, options.input);
     write_image(options.output, image, options.hdr);
     std::printf("wrote %s (%dx%d)\n", options.output.c_str(), image.width, image.height);
     return 0;

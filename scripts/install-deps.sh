@@ -13,6 +13,7 @@ packages=(
     catch2                                        # tests (2.13)
     clang                                         # fuzz targets (libFuzzer): scripts/run-fuzzers.sh
     python3-matplotlib                            # benchmark charts
+    python3-openimageio python3-numpy             # the README's G-buffer example in Python (tested)
 )
 
 missing=()

@@ -32,6 +32,7 @@ bool same_bits(const Plane& a, const Plane& b) {
 struct Rendered {
     GBuffer gbuffer;
     CameraTransforms camera;
+    std::vector<std::string> material_names;
 };
 
 Rendered rendered_frame() {
@@ -43,7 +44,7 @@ Rendered rendered_frame() {
     scene.objects.push_back(object_with(CullFace::none, shifted));
     const std::vector<Mesh> meshes{make_sphere(40), make_box()};
     const ViewGeometry view = transform_to_view(scene, meshes, {{3}, {7}});
-    return {rasterize_gbuffer(view), view.camera};
+    return {rasterize_gbuffer(view), view.camera, {"m0", "m1", "m2", "sphere's", "m4", "m5", "m6", "box, \"inline\""}};
 }
 
 // Writes an EXR with the given channels (all FLOAT, except `uint_channel`) and attributes.
@@ -76,7 +77,7 @@ TEST_CASE("A G-buffer saved to OpenEXR and loaded back is bit-identical, camera 
     REQUIRE(covered_count(g) > 500);
     REQUIRE(covered_count(g) < g.pixel_count());
     const auto path = temporary_folder() / "round-trip.exr";
-    save_gbuffer_exr(path, g, frame.camera);
+    save_gbuffer_exr(path, g, frame.camera, frame.material_names);
     REQUIRE_FALSE(std::filesystem::exists(path.string() + ".tmp"));
 
     const GBufferFile loaded = load_gbuffer_exr(path);
@@ -95,12 +96,13 @@ TEST_CASE("A G-buffer saved to OpenEXR and loaded back is bit-identical, camera 
     REQUIRE(loaded.camera.near == frame.camera.near);
     REQUIRE(loaded.camera.far == frame.camera.far);
     REQUIRE_FALSE(loaded.camera.orthographic);
+    REQUIRE(loaded.material_names == frame.material_names);
 }
 
 TEST_CASE("The saved file has the documented channels, types and mask", "[gbuffer][exr]") {
     const Rendered frame = rendered_frame();
     const auto path = temporary_folder() / "layout.exr";
-    save_gbuffer_exr(path, frame.gbuffer, frame.camera);
+    save_gbuffer_exr(path, frame.gbuffer, frame.camera, frame.material_names);
     auto in = OIIO::ImageInput::open(path.string());
     REQUIRE(in);
     const OIIO::ImageSpec& spec = in->spec();
@@ -125,10 +127,8 @@ TEST_CASE("Loading a G-buffer file without a required channel names the file and
     REQUIRE_THROWS_WITH(load_gbuffer_exr(path), Contains("mask"));
 }
 
-TEST_CASE("Loading a G-buffer file with a float material channel or no camera is rejected", "[gbuffer][exr]") {
+TEST_CASE("Loading a G-buffer file without its camera is rejected, naming the attribute", "[gbuffer][exr]") {
     const auto path = temporary_folder() / "bad-types.exr";
-    write_exr(path, {"P.X", "P.Y", "P.Z", "N.X", "N.Y", "N.Z", "material", "mask"}, true, "none");
-    REQUIRE_THROWS_WITH(load_gbuffer_exr(path), Contains("material") && Contains("UINT"));
     write_exr(path, {"P.X", "P.Y", "P.Z", "N.X", "N.Y", "N.Z", "material", "mask"}, false);
     REQUIRE_THROWS_WITH(load_gbuffer_exr(path), Contains("phongcl:view_from_world"));
     // All present but far.
@@ -140,7 +140,7 @@ TEST_CASE("Loading a G-buffer file with a float material channel or no camera is
 TEST_CASE("Saving a G-buffer where it cannot be written fails and leaves nothing behind", "[gbuffer][exr]") {
     const Rendered frame = rendered_frame();
     const auto path = temporary_folder() / "no-such-folder" / "g.exr";
-    REQUIRE_THROWS_WITH(save_gbuffer_exr(path, frame.gbuffer, frame.camera), Contains(path.string()));
+    REQUIRE_THROWS_WITH(save_gbuffer_exr(path, frame.gbuffer, frame.camera, frame.material_names), Contains(path.string()));
     REQUIRE_FALSE(std::filesystem::exists(path));
     REQUIRE_FALSE(std::filesystem::exists(path.string() + ".tmp"));
 }

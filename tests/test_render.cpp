@@ -152,7 +152,7 @@ TEST_CASE("a saved G-buffer whose materials the scene lacks is refused", "[rende
     gbuffer.normal_z[1] = 1.0f;
     gbuffer.pos_z[1] = -1.0f;
     const Scene scene = parse_scene(R"({"objects": [{"mesh": "sphere"}]})", "one.json");
-    CHECK_THROWS_AS(shade_saved_gbuffer(test_runtime(), gbuffer, CameraTransforms{}, scene, RenderOptions{}, ShadeRequest{}, "g.exr"),
+    CHECK_THROWS_AS(shade_saved_gbuffer(test_runtime(), gbuffer, CameraTransforms{}, {}, scene, RenderOptions{}, ShadeRequest{}, "g.exr"),
                     InputError);
 }
 

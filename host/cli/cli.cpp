@@ -67,7 +67,7 @@ std::string usage(std::optional<Subcommand> subcommand) {
                "  --gbuffer FILE.exr  also save the G-buffer\n" + kErrorBudget;
     case Subcommand::shade:
         return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
-               "  --scene SCENE       the scene whose lights and materials shade the G-buffer\n"
+               "  --scene SCENE       the scene whose lights and materials (matched by the file's names) shade the G-buffer\n"
                "  -o OUT              the image; its extension picks the format\n"
                "  --method M          phong (default) or reference\n" + kernel_help() +
                "  --device D          OpenCL device (see `phongcl info`)\n"

@@ -3,17 +3,21 @@
 
 #include "errors.h"
 #include "input_file.h"
+#include "scene/json_fields.h"
 #include "temp_files.h"
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <vector>
 
 namespace phongcl {
 namespace {
@@ -32,6 +36,7 @@ const char* const kViewFromWorld = "phongcl:view_from_world";
 const char* const kClipFromView = "phongcl:clip_from_view";
 const char* const kNear = "phongcl:near";
 const char* const kFar = "phongcl:far";
+const char* const kMaterials = "phongcl:materials";
 
 // One pixel as the file stores it, in channel order: the native layout write_image takes.
 struct FilePixel {
@@ -90,9 +95,39 @@ void require_attribute_sizes_within_file(const std::filesystem::path& path, cons
     }
 }
 
+// The material index a float channel's value stands for, if any: a whole number below the
+// background value, or with `normalized` a fraction k / 4294967295 (float keeps k to a few
+// hundredths up to k = 10^5: far more materials than a frame has).
+std::optional<std::uint32_t> float_material_index(float value, bool normalized) {
+    if (!normalized) {
+        if (value >= 0.0f && value < float(PHONGCL_BACKGROUND) && value == std::floor(value)) return std::uint32_t(value);
+        return std::nullopt;
+    }
+    const double k = double(value) * double(PHONGCL_BACKGROUND);
+    if (!(value >= 0.0f && value < 1.0f) || std::abs(k - std::round(k)) > 0.01) return std::nullopt;
+    return std::uint32_t(std::round(k));
+}
+
+// The phongcl:materials attribute: a string array, or one string for a single material.
+std::vector<std::string> material_names(const oiio::ImageSpec& spec, const std::string& file) {
+    const std::string where = std::string("attribute ") + kMaterials;
+    const oiio::ParamValue* found = spec.find_attribute(kMaterials);
+    if (!found) return {};
+    const oiio::TypeDesc type = found->type();
+    if (type.basetype != oiio::TypeDesc::STRING || type.aggregate != oiio::TypeDesc::SCALAR || type.arraylen < 0)
+        throw InputError(file, where, std::string("must be an array of strings, is ") + type.c_str());
+    std::vector<std::string> names;
+    for (int k = 0; k < std::max(1, type.arraylen); ++k) {
+        names.emplace_back(found->get_ustring_indexed(k).string());
+        if (names.back().empty()) throw InputError(file, where, "name " + std::to_string(k) + " is empty");
+    }
+    return names;
+}
+
 }  // namespace
 
-void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const CameraTransforms& camera) {
+void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const CameraTransforms& camera,
+                      const std::vector<std::string>& material_names) {
     const std::string file = path.string();
     if (g.width <= 0 || g.height <= 0 || g.material.size() != g.pixel_count())
         throw InternalError(file + ": cannot save an empty or unsized G-buffer");
@@ -107,6 +142,10 @@ void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const
     spec.attribute(kClipFromView, oiio::TypeMatrix44, &camera.clip_from_view[0][0]);
     spec.attribute(kNear, camera.near);
     spec.attribute(kFar, camera.far);
+    if (!material_names.empty()) {
+        std::vector<oiio::ustring> names(material_names.begin(), material_names.end());
+        spec.attribute(kMaterials, oiio::TypeDesc(oiio::TypeDesc::STRING, int(names.size())), names.data());
+    }
 
     std::vector<FilePixel> pixels(g.pixel_count());
     for (std::size_t i = 0; i < pixels.size(); ++i) {
@@ -171,6 +210,9 @@ GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {
     float* float_planes[6] = {g.pos_x.data(), g.pos_y.data(), g.pos_z.data(),
                               g.normal_x.data(), g.normal_y.data(), g.normal_z.data()};
     std::vector<float> mask(g.pixel_count());
+    // A material channel stored as float (oiiotool writes every channel in one type unless told
+    // otherwise) is read as float and must hold whole numbers where the mask says covered.
+    std::vector<float> material_as_float;
     for (int c = 0; c < 8; ++c) {
         const int index = spec.channelindex(kChannels[c]);
         const std::string where = std::string("channel ") + kChannels[c];
@@ -178,10 +220,15 @@ GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {
         const oiio::TypeDesc type = spec.channelformat(index);
         void* destination = nullptr;
         oiio::TypeDesc as = oiio::TypeDesc::FLOAT;
-        if (c == kMaterialChannel) {
-            if (type != oiio::TypeDesc::UINT) throw InputError(file, where, std::string("must be UINT, is ") + type.c_str());
+        if (c == kMaterialChannel && type == oiio::TypeDesc::UINT) {
             destination = g.material.data();
             as = oiio::TypeDesc::UINT;
+        } else if (c == kMaterialChannel) {
+            if (type.basetype != oiio::TypeDesc::FLOAT && type.basetype != oiio::TypeDesc::HALF)
+                throw InputError(file, where,
+                                 std::string("must be UINT (or FLOAT or HALF holding whole numbers), is ") + type.c_str());
+            material_as_float.resize(g.pixel_count());
+            destination = material_as_float.data();
         } else {
             if (type.basetype != oiio::TypeDesc::FLOAT && type.basetype != oiio::TypeDesc::HALF)
                 throw InputError(file, where, std::string("must be FLOAT or HALF, is ") + type.c_str());
@@ -217,7 +264,14 @@ GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {
                          "must be greater than near (" + std::to_string(camera.near) + "), is " +
                              std::to_string(camera.far));
     camera.orthographic = camera.clip_from_view[3][3] == 1.0f && camera.clip_from_view[2][3] == 0.0f;
+    result.material_names = material_names(spec, file);
 
+    // OpenImageIO converts an unsigned channel to float as a fraction of its largest value:
+    // `oiiotool in.exr -o out.exr` writes index k as k / 4294967295 (background as 1). A
+    // channel of whole numbers is read as they are; one with any other covered value in that form.
+    bool normalized = false;
+    for (std::size_t i = 0; i < material_as_float.size() && !normalized; ++i)
+        normalized = mask[i] != 0.0f && material_as_float[i] != std::floor(material_as_float[i]);
     for (std::size_t i = 0; i < mask.size(); ++i) {
         auto pixel = [&] {
             return "pixel (" + std::to_string(i % std::size_t(g.width)) + ", " +
@@ -226,6 +280,16 @@ GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {
         if (mask[i] == 0.0f) {
             g.material[i] = PHONGCL_BACKGROUND;
             continue;
+        }
+        if (!material_as_float.empty()) {
+            const std::optional<std::uint32_t> index = float_material_index(material_as_float[i], normalized);
+            if (!index)
+                throw InputError(file, pixel(),
+                                 "channel material is " + format_number(material_as_float[i]) + ", not a material index: " +
+                                     (normalized ? "the channel holds UINT indices normalized to [0, 1] (as oiiotool "
+                                                   "writes them), and this is not one"
+                                                 : "a whole number from 0 to 4294967294"));
+            g.material[i] = *index;
         }
         if (g.material[i] == PHONGCL_BACKGROUND)
             throw InputError(file, pixel(), "mask says covered but material is the background value 4294967295");

@@ -225,7 +225,7 @@ void emit(Frame& f, std::size_t chunk, std::size_t o, std::size_t t, const Windo
         else
             load_attributes(f.in, o, t, order[k], tri.attributes[k]);
     }
-    tri.material = object.triangle_material(t);
+    tri.material = object.face_material(t, front, f.in.view->two_side);
     tri.px0 = std::int32_t(px0), tri.py0 = std::int32_t(py0), tri.px1 = std::int32_t(px1), tri.py1 = std::int32_t(py1);
     tri.front = front;
     finish_attributes(f.in, o, t, tri);

@@ -65,8 +65,9 @@ public:
 
     // Per-pixel shading: writes every pixel of `out` (resized to the view when it differs):
     // eye-space position, the interpolated (not unit) normal, flipped on a kept back face when
-    // view.two_side, and the triangle's material; background pixels get PHONGCL_BACKGROUND and
-    // zero position and normal.
+    // view.two_side, and the material of the face it sees (ViewObject::face_material: a kept
+    // back face's back material when view.two_side); background pixels get PHONGCL_BACKGROUND
+    // and zero position and normal.
     void draw_gbuffer(const ViewGeometry& view, GBuffer& out, const RasterOptions& options = {});
 
     // Gouraud: colors.red/green/blue[k] is the color of point k of `vertices` (for example the

@@ -18,14 +18,17 @@ VertexShadingPoints pack_vertex_points(const ViewGeometry& view) {
     out.front_corners.resize(view.objects.size());
     out.back_corners.resize(view.objects.size());
 
-    // First pass: one point per (vertex, material) pair, numbered in order of first use.
+    // One point per (vertex, material) pair of an object's faces on one side, numbered in order
+    // of first use; every object's front points come first, then the back points of the
+    // objects that light back faces, object by object.
     struct Point {
         std::size_t object;
         std::uint32_t vertex;
         std::uint32_t material;
+        bool back;  // lit with the normal negated
     };
     std::vector<Point> points;
-    for (std::size_t o = 0; o < view.objects.size(); ++o) {
+    auto number_corners = [&](std::size_t o, bool back, std::vector<glm::uvec3>& corners) {
         const ViewObject& object = view.objects[o];
         const Mesh& mesh = *object.mesh;
         constexpr std::uint32_t kNone = ~0u;
@@ -35,54 +38,32 @@ VertexShadingPoints pack_vertex_points(const ViewGeometry& view) {
             std::uint32_t& first = first_point[vertex];
             if (first == kNone) {
                 first = static_cast<std::uint32_t>(points.size());
-                points.push_back({o, vertex, material});
+                points.push_back({o, vertex, material, back});
                 return first;
             }
             if (points[first].material == material) return first;
             const std::uint64_t key = std::uint64_t(vertex) << 32 | material;
             auto [it, added] = other_points.emplace(key, static_cast<std::uint32_t>(points.size()));
-            if (added) points.push_back({o, vertex, material});
+            if (added) points.push_back({o, vertex, material, back});
             return it->second;
         };
-        auto& corners = out.front_corners[o];
         corners.resize(mesh.triangles.size());
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-            const std::uint32_t material = object.triangle_material(t);
+            const std::uint32_t material = object.face_material(t, !back, view.two_side);
             const glm::uvec3 tri = mesh.triangles[t];
             corners[t] = glm::uvec3(point_of(tri.x, material), point_of(tri.y, material), point_of(tri.z, material));
         }
-    }
-    // Back copies follow all front points: the same (vertex, material) pairs, normals negated.
-    std::vector<std::size_t> points_of_object(view.objects.size(), 0);
-    for (const Point& p : points) ++points_of_object[p.object];
-    std::vector<std::uint32_t> back_base(view.objects.size(), 0);
-    std::size_t total = points.size();
-    for (std::size_t o = 0; o < view.objects.size(); ++o) {
-        if (!lights_back_faces(view, view.objects[o])) continue;
-        back_base[o] = static_cast<std::uint32_t>(total);
-        total += points_of_object[o];
-    }
+    };
+    for (std::size_t o = 0; o < view.objects.size(); ++o) number_corners(o, false, out.front_corners[o]);
+    for (std::size_t o = 0; o < view.objects.size(); ++o)
+        if (lights_back_faces(view, view.objects[o])) number_corners(o, true, out.back_corners[o]);
 
-    out.points.resize(static_cast<int>(total), 1);
-    std::vector<std::uint32_t> back_of(points.size(), 0);
-    std::vector<std::uint32_t> next_back(back_base);
+    out.points.resize(static_cast<int>(points.size()), 1);
     for (std::size_t i = 0; i < points.size(); ++i) {
         const Point& p = points[i];
         const ViewObject& object = view.objects[p.object];
-        const glm::vec3 pos = object.pos_view[p.vertex], n = object.normal_view[p.vertex];
-        out.points.set(i, pos, n, p.material);
-        if (lights_back_faces(view, object)) {
-            back_of[i] = next_back[p.object]++;
-            out.points.set(back_of[i], pos, -n, p.material);
-        }
-    }
-    for (std::size_t o = 0; o < view.objects.size(); ++o) {
-        if (!lights_back_faces(view, view.objects[o])) continue;
-        const auto& front = out.front_corners[o];
-        auto& back = out.back_corners[o];
-        back.resize(front.size());
-        for (std::size_t t = 0; t < front.size(); ++t)
-            back[t] = glm::uvec3(back_of[front[t].x], back_of[front[t].y], back_of[front[t].z]);
+        const glm::vec3 n = object.normal_view[p.vertex];
+        out.points.set(i, object.pos_view[p.vertex], p.back ? -n : n, p.material);
     }
     return out;
 }
@@ -111,11 +92,13 @@ FaceShadingPoints pack_face_points(const ViewGeometry& view) {
                 const float mean_length = glm::length(n);
                 n = mean_length > 0.0f && std::isfinite(mean_length) ? n / mean_length : glm::vec3(0, 0, 1);
             }
+            bool front_face = true;
             if (lights_back_faces(view, object)) {
                 const glm::vec3 toward_viewer = view.camera.orthographic ? glm::vec3(0, 0, 1) : -centroid;
-                if (glm::dot(n, toward_viewer) < 0.0f) n = -n;
+                front_face = glm::dot(n, toward_viewer) >= 0.0f;
+                if (!front_face) n = -n;
             }
-            out.points.set(out.first_face[o] + t, centroid, n, object.triangle_material(t));
+            out.points.set(out.first_face[o] + t, centroid, n, object.face_material(t, front_face, view.two_side));
         }
     }
     return out;

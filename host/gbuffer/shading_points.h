@@ -27,9 +27,10 @@ struct VertexShadingPoints {
     // Per object, per triangle: the points its three corners are lit at (parallel to the mesh's
     // triangles, corners in the same order).
     std::vector<std::vector<glm::uvec3>> front_corners;
-    // The same points with their normals flipped, for the object's kept back faces under
-    // two-sided lighting (OpenGL lights both sides of every vertex and picks per face). Empty
-    // for an object that culls back faces, or when the light model is one-sided.
+    // The points of the object's kept back faces under two-sided lighting: the same vertices
+    // with their normals flipped and the back material (OpenGL lights both sides of every
+    // vertex and picks per face). Empty for an object that culls back faces, or when the light
+    // model is one-sided.
     std::vector<std::vector<glm::uvec3>> back_corners;
 };
 
@@ -38,7 +39,7 @@ VertexShadingPoints pack_vertex_points(const ViewGeometry& view);
 struct FaceShadingPoints {
     // One row, one point per triangle of every object, in order: the triangle's eye-space
     // centroid, its unit geometric normal (outward; toward the viewer on a back face the object
-    // keeps under two-sided lighting) and its material. A degenerate triangle gets the mean of
+    // keeps under two-sided lighting) and the material of the face the viewer sees. A degenerate triangle gets the mean of
     // its vertex normals.
     GBuffer points;
     std::vector<std::size_t> first_face;  // per object: the point of its triangle 0

@@ -9,18 +9,22 @@ namespace phongcl {
 
 namespace {
 
-bool same_material(const Material& a, const Material& b) {
-    return a.ambient == b.ambient && a.diffuse == b.diffuse && a.specular == b.specular &&
-           a.emission == b.emission && a.shininess == b.shininess;
-}
+// The table being built: entries are found by name, so that a G-buffer's names and the table
+// agree one to one. A frame has a handful of names, so a linear search is the clearest choice.
+struct TableBuilder {
+    MaterialTable& table;
 
-// The index of `material` in `table`, appending it when no equal entry exists yet. Tables
-// hold a handful of materials, so a linear search is the clearest choice.
-std::uint32_t intern(std::vector<Material>& table, const Material& material) {
-    for (std::size_t i = 0; i < table.size(); ++i)
-        if (same_material(table[i], material)) return std::uint32_t(i);
-    table.push_back(material);
-    return std::uint32_t(table.size() - 1);
+    std::uint32_t intern(const std::string& name, const Material& material) {
+        for (std::size_t i = 0; i < table.names.size(); ++i)
+            if (table.names[i] == name) return std::uint32_t(i);
+        table.materials.push_back(material);
+        table.names.push_back(name);
+        return std::uint32_t(table.names.size() - 1);
+    }
+};
+
+std::string object_key(std::size_t object, const std::string& key) {
+    return kObjectMaterialPrefix + std::to_string(object) + "]." + key;
 }
 
 }  // namespace
@@ -44,25 +48,50 @@ MaterialTable build_material_table(const Scene& scene, const std::vector<Mesh>& 
     if (meshes.size() != scene.objects.size())
         throw InternalError("build_material_table: one mesh per scene object is required");
     MaterialTable table;
+    TableBuilder builder{table};
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const Object& object = scene.objects[i];
         const Mesh& mesh = meshes[i];
+        // A scene material keeps its name only as the scene defines it: the object's color
+        // makes another material, which is this object's own.
+        auto scene_material = [&](int index, const char* key) {
+            const Material& m = scene.materials.at(std::size_t(index));
+            const std::string& name = scene.material_names.at(std::size_t(index));
+            if (object.color) return builder.intern(object_key(i, key), apply_color_material(m, *object.color, object.color_material));
+            return builder.intern(name.empty() ? object_key(i, key) : name, m);
+        };
         auto colored = [&object](const Material& m) {
             return object.color ? apply_color_material(m, *object.color, object.color_material) : m;
         };
         std::vector<std::uint32_t> indices;
-        if (object.material || mesh.materials.empty()) {
-            const Material base = object.material ? scene.materials.at(std::size_t(*object.material)) : Material{};
-            // Every MTL slot of the mesh maps to the one overriding material, so a rasterizer
-            // may index object_materials[i] by the triangle's own material without a special case.
-            const std::uint32_t index = intern(table.materials, colored(base));
-            indices.assign(mesh.materials.empty() ? 1 : mesh.materials.size(), index);
+        // Every MTL slot of the mesh maps to the one overriding material, so a rasterizer
+        // may index object_materials[i] by the triangle's own material without a special case.
+        const std::size_t slots = mesh.materials.empty() ? 1 : mesh.materials.size();
+        if (object.material) {
+            indices.assign(slots, scene_material(*object.material, "material"));
+        } else if (mesh.materials.empty()) {
+            indices.assign(slots, builder.intern(object_key(i, "material"), colored(Material{})));
         } else {
-            for (const Material& m : mesh.materials) indices.push_back(intern(table.materials, colored(m)));
+            for (std::size_t j = 0; j < mesh.materials.size(); ++j)
+                indices.push_back(builder.intern(object_key(i, "mtl[" + std::to_string(j) + "]"), colored(mesh.materials[j])));
         }
+        // glColorMaterial's face is GL_FRONT_AND_BACK by default: the color replaces the same
+        // colors of the back material.
+        std::vector<std::uint32_t> back_indices =
+            object.back_material ? std::vector<std::uint32_t>(slots, scene_material(*object.back_material, "backMaterial"))
+                                 : indices;
         table.object_materials.push_back(std::move(indices));
+        table.object_back_materials.push_back(std::move(back_indices));
     }
     return table;
+}
+
+const Material* material_for_name(const Scene& scene, const MaterialTable& table, const std::string& name) {
+    for (std::size_t i = 0; i < table.names.size(); ++i)
+        if (table.names[i] == name) return &table.materials[i];
+    for (std::size_t i = 0; i < scene.material_names.size(); ++i)
+        if (!scene.material_names[i].empty() && scene.material_names[i] == name) return &scene.materials[i];
+    return nullptr;
 }
 
 }  // namespace phongcl

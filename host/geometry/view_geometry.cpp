@@ -38,9 +38,12 @@ glm::vec3 unit_normal(const glm::vec3& n) {
 }  // namespace
 
 ViewGeometry transform_to_view(const Scene& scene, const std::vector<Mesh>& meshes,
-                               const std::vector<std::vector<std::uint32_t>>& object_materials) {
+                               const std::vector<std::vector<std::uint32_t>>& object_materials,
+                               const std::vector<std::vector<std::uint32_t>>& object_back_materials) {
     if (meshes.size() != scene.objects.size() || object_materials.size() != scene.objects.size())
         throw InternalError("transform_to_view: meshes and object_materials must be parallel to scene.objects");
+    if (!object_back_materials.empty() && object_back_materials.size() != scene.objects.size())
+        throw InternalError("transform_to_view: object_back_materials must be empty or parallel to scene.objects");
     ViewGeometry view;
     view.width = scene.image.width;
     view.height = scene.image.height;
@@ -50,6 +53,12 @@ ViewGeometry transform_to_view(const Scene& scene, const std::vector<Mesh>& mesh
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const Mesh& mesh = meshes[i];
         check_object(mesh, object_materials[i], i);
+        if (!object_back_materials.empty()) {
+            if (object_back_materials[i].size() != object_materials[i].size())
+                throw InternalError("scene object " + std::to_string(i) +
+                                    ": its back materials' row is not parallel to its front materials'");
+            check_object(mesh, object_back_materials[i], i);
+        }
         const glm::mat4 view_from_object = view.camera.view_from_world * world_from_object(scene.objects[i].transform);
         const glm::mat3 normal_from_object = normal_view_from_object(view_from_object);
         ViewObject& out = view.objects[i];
@@ -57,6 +66,7 @@ ViewGeometry transform_to_view(const Scene& scene, const std::vector<Mesh>& mesh
         out.cull = scene.objects[i].cull;
         out.mirrored = is_mirroring(view_from_object);
         out.gbuffer_materials = object_materials[i];
+        if (!object_back_materials.empty()) out.gbuffer_back_materials = object_back_materials[i];
         out.pos_view.resize(mesh.positions.size());
         out.normal_view.resize(mesh.positions.size());
         for (std::size_t v = 0; v < mesh.positions.size(); ++v) {

@@ -2,6 +2,7 @@
 #include "render/renderer.h"
 
 #include "errors.h"
+#include "gbuffer/gbuffer_materials.h"
 #include "geometry/material_table.h"
 #include "geometry/scene_meshes.h"
 #include "geometry/view_geometry.h"
@@ -48,8 +49,9 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
     // Geometry: every object's mesh, the material table its triangles index, eye space.
     const std::vector<Mesh> meshes = build_scene_meshes(scene);
     const MaterialTable table = build_material_table(scene, meshes);
-    const ViewGeometry view = transform_to_view(scene, meshes, table.object_materials);
+    const ViewGeometry view = transform_to_view(scene, meshes, table.object_materials, table.object_back_materials);
     frame.camera = view.camera;
+    frame.material_names = table.names;
     frame.inputs = make_shading_inputs(scene, view.camera.view_from_world, table);
 
     FramePipeline pipeline;
@@ -60,19 +62,13 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
 }
 
 ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, const CameraTransforms& camera,
-                                const Scene& scene, const RenderOptions& options, const ShadeRequest& request,
+                                const std::vector<std::string>& material_names, const Scene& scene,
+                                const RenderOptions& options, const ShadeRequest& request,
                                 const std::string& gbuffer_file) {
     if (lighting_rate_of(options.method) != LightingRate::per_pixel)
         throw InputError(gbuffer_file, "--method", "a saved G-buffer is shaded per pixel: phong or reference");
-    const std::vector<Mesh> meshes = build_scene_meshes(scene);
-    const MaterialTable table = build_material_table(scene, meshes);
-    for (std::size_t i = 0; i < gbuffer.pixel_count(); ++i)
-        if (gbuffer.covered(i) && gbuffer.material[i] >= table.materials.size())
-            throw InputError(gbuffer_file, "material",
-                             "pixel " + std::to_string(i % std::size_t(gbuffer.width)) + ", " +
-                                 std::to_string(i / std::size_t(gbuffer.width)) + " has material " +
-                                 std::to_string(gbuffer.material[i]) + " but the scene's table has " +
-                                 std::to_string(table.materials.size()));
+    const MaterialTable table =
+        materials_for_gbuffer(gbuffer, material_names, scene, build_scene_meshes(scene), gbuffer_file);
     ShadingInputs inputs = make_shading_inputs(scene, camera.view_from_world, table);
     inputs.near = camera.near;
     inputs.far = camera.far;

@@ -12,6 +12,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace phongcl {
 
@@ -41,6 +42,7 @@ LightingRate lighting_rate_of(ShadingMethod method);
 struct Frame {
     CameraTransforms camera;
     GBuffer gbuffer;  // filled for the per-pixel methods (phong, reference)
+    std::vector<std::string> material_names;  // what gbuffer's material indices name (MaterialTable::names)
     ShadingInputs inputs;
     ShadedImage image;
 };
@@ -50,10 +52,13 @@ struct Frame {
 Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& options, const ShadeRequest& request);
 
 // Shades a G-buffer (as saved by render --gbuffer, or written by another tool) with the
-// scene's lights and materials; the camera comes from the G-buffer's file. Only the
-// per-pixel methods apply. Throws InputError when a material index is not in the scene's table.
+// scene's lights and materials; the camera comes from the G-buffer's file, and so do the names of
+// its materials (empty: the indices follow the scene's material table; see
+// gbuffer/gbuffer_materials.h). Only the per-pixel methods apply. Throws InputError when a
+// pixel's material is not one the scene has.
 ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, const CameraTransforms& camera,
-                                const Scene& scene, const RenderOptions& options, const ShadeRequest& request,
+                                const std::vector<std::string>& material_names, const Scene& scene,
+                                const RenderOptions& options, const ShadeRequest& request,
                                 const std::string& gbuffer_file);
 
 }  // namespace phongcl

@@ -29,6 +29,10 @@ struct Material {
 // hundred; 1000 leaves headroom while keeping max(R·V,0)^q well defined in float.
 inline constexpr float kMaxShininess = 1000.0f;
 
+// How the names of materials made for one object begin (geometry/material_table.h); a scene's
+// own material names may not, so that a name in a G-buffer file means one material.
+inline constexpr const char* kObjectMaterialPrefix = "objects[";
+
 // glLight defaults for GL_LIGHT0 (diffuse and specular white), which is what a scene that
 // names a light expects: a light with no colors given should light the scene.
 struct Light {
@@ -105,6 +109,9 @@ struct Object {
     Transform transform;
     // Index into Scene::materials. Absent: the mesh's own MTL materials, else GL's defaults.
     std::optional<int> material;
+    // glMaterial(GL_BACK): what a kept back face is lit with under two-sided lighting. Absent:
+    // the front material (`material`, or the mesh's own) lights both faces.
+    std::optional<int> back_material;
     std::optional<glm::vec3> color;      // glColorMaterial's color, when given
     ColorMaterialMode color_material = ColorMaterialMode::ambient_and_diffuse;
     CullFace cull = CullFace::back;      // closed meshes lose nothing by culling back faces

@@ -190,6 +190,12 @@ private:
         for (auto it = node.begin(); it != node.end(); ++it) {
             // "" marks an inline material in Scene::material_names.
             if (it.key().empty()) fields_.fail(path, "a material name must not be empty");
+            // The material table names the materials it makes for one object after the object
+            // ("objects[2].material"), and a G-buffer file finds materials by those names.
+            if (it.key().rfind(kObjectMaterialPrefix, 0) == 0)
+                fields_.fail(member_path(path, it.key()), std::string("names beginning with \"") +
+                                                               kObjectMaterialPrefix +
+                                                               "\" are reserved for the materials of single objects");
             scene.materials.push_back(read_material(it.value(), member_path(path, it.key())));
             scene.material_names.push_back(it.key());
             material_index_.emplace(it.key(), static_cast<int>(scene.materials.size() - 1));
@@ -299,8 +305,8 @@ private:
 
     Object read_object(const Json& node, const std::string& path, Scene& scene) const {
         fields_.expect_object(node, path,
-                              {"mesh", "material", "transform", "color", "colorMaterial", "cull", "tessellation",
-                               "creaseAngle"});
+                              {"mesh", "material", "backMaterial", "transform", "color", "colorMaterial", "cull",
+                               "tessellation", "creaseAngle"});
         Object object;
         const std::string mesh_path = member_path(path, "mesh");
         const Json* mesh = find_member(node, "mesh");
@@ -310,6 +316,8 @@ private:
         if (!primitive) object.mesh_path = resolve_mesh(object.mesh, mesh_path);
 
         if (auto* v = find_member(node, "material")) object.material = read_object_material(*v, member_path(path, "material"), scene);
+        if (auto* v = find_member(node, "backMaterial"))
+            object.back_material = read_object_material(*v, member_path(path, "backMaterial"), scene);
         if (auto* v = find_member(node, "transform")) object.transform = read_transform(*v, member_path(path, "transform"));
         if (auto* v = find_member(node, "color")) object.color = fields_.color(*v, member_path(path, "color"));
         if (auto* v = find_member(node, "colorMaterial")) {
