@@ -5,6 +5,7 @@
 #include "scene/json_fields.h"
 
 #include <algorithm>
+#include <unordered_map>
 
 namespace phongcl {
 namespace {
@@ -14,12 +15,14 @@ std::string pixel_name(const GBuffer& gbuffer, std::size_t i) {
            std::to_string(i / std::size_t(gbuffer.width)) + ")";
 }
 
-// Every name `name` could have meant: the scene's named materials and its table's names.
-std::vector<std::string> known_names(const Scene& scene, const MaterialTable& table) {
-    std::vector<std::string> names = table.names;
-    for (const std::string& n : scene.material_names)
-        if (!n.empty() && std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
-    return names;
+// Every name a G-buffer may use for `scene`, and its material: the table's entries, then the
+// scene's named materials that no object uses as they are.
+std::unordered_map<std::string, const Material*> materials_by_name(const Scene& scene, const MaterialTable& table) {
+    std::unordered_map<std::string, const Material*> by_name;
+    for (std::size_t i = 0; i < table.names.size(); ++i) by_name.emplace(table.names[i], &table.materials[i]);
+    for (std::size_t i = 0; i < scene.material_names.size(); ++i)
+        if (!scene.material_names[i].empty()) by_name.emplace(scene.material_names[i], &scene.materials[i]);
+    return by_name;
 }
 
 }  // namespace
@@ -39,12 +42,13 @@ MaterialTable materials_for_gbuffer(const GBuffer& gbuffer, const std::vector<st
         return scene_table;
     }
 
+    const auto by_name = materials_by_name(scene, scene_table);
     MaterialTable table;
     std::vector<bool> found(material_names.size());
     for (std::size_t k = 0; k < material_names.size(); ++k) {
-        const Material* material = material_for_name(scene, scene_table, material_names[k]);
-        found[k] = material != nullptr;
-        table.materials.push_back(material ? *material : Material{});
+        const auto material = by_name.find(material_names[k]);
+        found[k] = material != by_name.end();
+        table.materials.push_back(found[k] ? *material->second : Material{});
         table.names.push_back(material_names[k]);
     }
     for (std::size_t i = 0; i < gbuffer.pixel_count(); ++i) {
@@ -57,7 +61,10 @@ MaterialTable materials_for_gbuffer(const GBuffer& gbuffer, const std::vector<st
         if (found[k]) continue;
         std::string reason = "material " + std::to_string(k) + " is named \"" + material_names[k] + "\", which " +
                              scene_file + " does not define";
-        const std::string suggestion = closest_name(material_names[k], known_names(scene, scene_table));
+        std::vector<std::string> known;
+        for (const auto& [name, material] : by_name) known.push_back(name);
+        std::sort(known.begin(), known.end());  // the map's order is no order: keep the suggestion stable
+        const std::string suggestion = closest_name(material_names[k], known);
         if (!suggestion.empty()) reason += " (did you mean " + suggestion + "?)";
         throw InputError(gbuffer_file, pixel_name(gbuffer, i), reason);
     }

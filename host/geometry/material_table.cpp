@@ -4,22 +4,25 @@
 #include "errors.h"
 
 #include <string>
+#include <unordered_map>
 
 namespace phongcl {
 
 namespace {
 
 // The table being built: entries are found by name, so that a G-buffer's names and the table
-// agree one to one. A frame has a handful of names, so a linear search is the clearest choice.
+// agree one to one (a scene may hold hundreds of thousands of objects, hence the map).
 struct TableBuilder {
     MaterialTable& table;
+    std::unordered_map<std::string, std::uint32_t> index_of_name;
 
     std::uint32_t intern(const std::string& name, const Material& material) {
-        for (std::size_t i = 0; i < table.names.size(); ++i)
-            if (table.names[i] == name) return std::uint32_t(i);
-        table.materials.push_back(material);
-        table.names.push_back(name);
-        return std::uint32_t(table.names.size() - 1);
+        const auto [it, added] = index_of_name.emplace(name, std::uint32_t(table.names.size()));
+        if (added) {
+            table.materials.push_back(material);
+            table.names.push_back(name);
+        }
+        return it->second;
     }
 };
 
@@ -48,7 +51,7 @@ MaterialTable build_material_table(const Scene& scene, const std::vector<Mesh>& 
     if (meshes.size() != scene.objects.size())
         throw InternalError("build_material_table: one mesh per scene object is required");
     MaterialTable table;
-    TableBuilder builder{table};
+    TableBuilder builder{table, {}};
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const Object& object = scene.objects[i];
         const Mesh& mesh = meshes[i];
@@ -84,14 +87,6 @@ MaterialTable build_material_table(const Scene& scene, const std::vector<Mesh>& 
         table.object_back_materials.push_back(std::move(back_indices));
     }
     return table;
-}
-
-const Material* material_for_name(const Scene& scene, const MaterialTable& table, const std::string& name) {
-    for (std::size_t i = 0; i < table.names.size(); ++i)
-        if (table.names[i] == name) return &table.materials[i];
-    for (std::size_t i = 0; i < scene.material_names.size(); ++i)
-        if (!scene.material_names[i].empty() && scene.material_names[i] == name) return &scene.materials[i];
-    return nullptr;
 }
 
 }  // namespace phongcl

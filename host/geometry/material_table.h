@@ -20,7 +20,7 @@ namespace phongcl {
 // is the same for the object's kept back faces under two-sided lighting.
 //
 // Every entry has a name, which a G-buffer file stores so that its indices mean the same
-// materials to whoever shades it (see material_for_name): a scene material used as it is keeps
+// materials to whoever shades it (gbuffer/gbuffer_materials.h): a scene material used as it is keeps
 // its own name; one made for a single object is named after it: "objects[2].material" (an
 // inline material, a named one the object's color changes, or GL's default),
 // "objects[2].backMaterial", "objects[2].mtl[1]" (material 1 of the object's OBJ file).
@@ -41,9 +41,5 @@ Material apply_color_material(const Material& material, const glm::vec3& color, 
 // "material" key, when given, overrides its mesh's MTL materials; its "backMaterial", when
 // given, lights all its back faces. `meshes` is parallel to scene.objects.
 MaterialTable build_material_table(const Scene& scene, const std::vector<Mesh>& meshes);
-
-// The material `name` means for `scene`: one of the scene's named materials, or an entry of
-// `table` (built for the scene by build_material_table). Null when neither has the name.
-const Material* material_for_name(const Scene& scene, const MaterialTable& table, const std::string& name);
 
 }  // namespace phongcl
