@@ -38,6 +38,11 @@ int internal_error(const char* what) {
     return kExitInternal;
 }
 
+// What an image file could not hold (write_image's note), said on stderr: the image was written.
+void print_note(const std::string& note) {
+    if (!note.empty()) std::fprintf(stderr, "phongcl: note: %s\n", note.c_str());
+}
+
 // Refuses an output that is one of the program's inputs (or another output): writing it
 // would destroy the input, or the first output, before the user sees any result.
 void refuse_overwriting(const std::string& output, const char* option, const std::string& other,
@@ -93,7 +98,7 @@ int run_render(const CliOptions& options) {
             throw UsageError("--gbuffer needs a per-pixel method (phong or reference)");
         save_gbuffer_exr(options.gbuffer_output, frame.gbuffer, frame.camera, frame.material_names);
     }
-    write_image(options.output, frame.image, options.hdr);
+    print_note(write_image(options.output, frame.image, options.hdr));
     std::printf("wrote %s (%dx%d, %s, kernel %s)\n", options.output.c_str(), frame.image.width, frame.image.height,
                 options.method.c_str(), options.kernel.c_str());
     return 0;
@@ -109,7 +114,7 @@ int run_shade(const CliOptions& options) {
     ClRuntime runtime(options.device);
     const ShadedImage image = shade_saved_gbuffer(runtime, file.gbuffer, file.camera, file.material_names, scene, render,
                                                    request, options.input);
-    write_image(options.output, image, options.hdr);
+    print_note(write_image(options.output, image, options.hdr));
     std::printf("wrote %s (%dx%d)\n", options.output.c_str(), image.width, image.height);
     return 0;
 }

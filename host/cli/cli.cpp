@@ -58,12 +58,12 @@ std::string usage(std::optional<Subcommand> subcommand) {
     switch (*subcommand) {
     case Subcommand::render:
         return std::string("usage: phongcl render SCENE -o OUT [options]\n"
-                           "  -o OUT              the image; its extension picks the format (.png 8-bit, .exr float)\n"
+                           "  -o OUT              the image; its extension picks any format OpenImageIO writes (.png 8-bit, .exr float)\n"
                            "  --width W           override the scene's image width\n"
                            "  --height H          override the scene's image height\n"
                            "  --method M          ") + kMethods + "\n" + kernel_help() +
                "  --device D          OpenCL device: P:D indices or part of its name (see `phongcl info`)\n"
-               "  --hdr               float formats store the sum before the clamp\n"
+               "  --hdr               store the sum before the clamp (.exr .hdr .tif .dpx .fits .rla: formats that store float)\n"
                "  --gbuffer FILE.exr  also save the G-buffer\n" + kErrorBudget;
     case Subcommand::shade:
         return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
@@ -71,7 +71,7 @@ std::string usage(std::optional<Subcommand> subcommand) {
                "  -o OUT              the image; its extension picks the format\n"
                "  --method M          phong (default) or reference\n" + kernel_help() +
                "  --device D          OpenCL device (see `phongcl info`)\n"
-               "  --hdr               float formats store the sum before the clamp\n" + kErrorBudget;
+               "  --hdr               store the sum before the clamp (.exr .hdr .tif .dpx .fits .rla: formats that store float)\n" + kErrorBudget;
     case Subcommand::compare:
         return "usage: phongcl compare A B [--fail T]\n"
                "  prints the largest and mean absolute difference, RMS, PSNR and the pixels that\n"

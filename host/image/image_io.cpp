@@ -10,7 +10,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cstdint>
+#include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -49,31 +52,92 @@ std::vector<float> interleave(const AlignedVector<float>& r, const AlignedVector
     return rgb;
 }
 
+// The formats that store 32-bit float channels (OpenImageIO's format names): where --hdr can
+// write the sum before the clamp. EXR and Radiance HDR hold float always; the others hold the
+// 8-bit result unless --hdr asks for float. PFM would be one, but OpenImageIO 2.4 only reads it.
+struct FloatFormat {
+    const char* name;
+    const char* extension;
+    bool always_float;
+};
+const FloatFormat kFloatFormats[] = {{"openexr", ".exr", true}, {"hdr", ".hdr", true}, {"tiff", ".tif", false},
+                                     {"dpx", ".dpx", false},    {"fits", ".fits", false}, {"rla", ".rla", false}};
+
+// OpenImageIO plugins that write no image file a reader could open again.
+const std::map<std::string, std::string> kNotImageFiles = {
+    {"null", "writes nothing"},
+    {"term", "draws the image on the terminal"},
+    {"zfile", "stores one depth channel"}};
+
+// The OpenImageIO format that reads files with extension `ext` (".pfm"), from its own list
+// ("openexr:exr,sxr,mxr;tiff:tif,..."); empty when none does.
+std::string format_reading(const std::string& ext) {
+    std::stringstream list(OIIO::get_string_attribute("extension_list"));
+    for (std::string entry; std::getline(list, entry, ';');) {
+        const auto colon = entry.find(':');
+        if (colon == std::string::npos) continue;
+        std::stringstream extensions(entry.substr(colon + 1));
+        for (std::string e; std::getline(extensions, e, ',');)
+            if ("." + e == ext) return entry.substr(0, colon);
+    }
+    return "";
+}
+
+std::string join(const std::vector<std::string>& words) {
+    std::string out;
+    for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
+    return out;
+}
+
 }  // namespace
 
-ImageEncoding encoding_for(const fs::path& path) {
+ImageEncoding encoding_for(const fs::path& path, bool hdr) {
     const std::string ext = lowercase_extension(path);
     if (ext.empty())
         throw InputError(path.string(), "", "no file extension: it chooses the format (.png, .exr, ...)");
-    if (ext == ".exr" || ext == ".hdr" || ext == ".pfm") return ImageEncoding::float32;
     auto probe = OIIO::ImageOutput::create(path.string());
-    if (!probe) throw InputError(path.string(), "", "no image format writes '" + ext + "' files");
-    return ImageEncoding::unorm8;
+    if (!probe) {
+        OIIO::geterror();  // create() leaves its complaint; ours says more
+        const std::string reader = format_reading(ext);
+        throw InputError(path.string(), "",
+                         reader.empty() ? "no image format writes '" + ext + "' files"
+                                        : "OpenImageIO's " + reader + " plugin reads '" + ext +
+                                              "' files but has no writer for them");
+    }
+    const std::string format = probe->format_name();
+    if (const auto found = kNotImageFiles.find(format); found != kNotImageFiles.end())
+        throw InputError(path.string(), "", "OpenImageIO's " + format + " format " + found->second +
+                                                ", not an image file");
+    const auto stores_float = std::find_if(std::begin(kFloatFormats), std::end(kFloatFormats),
+                                           [&](const FloatFormat& f) { return format == f.name; });
+    if (stores_float == std::end(kFloatFormats)) {
+        if (hdr)
+            throw InputError(path.string(), "", "--hdr needs a format that stores float (" +
+                                                    join(float_format_extensions()) + "); the " + format +
+                                                    " format stores 8-bit");
+        return ImageEncoding::unorm8;
+    }
+    return stores_float->always_float || hdr ? ImageEncoding::float32 : ImageEncoding::unorm8;
+}
+
+std::vector<std::string> float_format_extensions() {
+    std::vector<std::string> extensions;
+    for (const FloatFormat& f : kFloatFormats) extensions.push_back(f.extension);
+    return extensions;
 }
 
 ShadeRequest request_for(const fs::path& path, bool hdr) {
     ShadeRequest request;
-    const bool is_float = encoding_for(path) == ImageEncoding::float32;
+    const bool is_float = encoding_for(path, hdr) == ImageEncoding::float32;
     request.rgba8 = !is_float;
     request.color = is_float && !hdr;
     request.unclamped = is_float && hdr;
     return request;
 }
 
-void write_image(const fs::path& path, const ShadedImage& image, bool hdr) {
-    const ImageEncoding encoding = encoding_for(path);
-    if (hdr && encoding != ImageEncoding::float32)
-        throw InputError(path.string(), "", "--hdr needs a float format such as .exr");
+std::string write_image(const fs::path& path, const ShadedImage& image, bool hdr) {
+    const ImageEncoding encoding = encoding_for(path, hdr);
+    std::string note;
 
     const fs::path temporary = temporary_sibling(path);
     const InFlightTemporary in_flight(temporary);
@@ -90,10 +154,17 @@ void write_image(const fs::path& path, const ShadedImage& image, bool hdr) {
     if (!out) fail("no image format writes this extension");
     if (encoding == ImageEncoding::unorm8) {
         if (image.rgba8.size() != image.pixel_count()) fail("internal: the 8-bit image was not shaded");
-        OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-        spec.alpha_channel = 3;
+        // PNM and JPEG store no alpha (PNM refuses four channels, JPEG would take them for
+        // CMYK): those get the RGB channels, read out of the RGBA words with a stride.
+        const bool alpha = out->supports("alpha");
+        OIIO::ImageSpec spec(image.width, image.height, alpha ? 4 : 3, OIIO::TypeDesc::UINT8);
+        spec.alpha_channel = alpha ? 3 : -1;
+        if (!alpha)
+            note = path.string() + ": the " + std::string(out->format_name()) +
+                   " format stores no alpha channel; wrote RGB (the alpha was opaque)";
         if (!out->open(temporary.string(), spec)) fail("cannot write: " + out->geterror());
-        if (!out->write_image(OIIO::TypeDesc::UINT8, image.rgba8.data())) fail("cannot write: " + out->geterror());
+        if (!out->write_image(OIIO::TypeDesc::UINT8, image.rgba8.data(), sizeof(std::uint32_t)))
+            fail("cannot write: " + out->geterror());
     } else {
         const auto& r = hdr ? image.unclamped_red : image.red;
         const auto& g = hdr ? image.unclamped_green : image.green;
@@ -109,6 +180,7 @@ void write_image(const fs::path& path, const ShadedImage& image, bool hdr) {
     std::error_code error;
     fs::rename(temporary, path, error);
     if (error) fail("cannot rename the finished image into place: " + error.message());
+    return note;
 }
 
 RgbImage read_rgb_image(const fs::path& path) {
