@@ -6,7 +6,7 @@
 #
 # OUT/lecture/NAME.png      each scenes/lecture/NAME.json, per-pixel Phong (the kernels)
 # OUT/meshes/NAME_phong.png, NAME_gouraud.png, NAME_phong_vs_gouraud.png (the two side by side)
-#                           for the teapot, bunny, spot and fandisk scenes
+#                           for the teapot (whole and without its lid), bunny, spot and fandisk scenes
 # OUT/many_lights.png, OUT/default.png
 #
 # The side-by-side pictures and the docs/ copies are made with oiiotool (Debian's
@@ -34,7 +34,7 @@ if ! command -v oiiotool >/dev/null; then
     exit 2
 fi
 
-meshes=(teapot bunny spot fandisk)
+meshes=(teapot teapot_open bunny spot fandisk)
 mkdir -p "$out/lecture" "$out/meshes"
 
 render() {  # render SCENE OUT [METHOD]; phongcl names each file it writes

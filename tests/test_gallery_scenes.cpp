@@ -44,7 +44,8 @@ TEST_CASE("Every scene in scenes/ and scenes/lecture/ loads", "[scenes]") {
 
 TEST_CASE("The mesh and many-light scenes render through the kernels within one 8-bit step of the reference",
           "[scenes]") {
-    const std::string name = GENERATE("teapot.json", "bunny.json", "spot.json", "fandisk.json", "many_lights.json");
+    const std::string name =
+        GENERATE("teapot.json", "teapot_open.json", "bunny.json", "spot.json", "fandisk.json", "many_lights.json");
     INFO(name);
     Scene scene = load_scene(fs::path(PHONGCL_SCENE_DIR) / name);
     // Half size: the reference is single-threaded, and every pixel is compared.

@@ -1,4 +1,4 @@
-// Stage 2, geometry: the material table the G-buffer indexes, one entry per distinct material.
+// Stage 2, geometry: the material table the G-buffer indexes, one entry per material name.
 #include "geometry/material_table.h"
 
 #include "errors.h"

@@ -18,7 +18,7 @@ struct ShadingInputs {
     // (directions by its upper 3x3, then normalized). Colors and coefficients unchanged.
     std::vector<Light> lights;
     // The material table the G-buffer's material indices point into, with each object's
-    // color-material substitution already applied (one entry per distinct material/color).
+    // color-material substitution already applied (one entry per material name, see MaterialTable).
     std::vector<Material> materials;
     LightModel light_model;
     std::optional<DepthCue> depth_cue;
