@@ -210,8 +210,8 @@ GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {
     float* float_planes[6] = {g.pos_x.data(), g.pos_y.data(), g.pos_z.data(),
                               g.normal_x.data(), g.normal_y.data(), g.normal_z.data()};
     std::vector<float> mask(g.pixel_count());
-    // A material channel stored as float (oiiotool writes every channel in one type unless told
-    // otherwise) is read as float and must hold whole numbers where the mask says covered.
+    // A material channel stored as float or half (a tool writing every channel in one type,
+    // oiiotool's copy of a UINT channel) is read as float and turned into indices below.
     std::vector<float> material_as_float;
     for (int c = 0; c < 8; ++c) {
         const int index = spec.channelindex(kChannels[c]);
