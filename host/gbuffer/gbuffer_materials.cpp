@@ -21,7 +21,7 @@ std::unordered_map<std::string, const Material*> materials_by_name(const Scene& 
     std::unordered_map<std::string, const Material*> by_name;
     for (std::size_t i = 0; i < table.names.size(); ++i) by_name.emplace(table.names[i], &table.materials[i]);
     for (std::size_t i = 0; i < scene.material_names.size(); ++i)
-        if (!scene.material_names[i].empty()) by_name.emplace(scene.material_names[i], &scene.materials[i]);
+        if (!scene.material_names[i].empty() && i < scene.materials.size()) by_name.emplace(scene.material_names[i], &scene.materials[i]);
     return by_name;
 }
 

@@ -15,6 +15,7 @@ namespace {
 struct TableBuilder {
     MaterialTable& table;
     std::unordered_map<std::string, std::uint32_t> index_of_name;
+    std::unordered_map<int, std::uint32_t> index_of_scene_material;  // as the scene defines it (no color)
 
     std::uint32_t intern(const std::string& name, const Material& material) {
         const auto [it, added] = index_of_name.emplace(name, std::uint32_t(table.names.size()));
@@ -51,7 +52,7 @@ MaterialTable build_material_table(const Scene& scene, const std::vector<Mesh>& 
     if (meshes.size() != scene.objects.size())
         throw InternalError("build_material_table: one mesh per scene object is required");
     MaterialTable table;
-    TableBuilder builder{table, {}};
+    TableBuilder builder{table, {}, {}};
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const Object& object = scene.objects[i];
         const Mesh& mesh = meshes[i];
@@ -59,9 +60,14 @@ MaterialTable build_material_table(const Scene& scene, const std::vector<Mesh>& 
         // makes another material, which is this object's own.
         auto scene_material = [&](int index, const char* key) {
             const Material& m = scene.materials.at(std::size_t(index));
-            const std::string& name = scene.material_names.at(std::size_t(index));
             if (object.color) return builder.intern(object_key(i, key), apply_color_material(m, *object.color, object.color_material));
-            return builder.intern(name.empty() ? object_key(i, key) : name, m);
+            // An unnamed one (inline; or a scene built in code, whose names may be missing) is
+            // named after the first object that uses it, and shared by the others.
+            const std::size_t at = std::size_t(index);
+            const bool named = at < scene.material_names.size() && !scene.material_names[at].empty();
+            const auto [it, first] = builder.index_of_scene_material.emplace(index, 0u);
+            if (first) it->second = builder.intern(named ? scene.material_names[at] : object_key(i, key), m);
+            return it->second;
         };
         auto colored = [&object](const Material& m) {
             return object.color ? apply_color_material(m, *object.color, object.color_material) : m;
