@@ -76,12 +76,12 @@ std::string usage(std::optional<Subcommand> subcommand) {
     switch (*subcommand) {
     case Subcommand::render:
         return std::string("usage: phongcl render SCENE -o OUT [options]\n"
-                           "  -o OUT              the image; its extension picks the format (.png 8-bit, .exr float)\n"
+                           "  -o OUT              the image; its extension picks any format OpenImageIO writes (.png 8-bit, .exr float)\n"
                            "  --width W           override the scene's image width\n"
                            "  --height H          override the scene's image height\n"
                            "  --method M          ") + kMethods + "\n" + kernel_help() +
                "  --device D          OpenCL device: P:D indices or part of its name (see `phongcl info`)\n"
-               "  --hdr               float formats store the sum before the clamp\n"
+               "  --hdr               store the sum before the clamp (.exr .hdr .tif .dpx .fits .rla: formats that store float)\n"
                "  --gbuffer FILE.exr  also save the G-buffer\n" + kErrorBudget +
                "  --frames N          render N frames in one process; OUT is a pattern with one frame\n"
                "                      number field, e.g. out_%04d.png (frame 7: out_0007.png); the scene's\n"
@@ -90,11 +90,11 @@ std::string usage(std::optional<Subcommand> subcommand) {
                "                      sequence, D*k/N at frame k (360: a loop)\n";
     case Subcommand::shade:
         return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
-               "  --scene SCENE       the scene whose lights and materials shade the G-buffer\n"
+               "  --scene SCENE       the scene whose lights and materials (matched by the file's names) shade the G-buffer\n"
                "  -o OUT              the image; its extension picks the format\n"
                "  --method M          phong (default) or reference\n" + kernel_help() +
                "  --device D          OpenCL device (see `phongcl info`)\n"
-               "  --hdr               float formats store the sum before the clamp\n" + kErrorBudget;
+               "  --hdr               store the sum before the clamp (.exr .hdr .tif .dpx .fits .rla: formats that store float)\n" + kErrorBudget;
     case Subcommand::compare:
         return "usage: phongcl compare A B [--fail T]\n"
                "  prints the largest and mean absolute difference, RMS, PSNR and the pixels that\n"

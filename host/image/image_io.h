@@ -4,20 +4,25 @@
 #include "shading/shaded_image.h"
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace phongcl {
 
 // Which of a ShadedImage's outputs a file format takes.
 enum class ImageEncoding {
-    unorm8,     // PNG, JPEG, BMP, ...: the 8-bit clamped result (ShadedImage::rgba8)
-    float32,    // EXR, HDR, TIFF with --hdr off: the float clamped result (ShadedImage::color)
+    unorm8,     // PNG, JPEG, TIFF, ...: the 8-bit clamped result (ShadedImage::rgba8)
+    float32,    // EXR, HDR, and with hdr every format that stores float: the float color or sum
 };
 
-// What a file at `path` should hold, from its extension: 8-bit for formats that only store
-// integers, float for OpenEXR and Radiance HDR. Throws InputError for an extension no
-// OpenImageIO plugin writes.
-ImageEncoding encoding_for(const std::filesystem::path& path);
+// What a file at `path` should hold, from its extension: float for OpenEXR and Radiance HDR,
+// and with `hdr` for the other formats that store float (float_format_extensions()); 8-bit
+// otherwise. Throws InputError for an extension no OpenImageIO plugin writes as an image file,
+// and for `hdr` with a format that stores no float, listing those that do.
+ImageEncoding encoding_for(const std::filesystem::path& path, bool hdr = false);
+
+// One extension of each format that stores 32-bit float channels, as --hdr needs: ".exr", ...
+std::vector<std::string> float_format_extensions();
 
 // The ShadeRequest that produces what writing to `path` needs (hdr: the unclamped sum).
 ShadeRequest request_for(const std::filesystem::path& path, bool hdr);
@@ -27,7 +32,8 @@ ShadeRequest request_for(const std::filesystem::path& path, bool hdr);
 // which a sequence, bound by its encode, takes (bench/NOTES.md, "Frames").
 enum class PngCompression { smallest, fastest };
 
-// Writes RGB to `path`, format chosen by the extension. The image goes to a temporary file in
+// Writes RGB to `path`, format chosen by the extension: 8 bits a channel, or float (the
+// engine's alpha is always opaque, so no file gets one). The image goes to a temporary file in
 // the same folder, renamed into place only once complete, so a failed or interrupted write
 // never leaves a half-written file. `hdr` writes the unclamped sum instead of the clamped
 // color (float formats only). Throws InputError naming the file on failure.
