@@ -203,6 +203,8 @@ if(PHONGCL_BUILD_BENCH)
         bench/bench_scenes.cpp
         bench/many_lights.cpp
         bench/pixel_sample.cpp
+        bench/stability.cpp
+        bench/stability_cases.cpp
         bench/thread_child.cpp
     )
     target_link_libraries(phongcl_bench_harness PUBLIC phongcl_bench_support PRIVATE phongcl_warnings)

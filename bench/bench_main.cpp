@@ -16,6 +16,7 @@
 #include "bench/many_lights.h"
 #include "bench/measurement.h"
 #include "bench/progress.h"
+#include "bench/stability.h"
 #include "bench/thread_child.h"
 #include "cli/cli.h"
 #include "errors.h"
@@ -328,6 +329,74 @@ int run_many_lights_part(const BenchOptions& o, ClRuntime& runtime, const Ceilin
     return status;
 }
 
+// The stability part: OUT/stability.csv (bench/stability.h) and its charts. Every method on
+// every case; 0, or kExitFailed when a method wrote NaN, Inf or a colour outside [0,1] (the
+// engine promises it never does) or the charts failed.
+int run_stability_part(const BenchOptions& o, ClRuntime& runtime, const Ceilings& ceilings,
+                       const std::string& load_start, int opencl_threads) {
+    const auto start = std::chrono::steady_clock::now();
+    std::cerr << "phongcl_bench: the stability part\n";
+    const std::vector<StabilityCase> cases = o.quick ? quick_stability_cases() : stability_cases();
+    const fs::path csv_path = o.out_dir / "stability.csv";
+    const fs::path partial_path = o.out_dir / "stability.csv.partial";
+    std::ofstream file(partial_path);
+    if (!file) throw std::runtime_error("cannot write " + partial_path.string());
+    auto header = header_entries(describe_machine(runtime, ceilings));
+    header.emplace_back("threads_opencl", std::to_string(opencl_threads));
+    header.emplace_back("load_average_start", load_start);
+    header.emplace_back("note.errors", "max_error, rms_error: the clamped, depth-cued colour against the double "
+                                       "reference over the pixels both cover, [0,1] units (_lsb: times 255); "
+                                       "max_relative_error: over max(reference, 1/255)");
+    header.emplace_back("note.condition", "condition: the largest move of the double reference when every input "
+                                          "float is moved one ulp in a random direction (the largest of several "
+                                          "such perturbations); unexplained_error: the largest error beyond 8 x "
+                                          "condition + 2^-16 (+ the culling budget)");
+    header.emplace_back("note.verdict", "fails: NaN or Inf, fails: out of range, fails (unexplained error over "
+                                        "half an 8-bit step), ill-conditioned (error over half a step, explained "
+                                        "by the condition), ok; n/a: Gouraud and flat on a G-buffer case");
+    CsvWriter csv(file, header, stability_columns());
+    const std::vector<StabilityMethod>& methods = stability_methods();
+    ProgressLine progress(double(cases.size()) * double(methods.size()) * 0.05);
+    std::size_t rows = 0;
+    int broken = 0;
+    for (const StabilityCase& c : cases) {
+        const StabilityReference reference = stability_reference(c);
+        for (const StabilityMethod& method : methods) {
+            const StabilityResult result = run_stability_method(runtime, c, method, reference);
+            csv.write_row(stability_row(c, result)), ++rows;
+            if (result.non_finite > 0 || result.out_of_range > 0) {
+                std::cerr << "\nphongcl_bench: " << method.name << " on '" << c.name << "': " << result.verdict()
+                          << "\n";
+                ++broken;
+            }
+            progress.advance(0.05, c.name + ", " + method.name);
+        }
+        if (c.inputs.lights.size() >= 65536) {
+            const SummationStudy study = study_summation(c);
+            csv.write_entry("summation.lights", std::to_string(study.lights));
+            csv.write_entry("summation.largest_sum", format_number(study.largest_sum));
+            csv.write_entry("summation.plain_float_error", format_number(study.plain_float_error));
+            csv.write_entry("summation.kahan_float_error", format_number(study.kahan_float_error));
+            csv.write_entry("summation.pairwise_float_error", format_number(study.pairwise_float_error));
+        }
+    }
+    progress.finish();
+    const double elapsed = finish_results_file(csv, file, start, partial_path, csv_path);
+    std::fprintf(stderr, "phongcl_bench: %zu stability rows in %s after %s\n", rows, csv_path.c_str(),
+                 format_duration(elapsed).c_str());
+    int status = broken > 0 ? kExitFailed : 0;
+    if (o.plot) {
+        const std::string command = "'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv_path.string() + "' --out '" +
+                                    o.out_dir.string() + "' > /dev/null";
+        const int plotted = std::system(command.c_str());
+        if (!WIFEXITED(plotted) || WEXITSTATUS(plotted) != 0) {
+            std::cerr << "phongcl_bench: bench/plot.py failed on " << csv_path << "\n";
+            return kExitFailed;
+        }
+    }
+    return status;
+}
+
 // The parts that write OUT/results.csv (threads, sweep, shininess, resolution): 0, or kExitFailed.
 int run_classic_parts(const BenchOptions& o, ClRuntime& runtime, const Ceilings& ceilings,
                       const CeilingOptions& ceiling_options, const std::string& load_start, int opencl_threads,
@@ -447,6 +516,8 @@ int run(const BenchOptions& o) {
                                                     host_threads));
     if (has_part(o, BenchPart::many_lights) && !child_mode)
         status = std::max(status, run_many_lights_part(o, runtime, ceilings, load_start, opencl_threads));
+    if (has_part(o, BenchPart::stability) && !child_mode)
+        status = std::max(status, run_stability_part(o, runtime, ceilings, load_start, opencl_threads));
     return status;
 }
 

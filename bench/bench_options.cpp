@@ -49,6 +49,7 @@ const char* to_string(BenchPart part) {
     case BenchPart::shininess: return "shininess";
     case BenchPart::resolution: return "resolution";
     case BenchPart::many_lights: return "many-lights";
+    case BenchPart::stability: return "stability";
     }
     return "sweep";
 }
@@ -151,11 +152,12 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
                 else if (p == "shininess") o.parts.push_back(BenchPart::shininess);
                 else if (p == "resolution") o.parts.push_back(BenchPart::resolution);
                 else if (p == "many-lights") o.parts.push_back(BenchPart::many_lights);
+                else if (p == "stability") o.parts.push_back(BenchPart::stability);
                 else throw UsageError("--parts: '" + p +
-                                      "' is none of threads, sweep, shininess, resolution, many-lights");
+                                      "' is none of threads, sweep, shininess, resolution, many-lights, stability");
             }
             if (o.parts.empty())
-                throw UsageError("--parts wants threads, sweep, shininess, resolution and/or many-lights");
+                throw UsageError("--parts wants threads, sweep, shininess, resolution, many-lights and/or stability");
         } else if (arg == "--size") {
             o.size = parse_frame_size(value(), arg);
         } else if (arg == "--max-lights") {
@@ -221,7 +223,8 @@ std::string bench_usage() {
            "\n"
            "options:\n"
            "  --quick           every method once on a 64x64 frame, L = 1 and 8, shininess 32 and\n"
-           "                    96.078431, the many-light part at L = 16 and 64, no charts (seconds)\n"
+           "                    96.078431, the many-light part at L = 16 and 64, the stability part\n"
+           "                    without its 65,536-light case, no charts (seconds)\n"
            "  --methods A,B     only these methods:\n" +
            methods +
            "  --lights K,...    light kinds: point, directional, spot (default all; the threads,\n"
@@ -230,7 +233,9 @@ std::string bench_usage() {
            "  --parts P,...     threads (1 vs all PoCL threads), sweep (against L), shininess\n"
            "                    (against the material's exponent q), resolution, many-lights (light\n"
            "                    culling within error budgets against the dense kernel, on a floor\n"
-           "                    under pools of light and on the bunny; writes DIR/many_lights.csv)\n"
+           "                    under pools of light and on the bunny; writes DIR/many_lights.csv),\n"
+           "                    stability (every method on every hard input against the double\n"
+           "                    reference, with each case's condition; writes DIR/stability.csv)\n"
            "                    (default all)\n"
            "  --size WxH        the sweep's and the many-light part's frame (default 1920x1080)\n"
            "  --max-lights N    sweep L = 1, 2, 4, ... up to N (default 65536)\n"

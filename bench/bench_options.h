@@ -16,8 +16,9 @@ struct FrameSize {
 
 // The parts of one run, in the order they run: one PoCL thread against two first (it starts
 // a child process), then the sweep over the number of lights, then the material's shininess,
-// then the frame sizes.
-enum class BenchPart { threads, sweep, shininess, resolution, many_lights };
+// then the frame sizes; then the many-light part and the stability part (bench/stability.h),
+// each with a results file of its own.
+enum class BenchPart { threads, sweep, shininess, resolution, many_lights, stability };
 
 const char* to_string(BenchPart part);
 
@@ -33,7 +34,7 @@ struct BenchOptions {
     std::vector<LightKind> light_kinds{LightKind::point, LightKind::directional, LightKind::spot};
     std::vector<std::string> scenes{"synthetic", "bunny"};
     std::vector<BenchPart> parts{BenchPart::threads, BenchPart::sweep, BenchPart::shininess, BenchPart::resolution,
-                                 BenchPart::many_lights};
+                                 BenchPart::many_lights, BenchPart::stability};
     FrameSize size{1920, 1080};                     // the sweep's frame
     std::vector<int> lights = light_counts(65536);  // the sweep's light counts
     // Lights of the scaling parts (resolution, threads): enough that every method's cost is
