@@ -1,6 +1,8 @@
 // Benchmarks, the plain C++ peer: SoA pixel loops over chunks of rows, one std::thread per core.
 #include "bench/cpp_loop_shader.h"
 
+#include "kernels/phongcl_shared.h"
+
 #include <glm/gtc/constants.hpp>
 
 #include <algorithm>
@@ -22,10 +24,21 @@ constexpr int kChunk = 256;
 // cheaper than one std::pow call, and no scene asks for more.
 constexpr float kLargestWholeExponent = 65536.0f;
 
-// Lengths² outside this range mean a G-buffer value no surface produced: such a pixel gets
-// only e + A·ka, never a NaN.
-constexpr float kSmallestLength2 = 1e-30f;
-constexpr float kLargestLength2 = 1e30f;
+// The engine's usable-pixel rule (kernels/phongcl_shared.h), which the reference applies too:
+// a loop with a rule of its own would light pixels the reference leaves dark (a normal of
+// length 2^-41 from a degenerate interpolation, say) and be 100 steps off there.
+bool normal_usable(float nx, float ny, float nz) {
+    const float largest = std::max({std::abs(nx), std::abs(ny), std::abs(nz)});
+    return std::abs(nx) <= PHONGCL_NORMAL_MAX && std::abs(ny) <= PHONGCL_NORMAL_MAX &&
+           std::abs(nz) <= PHONGCL_NORMAL_MAX && largest >= PHONGCL_NORMAL_MIN;
+}
+bool position_usable(float px, float py, float pz) {
+    return std::abs(px) <= PHONGCL_POSITION_MAX && std::abs(py) <= PHONGCL_POSITION_MAX &&
+           std::abs(pz) <= PHONGCL_POSITION_MAX;
+}
+bool at_eye(float px, float py, float pz) {
+    return std::abs(px) <= PHONGCL_AT_EYE && std::abs(py) <= PHONGCL_AT_EYE && std::abs(pz) <= PHONGCL_AT_EYE;
+}
 
 // One light in float with its per-light work done once: unit vectors, cos(cutoff).
 struct LightTerms {
@@ -142,8 +155,8 @@ void prepare_chunk(const Frame& frame, std::size_t first, int n, Scratch& s) {
         const float nx = g.normal_x[k], ny = g.normal_y[k], nz = g.normal_z[k];
         const float n2 = nx * nx + ny * ny + nz * nz;
         const float p2 = px * px + py * py + pz * pz;
-        // Written so NaN fails every comparison and so marks the pixel unusable.
-        const bool usable = n2 >= kSmallestLength2 && n2 <= kLargestLength2 && p2 <= kLargestLength2;
+        // NaN fails every comparison and so marks the pixel unusable.
+        const bool usable = normal_usable(nx, ny, nz) && position_usable(px, py, pz);
         // An unusable pixel shades a harmless stand-in, so no NaN enters the sums; its sums
         // are discarded at the end.
         const float inv_n = usable ? 1.0f / std::sqrt(n2) : 0.0f;
@@ -155,7 +168,7 @@ void prepare_chunk(const Frame& frame, std::size_t first, int n, Scratch& s) {
         s.ny[i] = usable ? ny * inv_n : 0.0f;
         s.nz[i] = usable ? nz * inv_n : 1.0f;
         if (local_viewer) {
-            const bool away_from_eye = usable && p2 >= kSmallestLength2;
+            const bool away_from_eye = usable && !at_eye(px, py, pz);
             const float inv_p = away_from_eye ? 1.0f / std::sqrt(p2) : 0.0f;
             s.vx[i] = away_from_eye ? -px * inv_p : 0.0f;
             s.vy[i] = away_from_eye ? -py * inv_p : 0.0f;
@@ -195,7 +208,8 @@ void light_geometry(const LightTerms& light, int n, Scratch& s) {
             lx *= inv_d;
             ly *= inv_d;
             lz *= inv_d;
-            attenuation = 1.0f / std::max(light.kc + light.kl * d + light.kq * d2, kSmallestLength2);
+            // Capped as the engine caps it: kc = 0 with the light at the surface is 1/0.
+            attenuation = std::min(1.0f / (light.kc + light.kl * d + light.kq * d2), PHONGCL_ATTENUATION_MAX);
         } else {
             lx = light.x;
             ly = light.y;
