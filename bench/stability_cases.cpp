@@ -119,7 +119,7 @@ std::shared_ptr<StabilityScene> build_scene(Scene scene) {
     s->meshes = build_scene_meshes(s->scene);
     s->table = build_material_table(s->scene, s->meshes);
     s->view = transform_to_view(s->scene, s->meshes, s->table.object_materials);
-    s->inputs = make_shading_inputs(s->scene, s->view.camera.view_from_world, s->table);
+    s->inputs = make_shading_inputs(s->scene, view_from_world_double(s->scene.camera), s->table);
     s->gbuffer = rasterize_gbuffer(s->view);
     return s;
 }

@@ -47,10 +47,13 @@ ViewGeometry transform_to_view(const Scene& scene, const std::vector<Mesh>& mesh
     view.camera = camera_transforms(scene);
     view.two_side = scene.light_model.two_side;
     view.objects.resize(scene.objects.size());
+    // In double, then rounded once: the camera's and the object's translations cancel here,
+    // which in float would leave a rounding of their size (camera_matrices.h).
+    const glm::dmat4 view_from_world = view_from_world_double(scene.camera);
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const Mesh& mesh = meshes[i];
         check_object(mesh, object_materials[i], i);
-        const glm::mat4 view_from_object = view.camera.view_from_world * world_from_object(scene.objects[i].transform);
+        const glm::mat4 view_from_object(view_from_world * glm::dmat4(world_from_object(scene.objects[i].transform)));
         const glm::mat3 normal_from_object = normal_view_from_object(view_from_object);
         ViewObject& out = view.objects[i];
         out.mesh = &mesh;

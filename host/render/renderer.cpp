@@ -50,7 +50,7 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
     const MaterialTable table = build_material_table(scene, meshes);
     const ViewGeometry view = transform_to_view(scene, meshes, table.object_materials);
     frame.camera = view.camera;
-    frame.inputs = make_shading_inputs(scene, view.camera.view_from_world, table);
+    frame.inputs = make_shading_inputs(scene, view_from_world_double(scene.camera), table);
 
     FramePipeline pipeline;
     pipeline.render(view, lighting_rate_of(options.method), *shader_for(runtime, options), frame.inputs, request,
@@ -73,7 +73,12 @@ ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, cons
                                  std::to_string(i / std::size_t(gbuffer.width)) + " has material " +
                                  std::to_string(gbuffer.material[i]) + " but the scene's table has " +
                                  std::to_string(table.materials.size()));
-    ShadingInputs inputs = make_shading_inputs(scene, camera.view_from_world, table);
+    // A G-buffer saved from this scene's camera holds that camera's float matrix: then its
+    // double form moves the lights as render did, so shade gives render's image bit for bit.
+    // Another camera (another tool's G-buffer) has only its float matrix.
+    const bool scene_camera = camera.view_from_world == view_from_world(scene.camera);
+    ShadingInputs inputs = scene_camera ? make_shading_inputs(scene, view_from_world_double(scene.camera), table)
+                                        : make_shading_inputs(scene, camera.view_from_world, table);
     inputs.near = camera.near;
     inputs.far = camera.far;
     ShadedImage image;

@@ -9,6 +9,10 @@ glm::mat4 view_from_world(const Camera& camera) {
     return glm::lookAt(camera.eye, camera.target, camera.up);
 }
 
+glm::dmat4 view_from_world_double(const Camera& camera) {
+    return glm::lookAt(glm::dvec3(camera.eye), glm::dvec3(camera.target), glm::dvec3(camera.up));
+}
+
 glm::mat4 clip_from_view(const Camera& camera, float aspect) {
     if (camera.ortho) {
         const glm::vec4& b = *camera.ortho;

@@ -14,6 +14,13 @@ namespace phongcl {
 // gluLookAt: the eye at the origin, the target on −z, `up` projected to +y.
 glm::mat4 view_from_world(const Camera& camera);
 
+// The same in double. A scene far from the world's origin (1e6 units, say) has eye-space
+// coordinates far smaller than its world ones; the float matrix's translation, -R·eye, is off
+// by a rounding of the world's size (0.06 units at 1e6), and so is everything moved by it.
+// Computed in double and composed with the modeling transform there, the eye-space result is
+// as exact as float can hold it (geometry/view_geometry.cpp, shading/shading_inputs.cpp).
+glm::dmat4 view_from_world_double(const Camera& camera);
+
 // gluPerspective(fovy, aspect, near, far), or glOrtho(left, right, bottom, top, near, far) when
 // the camera has ortho bounds. aspect = width / height of the image.
 glm::mat4 clip_from_view(const Camera& camera, float aspect);

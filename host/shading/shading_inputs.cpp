@@ -21,32 +21,37 @@ bool color_in_unit_interval(const glm::vec3& c) {
 
 ShadingInputs make_shading_inputs(const Scene& scene, const glm::mat4& view_from_world,
                                   const MaterialTable& table) {
+    return make_shading_inputs(scene, glm::dmat4(view_from_world), table);
+}
+
+ShadingInputs make_shading_inputs(const Scene& scene, const glm::dmat4& view_from_world,
+                                  const MaterialTable& table) {
     const std::string file = scene.source.string();
-    const glm::mat3 view_from_world_direction(view_from_world);
+    const glm::dmat3 view_from_world_direction(view_from_world);
     ShadingInputs inputs;
     inputs.lights.reserve(scene.lights.size());
     for (std::size_t i = 0; i < scene.lights.size(); ++i) {
         const std::string where = "lights[" + std::to_string(i) + "]";
         Light light = scene.lights[i];
         if (light.is_directional()) {
-            const glm::vec3 direction = view_from_world_direction * glm::vec3(light.position);
-            const float length = glm::length(direction);
-            if (!(length > 0.0f) || !std::isfinite(length))
+            const glm::dvec3 direction = view_from_world_direction * glm::dvec3(light.position);
+            const double length = glm::length(direction);
+            if (!(length > 0.0) || !std::isfinite(length))
                 throw InputError(file, where + ".position", "a directional light needs a non-zero, finite direction");
-            light.position = glm::vec4(direction / length, 0.0f);
+            light.position = glm::vec4(glm::vec3(direction / length), 0.0f);
         } else {
-            const glm::vec4 p = view_from_world * light.position;
-            light.position = glm::vec4(glm::vec3(p) / p.w, 1.0f);
+            const glm::dvec4 p = view_from_world * glm::dvec4(light.position);
+            light.position = glm::vec4(glm::vec3(glm::dvec3(p) / p.w), 1.0f);
             // The kernels square distances in float; PHONGCL_POSITION_MAX keeps them finite.
             const glm::vec3 a = glm::abs(glm::vec3(light.position));
             if (!(a.x <= PHONGCL_POSITION_MAX && a.y <= PHONGCL_POSITION_MAX && a.z <= PHONGCL_POSITION_MAX))
                 throw InputError(file, where + ".position", "a positional light must lie within 2^60 of the eye");
         }
-        const glm::vec3 spot = view_from_world_direction * light.spot_direction;
-        const float spot_length = glm::length(spot);
-        if (light.is_spot() && (!(spot_length > 0.0f) || !std::isfinite(spot_length)))
+        const glm::dvec3 spot = view_from_world_direction * glm::dvec3(light.spot_direction);
+        const double spot_length = glm::length(spot);
+        if (light.is_spot() && (!(spot_length > 0.0) || !std::isfinite(spot_length)))
             throw InputError(file, where + ".spotDirection", "a spot light needs a non-zero, finite direction");
-        light.spot_direction = spot_length > 0.0f ? spot / spot_length : spot;
+        light.spot_direction = glm::vec3(spot_length > 0.0 ? spot / spot_length : spot);
         inputs.lights.push_back(light);
     }
     inputs.materials = table.materials;

@@ -28,7 +28,11 @@ struct ShadingInputs {
     float far = 100.0f;
 };
 
-// Moves the scene's lights into eye space and gathers the rest of what shading needs.
+// Moves the scene's lights into eye space and gathers the rest of what shading needs. The
+// double matrix (view_from_world_double) keeps a light of a scene far from the world's origin
+// where the geometry stage puts its surfaces; the float one is a saved G-buffer's camera.
+ShadingInputs make_shading_inputs(const Scene& scene, const glm::dmat4& view_from_world,
+                                  const MaterialTable& table);
 ShadingInputs make_shading_inputs(const Scene& scene, const glm::mat4& view_from_world,
                                   const MaterialTable& table);
 
