@@ -371,6 +371,11 @@ int run_stability_part(const BenchOptions& o, ClRuntime& runtime, const Ceilings
             }
             progress.advance(0.05, c.name + ", " + method.name);
         }
+        if (c.family == "scene far from the origin") {
+            char key[64];
+            std::snprintf(key, sizeof key, "eye_space_float_error.d%.0f", c.value);
+            csv.write_entry(key, format_number(float_eye_space_error(c)));
+        }
         if (c.inputs.lights.size() >= 65536) {
             const SummationStudy study = study_summation(c);
             csv.write_entry("summation.lights", std::to_string(study.lights));

@@ -31,6 +31,14 @@ A many-light file (bench/many_lights.h: its column row names error_budget) gets 
                                        max error against the dense image against throughput,
                                        a line per L through its budgets
 
+A stability file (bench/stability.h: its column row names verdict) gets one chart per case
+family that varies a parameter:
+
+  stability_<family>.png               the largest error against the double reference, in 8-bit
+                                       steps (log), against the parameter, one line per method,
+                                       and the case's condition (how far the reference itself
+                                       moves under one-ulp perturbations of its inputs) in grey
+
 Runs on Debian's python3-matplotlib (and the numpy it brings); hence /usr/bin/python3.
 """
 
@@ -671,6 +679,104 @@ def plot_many_lights(path, out_dir, only_scene=None):
     return written
 
 
+# ---- The stability part (bench/stability.h): its own file, its own columns -----------------
+
+STABILITY_TEXT_COLUMNS = {"group", "family", "case", "parameter", "method", "verdict"}
+STABILITY_REQUIRED = {"group", "family", "case", "parameter", "value", "method", "applies", "max_error_lsb",
+                      "condition_lsb", "verdict"}
+# Where an error or condition of exactly 0 is drawn on the log axis, in 8-bit steps.
+STABILITY_FLOOR = 1e-7
+
+
+def is_stability_file(path):
+    """Whether the file is the stability part's (its column row names verdict)."""
+    try:
+        with open(path, newline="") as f:
+            for line in f:
+                if not line.startswith("#") and line.strip():
+                    return "verdict" in next(csv.reader([line]))
+    except OSError:
+        return False
+    return False
+
+
+def read_stability(path):
+    header, rows = read_table(path, STABILITY_REQUIRED, STABILITY_TEXT_COLUMNS, {"applies"}, "row")
+    if not rows:
+        raise ResultsError(f"{path}: a column row but no rows")
+    return header, rows
+
+
+def slug(text):
+    out = "".join(c.lower() if c.isalnum() else "_" for c in text)
+    while "__" in out:
+        out = out.replace("__", "_")
+    return out.strip("_")
+
+
+def plot_stability_family(family, rows, out_dir, written):
+    parameter = rows[0]["parameter"]
+    values = sorted({r["value"] for r in rows})
+    methods = []
+    for r in rows:
+        if r["method"] not in methods and r["applies"]:
+            methods.append(r["method"])
+    fig, ax = plt.subplots(figsize=(8, 5))
+    cmap = plt.get_cmap("tab20")
+    failed_any = False
+    for k, method in enumerate(methods):
+        points = sorted((r["value"], r) for r in rows if r["method"] == method and r["applies"])
+        xs = [v for v, _ in points]
+        ys = [max(r["max_error_lsb"] or 0.0, STABILITY_FLOOR) for _, r in points]
+        ax.plot(xs, ys, marker="o", markersize=4, label=method, color=cmap(k % 20),
+                linestyle="-" if k < 10 else "--")
+        for v, r in points:
+            if r["verdict"].startswith("fails: "):  # NaN, Inf or out of range: crossed out
+                ax.plot([v], [max(r["max_error_lsb"] or 0.0, STABILITY_FLOOR)], marker="x", markersize=12,
+                        color="red")
+                failed_any = True
+    conditions = {}
+    for r in rows:
+        conditions[r["value"]] = max(conditions.get(r["value"], 0.0), r["condition_lsb"] or 0.0)
+    ax.plot(values, [max(conditions[v], STABILITY_FLOOR) for v in values], color="grey", linewidth=4, alpha=0.5,
+            label="condition (reference's move)")
+    ax.axhline(0.5, color="black", linestyle=":", linewidth=1)
+    ax.text(values[0], 0.55, "half an 8-bit step", fontsize=8)
+    ax.set_yscale("log")
+    positive = [v for v in values if v > 0]
+    if positive and min(values) >= 0 and max(values) / min(positive) >= 100:
+        if min(values) == 0:
+            ax.set_xscale("symlog", linthresh=min(positive))
+            ax.set_xlim(left=0, right=max(values) * 1.5)
+        else:
+            ax.set_xscale("log")
+    elif positive and min(values) < 0 and max(abs(v) for v in values) / min(abs(v) for v in values if v) >= 100:
+        ax.set_xscale("symlog", linthresh=min(abs(v) for v in values if v))
+    ax.set_xlabel(parameter)
+    ax.set_ylabel(f"largest error vs the double reference, 8-bit steps ({STABILITY_FLOOR:g}: exact)")
+    title = f"Stability: {family}" + ("  (x: NaN, Inf or out of range)" if failed_any else "")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    save(fig, out_dir, f"stability_{slug(family)}.png", written)
+
+
+def plot_stability(path, out_dir):
+    _, rows = read_stability(path)
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    families = []
+    for r in rows:
+        if r["family"] not in families:
+            families.append(r["family"])
+    for family in families:
+        at = [r for r in rows if r["family"] == family]
+        if not at[0]["parameter"] or len({r["value"] for r in at}) < 2:
+            continue
+        plot_stability_family(family, at, out_dir, written)
+    return written
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description="Draw the benchmark charts from a results CSV.")
     parser.add_argument("results", help="the CSV the benchmark program wrote")
@@ -690,6 +796,19 @@ def main(argv):
             print(f"plot.py: --error-lights wants light counts separated by commas, not '{args.error_lights}'",
                   file=sys.stderr)
             return 2
+
+    if is_stability_file(args.results):
+        try:
+            written = plot_stability(args.results, args.out)
+        except ResultsError as e:
+            print(f"plot.py: {e}", file=sys.stderr)
+            return 1
+        if not written:
+            print(f"plot.py: {args.results}: no case family varies a parameter", file=sys.stderr)
+            return 1
+        for path in written:
+            print(path)
+        return 0
 
     if is_many_lights_file(args.results):
         try:

@@ -3,6 +3,7 @@
 
 #include "bench/bench_methods.h"
 #include "bench/csv_writer.h"
+#include "geometry/transforms.h"
 #include "render/frame_pipeline.h"
 #include "shading/cl_shader.h"
 #include "shading/reference_shader.h"
@@ -251,6 +252,28 @@ SummationStudy study_summation(const StabilityCase& c) {
         }
     }
     return study;
+}
+
+double float_eye_space_error(const StabilityCase& c) {
+    if (!c.scene) return 0.0;
+    const Scene& scene = c.scene->scene;
+    const glm::mat4 view_float = view_from_world(scene.camera);
+    const glm::dmat4 view_double = view_from_world_double(scene.camera);
+    double worst = 0.0;
+    auto compare = [&](const glm::vec4& in_float, const glm::dvec4& in_double) {
+        const glm::dvec3 difference = glm::abs(glm::dvec3(glm::vec3(in_float)) - glm::dvec3(in_double));
+        worst = std::max(worst, largest_channel(difference));
+    };
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const glm::mat4 model = world_from_object(scene.objects[i].transform);
+        const glm::mat4 composed_float = view_float * model;
+        const glm::dmat4 composed_double = view_double * glm::dmat4(model);
+        for (const glm::vec3& p : c.scene->meshes[i].positions)
+            compare(composed_float * glm::vec4(p, 1.0f), composed_double * glm::dvec4(glm::dvec3(p), 1.0));
+    }
+    for (const Light& light : scene.lights)
+        if (!light.is_directional()) compare(view_float * light.position, view_double * glm::dvec4(light.position));
+    return worst;
 }
 
 const std::vector<std::string>& stability_columns() {

@@ -90,6 +90,12 @@ struct SummationStudy {
 };
 SummationStudy study_summation(const StabilityCase& c);
 
+// A scene case's eye-space vertex and light positions as float would compose the transforms
+// (the float view_from_world times world_from_object, as the geometry stage did before it
+// composed them in double), against the double composition: the largest difference of any
+// coordinate, in scene units. 0 for a G-buffer case.
+double float_eye_space_error(const StabilityCase& c);
+
 const std::vector<std::string>& stability_columns();
 std::vector<std::string> stability_row(const StabilityCase& c, const StabilityResult& r);
 
