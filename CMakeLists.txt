@@ -233,7 +233,7 @@ if(PHONGCL_BUILD_BENCH)
     endif()
     # The benchmark program's tests, including a --quick run of it, so it never rots.
     if(PHONGCL_BUILD_TESTS)
-        target_sources(phongcl_tests PRIVATE tests/test_bench_program.cpp)
+        target_sources(phongcl_tests PRIVATE tests/test_bench_program.cpp tests/test_stability.cpp)
         target_link_libraries(phongcl_tests PRIVATE phongcl_bench_harness)
         target_compile_definitions(phongcl_tests PRIVATE PHONGCL_BENCH="$<TARGET_FILE:phongcl_bench>")
         add_dependencies(phongcl_tests phongcl_bench)
