@@ -6,6 +6,7 @@
 #include "bench/bench_scenes.h"
 #include "bench/csv_writer.h"
 #include "bench/many_lights.h"
+#include "bench/stability.h"
 #include "bench/measurement.h"
 #include "bench/pixel_sample.h"
 #include "cli/cli.h"
@@ -123,6 +124,11 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(many.many_lights == std::vector<int>{256, 4096});
     CHECK(many.many_lights_run_limit_seconds == 3);
     CHECK(std::string(to_string(BenchPart::many_lights)) == "many-lights");
+
+    const BenchOptions stability = parse({"--parts", "stability"});
+    CHECK(stability.parts == std::vector<BenchPart>{BenchPart::stability});
+    CHECK(std::string(to_string(BenchPart::stability)) == "stability");
+    CHECK(std::count(defaults.parts.begin(), defaults.parts.end(), BenchPart::stability) == 1);
 }
 
 TEST_CASE("benchmark options: a bad value names its option and what it wants", "[bench]") {
@@ -475,6 +481,18 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
     CHECK(std::atof(header_value(many, "fma_peak_gflops").c_str()) > 0);
     CHECK_FALSE(header_value(many, "reach_share.floor").empty());
     CHECK_FALSE(header_value(many, "run_seconds").empty());
+
+    // The stability part, in a file of its own: every method on every quick case, none of
+    // them NaN, Inf or out of range.
+    std::ifstream stability_file(out / "stability.csv");
+    REQUIRE(stability_file);
+    const CsvContents stability = read_csv(stability_file, "stability.csv");
+    REQUIRE(stability.columns == stability_columns());
+    CHECK(stability.rows.size() == quick_stability_cases().size() * stability_methods().size());
+    const std::size_t verdict = std::size_t(std::find(stability.columns.begin(), stability.columns.end(), "verdict") -
+                                            stability.columns.begin());
+    for (const auto& row : stability.rows) CHECK(row[verdict].rfind("fails: ", 0) != 0);
+    CHECK_FALSE(header_value(stability, "run_seconds").empty());
 }
 
 TEST_CASE("phongcl_bench refuses a bad option with exit status 2 and names it", "[bench]") {

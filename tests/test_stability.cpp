@@ -9,12 +9,17 @@
 // either way, so an improvement shows as clearly as a regression.
 #include "bench/stability.h"
 #include "support/test_runtime.h"
+#include "temp_folder.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <sys/wait.h>
 
 using namespace phongcl;
 using namespace phongcl::bench;
@@ -289,3 +294,29 @@ TEST_CASE("Stability, denormals and non-finite G-buffers: every method", "[stabi
     check_group("denormals");
 }
 TEST_CASE("Stability, culling at its adversarial case: every method", "[stability][slow]") { check_group("culling"); }
+
+TEST_CASE("The committed stability tables are what bench/stability_table.py writes from the committed CSV, and "
+          "plot.py charts it",
+          "[stability][bench]") {
+    namespace fs = std::filesystem;
+    const fs::path bench_dir = fs::path(PHONGCL_PLOT_SCRIPT).parent_path();
+    const fs::path csv = bench_dir / "results" / "stability.csv";
+    const testing::TempFolder folder;
+    auto run = [&](const std::string& command) {
+        const int status = std::system((command + " > '" + (folder.path / "log.txt").string() + "' 2>&1").c_str());
+        std::ifstream log(folder.path / "log.txt");
+        INFO(command << "\n" << std::string(std::istreambuf_iterator<char>(log), {}));
+        REQUIRE(WIFEXITED(status));
+        return WEXITSTATUS(status);
+    };
+    CHECK(run("'" + (bench_dir / "stability_table.py").string() + "' '" + csv.string() + "' --check") == 0);
+    CHECK(run("'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv.string() + "' --out '" + folder.path.string() + "'") ==
+          0);
+    for (const char* chart : {"stability_shininess.png", "stability_distance_from_the_eye.png",
+                              "stability_scene_far_from_the_origin.png", "stability_highlight_inside_a_large_triangle.png"})
+        CHECK(fs::file_size(folder.path / chart) > 10000);
+    // A file that is not the stability part's is refused, naming it.
+    std::ofstream(folder.path / "other.csv") << "a,b\n1,2\n";
+    CHECK(run("'" + (bench_dir / "stability_table.py").string() + "' '" + (folder.path / "other.csv").string() +
+              "' --check") == 2);
+}
