@@ -174,7 +174,7 @@ void add_normal_cases(std::vector<StabilityCase>& out) {
         std::mt19937_64 rng(kSeed + std::uint64_t(log2_length + 100));
         Points points;
         for (int k = 0; k < 32; ++k) points.add(p, std::ldexp(1.0f, log2_length) * random_facing_normal(rng));
-        out.push_back(gbuffer_case("normals", "normal length", "log2 |N|", log2_length,
+        out.push_back(gbuffer_case("normals", "normal length", "log2 length", log2_length,
                                    "32 normals facing the viewer scaled by 2^k; usable between 2^-40 and 2^40",
                                    points, one_light));
     }

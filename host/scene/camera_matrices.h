@@ -16,7 +16,7 @@ glm::mat4 view_from_world(const Camera& camera);
 
 // The same in double. A scene far from the world's origin (1e6 units, say) has eye-space
 // coordinates far smaller than its world ones; the float matrix's translation, -R·eye, is off
-// by a rounding of the world's size (0.06 units at 1e6), and so is everything moved by it.
+// by a rounding of the world's size (0.03 units at 1e6), and so is everything moved by it.
 // Computed in double and composed with the modeling transform there, the eye-space result is
 // as exact as float can hold it (geometry/view_geometry.cpp, shading/shading_inputs.cpp).
 glm::dmat4 view_from_world_double(const Camera& camera);
