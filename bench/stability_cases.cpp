@@ -191,17 +191,23 @@ void add_normal_cases(std::vector<StabilityCase>& out) {
                                    "N·L = 0 exactly, q = 32 and q = 0", points, inputs));
     }
     for (double n_dot_l : {1e-7, -1e-7}) {
-        // A light grazing the surface: its highlight is switched by f, a jump at N·L = 0, so
-        // q = 0 (a full highlight) makes the problem ill-conditioned on purpose.
+        // A light grazing the surface: its highlight is switched by f, a jump at N·L = 0, and
+        // q = 0 (a full highlight) makes the jump as large as it gets. The normals are turned
+        // every way about L, N·L = ±1e-7 in double before they are rounded to float, so the
+        // float N·L carries a few 1e-8 of rounding: about the size of N·L itself.
+        std::mt19937_64 rng(kSeed + 3);
+        const glm::dvec3 l = glm::normalize(glm::dvec3(0.3, 0.5, 0.8));
         Points points;
-        for (int k = 0; k < 8; ++k) points.add(p + glm::vec3(0, 0.01f * float(k), 0), {0, 0, 1}, k % 3);
-        const float c = float(n_dot_l);
+        for (int k = 0; k < 24; ++k) {
+            const glm::dvec3 t = glm::normalize(glm::cross(l, glm::dvec3(random_facing_normal(rng))));
+            const glm::dvec3 n = n_dot_l * l + std::sqrt(1.0 - n_dot_l * n_dot_l) * t;
+            points.add(p + glm::vec3(0, 0.01f * float(k), 0), glm::vec3(n), std::uint32_t(k % 3));
+        }
         ShadingInputs inputs = inputs_with({case_material(0.0f), case_material(1.0f), case_material(32.0f)},
-                                           {directional_light({std::sqrt(1.0f - c * c), 0.0f, c})});
-        inputs.lights[0].position = glm::vec4(std::sqrt(1.0f - c * c), 0.0f, c, 0.0f);
+                                           {directional_light(glm::vec3(l))});
         out.push_back(gbuffer_case("normals", "grazing light", "N·L", n_dot_l,
-                                   "a directional light at N·L = ±1e-7, q = 0, 1, 32: the highlight switches at "
-                                   "N·L = 0",
+                                   "a directional light at N·L = ±1e-7 (in double, before rounding to float) for "
+                                   "24 normals turned about it, q = 0, 1, 32: the highlight switches at N·L = 0",
                                    points, inputs));
     }
 }
@@ -311,6 +317,26 @@ void add_power_cases(std::vector<StabilityCase>& out) {
                                    "R·V from 1 down to -0.3 (1 - 1e-7, 0, -1e-7 among them), L = V; q = 0 with "
                                    "R·V <= 0 is 0^0, which OpenGL defines as 1",
                                    points, inputs_with({case_material(float(q))}, {head_on})));
+    }
+    // R·V at a highlight's peak and just below 0, with the normals turned about the view axis
+    // so that each rounds differently: x^q multiplies the 2^-24 a float x near 1 carries by q;
+    // q < 1 steepens without bound near 0, and 0^0 = 1.
+    for (double s : {1.0 - 1e-7, -1e-7}) {
+        const std::vector<double> exponents = s > 0 ? std::vector<double>{32.0, 128.0, 1000.0}
+                                                    : std::vector<double>{0.0, 1e-3, 32.0};
+        for (double q : exponents) {
+            Points points;
+            const double alpha = std::acos(s) / 2.0;
+            for (int k = 0; k < 16; ++k) {
+                const double phi = 0.39 * k;
+                points.add(p, glm::vec3(float(std::sin(alpha) * std::cos(phi)), float(std::sin(alpha) * std::sin(phi)),
+                                        float(std::cos(alpha))));
+            }
+            out.push_back(gbuffer_case("powers", s > 0 ? "R·V = 1 - 1e-7" : "R·V = -1e-7", "q", q,
+                                       "16 normals turned about the view axis with R·V = " + number_text(s) +
+                                           " for L = V",
+                                       points, inputs_with({case_material(float(q))}, {head_on})));
+        }
     }
     // Spots: the light at the eye pointing down -z; the points at 3 units, theta off its axis.
     auto spot_points = [&](const std::vector<double>& thetas) {
