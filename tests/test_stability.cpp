@@ -304,28 +304,40 @@ TEST_CASE("Stability, denormals and non-finite G-buffers: every method", "[stabi
 }
 TEST_CASE("Stability, culling at its adversarial case: every method", "[stability][slow]") { check_group("culling"); }
 
-TEST_CASE("The committed stability tables are what bench/stability_table.py writes from the committed CSV, and "
-          "plot.py charts it",
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kBenchDir = fs::path(PHONGCL_PLOT_SCRIPT).parent_path();
+const fs::path kCommittedCsv = kBenchDir / "results" / "stability.csv";
+
+// Runs a command with its output in `folder`/log.txt, shown when a check fails; its exit status.
+int run_script(const std::string& command, const fs::path& folder) {
+    const int status = std::system((command + " > '" + (folder / "log.txt").string() + "' 2>&1").c_str());
+    std::ifstream log(folder / "log.txt");
+    INFO(command << "\n" << std::string(std::istreambuf_iterator<char>(log), {}));
+    REQUIRE(WIFEXITED(status));
+    return WEXITSTATUS(status);
+}
+
+}  // namespace
+
+TEST_CASE("The committed stability tables are what bench/stability_table.py writes from the committed CSV",
           "[stability][bench]") {
-    namespace fs = std::filesystem;
-    const fs::path bench_dir = fs::path(PHONGCL_PLOT_SCRIPT).parent_path();
-    const fs::path csv = bench_dir / "results" / "stability.csv";
     const testing::TempFolder folder;
-    auto run = [&](const std::string& command) {
-        const int status = std::system((command + " > '" + (folder.path / "log.txt").string() + "' 2>&1").c_str());
-        std::ifstream log(folder.path / "log.txt");
-        INFO(command << "\n" << std::string(std::istreambuf_iterator<char>(log), {}));
-        REQUIRE(WIFEXITED(status));
-        return WEXITSTATUS(status);
-    };
-    CHECK(run("'" + (bench_dir / "stability_table.py").string() + "' '" + csv.string() + "' --check") == 0);
-    CHECK(run("'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv.string() + "' --out '" + folder.path.string() + "'") ==
-          0);
+    const std::string script = "'" + (kBenchDir / "stability_table.py").string() + "'";
+    CHECK(run_script(script + " '" + kCommittedCsv.string() + "' --check", folder.path) == 0);
+    // A file that is not the stability part's is refused, naming it.
+    std::ofstream(folder.path / "other.csv") << "a,b\n1,2\n";
+    CHECK(run_script(script + " '" + (folder.path / "other.csv").string() + "' --check", folder.path) == 2);
+}
+
+TEST_CASE("plot.py draws a chart per stability family that varies a parameter", "[stability][bench][slow]") {
+    const testing::TempFolder folder;
+    CHECK(run_script("'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + kCommittedCsv.string() + "' --out '" +
+                         folder.path.string() + "'",
+                     folder.path) == 0);
     for (const char* chart : {"stability_shininess.png", "stability_distance_from_the_eye.png",
                               "stability_scene_far_from_the_origin.png", "stability_highlight_inside_a_large_triangle.png"})
         CHECK(fs::file_size(folder.path / chart) > 10000);
-    // A file that is not the stability part's is refused, naming it.
-    std::ofstream(folder.path / "other.csv") << "a,b\n1,2\n";
-    CHECK(run("'" + (bench_dir / "stability_table.py").string() + "' '" + (folder.path / "other.csv").string() +
-              "' --check") == 2);
 }
