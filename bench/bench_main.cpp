@@ -386,6 +386,13 @@ int run_stability_part(const BenchOptions& o, ClRuntime& runtime, const Ceilings
         }
     }
     progress.finish();
+    // What each family's cases hold, for the docs' table (bench/stability_table.py).
+    std::vector<std::string> described;
+    for (const StabilityCase& c : cases) {
+        if (std::find(described.begin(), described.end(), c.family) != described.end()) continue;
+        described.push_back(c.family);
+        csv.write_entry("family." + stability_key(c.family), c.description);
+    }
     const double elapsed = finish_results_file(csv, file, start, partial_path, csv_path);
     std::fprintf(stderr, "phongcl_bench: %zu stability rows in %s after %s\n", rows, csv_path.c_str(),
                  format_duration(elapsed).c_str());

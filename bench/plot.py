@@ -708,10 +708,14 @@ def read_stability(path):
 
 
 def slug(text):
-    out = "".join(c.lower() if c.isalnum() else "_" for c in text)
-    while "__" in out:
-        out = out.replace("__", "_")
-    return out.strip("_")
+    """A family's name in a file name, as bench/stability.h's stability_key makes it."""
+    out = ""
+    for c in text:
+        if c.isascii() and c.isalnum():
+            out += c.lower()
+        elif out and not out.endswith("_"):
+            out += "_"
+    return out.rstrip("_")
 
 
 def plot_stability_family(family, rows, out_dir, written):

@@ -9,6 +9,7 @@
 #include "shading/reference_shader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -274,6 +275,16 @@ double float_eye_space_error(const StabilityCase& c) {
     for (const Light& light : scene.lights)
         if (!light.is_directional()) compare(view_float * light.position, view_double * glm::dvec4(light.position));
     return worst;
+}
+
+std::string stability_key(const std::string& family) {
+    std::string key;
+    for (unsigned char c : family) {
+        if (std::isalnum(c) && c < 0x80) key += char(std::tolower(c));
+        else if (!key.empty() && key.back() != '_') key += '_';
+    }
+    while (!key.empty() && key.back() == '_') key.pop_back();
+    return key;
 }
 
 const std::vector<std::string>& stability_columns() {

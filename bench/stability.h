@@ -96,6 +96,11 @@ SummationStudy study_summation(const StabilityCase& c);
 // coordinate, in scene units. 0 for a G-buffer case.
 double float_eye_space_error(const StabilityCase& c);
 
+// A family's name as a results-file key: lower-case letters and digits, every other run of
+// characters one '_' ("R·V = 1 - 1e-7" → "r_v_1_1e_7"; bench/plot.py and
+// bench/stability_table.py make the same).
+std::string stability_key(const std::string& family);
+
 const std::vector<std::string>& stability_columns();
 std::vector<std::string> stability_row(const StabilityCase& c, const StabilityResult& r);
 

@@ -333,8 +333,8 @@ void add_power_cases(std::vector<StabilityCase>& out) {
                                         float(std::cos(alpha))));
             }
             out.push_back(gbuffer_case("powers", s > 0 ? "R·V = 1 - 1e-7" : "R·V = -1e-7", "q", q,
-                                       "16 normals turned about the view axis with R·V = " + number_text(s) +
-                                           " for L = V",
+                                       std::string("16 normals turned about the view axis with R·V = ") +
+                                           (s > 0 ? "1 - 1e-7" : "-1e-7") + " for L = V",
                                        points, inputs_with({case_material(float(q))}, {head_on})));
         }
     }
@@ -358,7 +358,8 @@ void add_power_cases(std::vector<StabilityCase>& out) {
     for (int k = 0; k < 24; ++k) thetas.push_back(k * (glm::pi<double>() / 2.0) / 23.0);
     for (double e : {0.0, 1.0, 128.0})
         out.push_back(gbuffer_case("powers", "spot exponent", "e", e,
-                                   "points 0 to 90 degrees off a spot's axis, cutoff 90",
+                                   "points 0 to 90 degrees off a spot's axis, cutoff 90: the last one on the "
+                                   "cone's edge, where exponent 0 makes the cone's jump a full one",
                                    spot_points(thetas), inputs_with({case_material(32.0f)}, {spot_light(float(e), 90.0f)})));
     for (double cutoff : {0.0, 90.0, 180.0})
         out.push_back(gbuffer_case("powers", "spot cutoff", "cutoff", cutoff,

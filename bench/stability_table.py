@@ -51,10 +51,30 @@ class TableError(Exception):
     pass
 
 
+def slug(text):
+    """A family's key in the header, as bench/stability.h's stability_key makes it."""
+    out = ""
+    for c in text:
+        if c.isascii() and c.isalnum():
+            out += c.lower()
+        elif out and not out.endswith("_"):
+            out += "_"
+    return out.rstrip("_")
+
+
 def read_rows(path):
+    """Returns (header dict, rows)."""
+    header = {}
     try:
         with open(path, newline="") as f:
-            lines = [line for line in f if not line.startswith("#") and line.strip()]
+            lines = []
+            for line in f:
+                if line.startswith("#"):
+                    key, sep, value = line[1:].partition("=")
+                    if sep:
+                        header[key.strip()] = value.strip()
+                elif line.strip():
+                    lines.append(line)
     except OSError as e:
         raise TableError(f"{path}: cannot read: {e.strerror}")
     reader = csv.DictReader(lines)
@@ -68,7 +88,7 @@ def read_rows(path):
     for row in rows:
         for key in ("max_error_lsb", "condition_lsb"):
             row[key] = float(row[key]) if row[key] else 0.0
-    return rows
+    return header, rows
 
 
 def steps(x):
@@ -105,12 +125,17 @@ def in_order(values):
     return seen
 
 
-def full_tables(rows):
+def full_tables(header, rows):
     methods = in_order(r["method"] for r in rows)
     lines = []
     for group in in_order(r["group"] for r in rows):
         at = [r for r in rows if r["group"] == group]
         lines.append(f"#### {group}")
+        lines.append("")
+        for family in in_order(r["family"] for r in at):
+            description = header.get("family." + slug(family))
+            if description:
+                lines.append(f"- {family}: {description}.")
         lines.append("")
         lines.append("| case | condition | " + " | ".join(SHORT_NAMES.get(m, m) for m in methods) + " |")
         lines.append("| --- | ---: | " + " | ".join("---:" for _ in methods) + " |")
@@ -163,8 +188,8 @@ def main(argv):
     parser.add_argument("--check", action="store_true", help="write nothing; exit 1 when a file is out of date")
     args = parser.parse_args(argv)
     try:
-        rows = read_rows(args.results)
-        updates = [(args.docs, *replaced(args.docs, "stability-table", full_tables(rows))),
+        header, rows = read_rows(args.results)
+        updates = [(args.docs, *replaced(args.docs, "stability-table", full_tables(header, rows))),
                    (args.readme, *replaced(args.readme, "stability-summary", summary_table(rows)))]
     except TableError as e:
         print(f"stability_table.py: {e}", file=sys.stderr)
