@@ -66,10 +66,11 @@ ShadingInputs inputs_with(std::vector<Material> materials, std::vector<Light> li
     return inputs;
 }
 
-// A G-buffer of one row, point by point.
+// A G-buffer, point by point: one row, or rows of `width` (culling needs tiles).
 struct Points {
     std::vector<glm::vec3> positions, normals;
     std::vector<std::uint32_t> materials;
+    int width = 0;  // 0: one row
 
     void add(glm::vec3 position, glm::vec3 normal, std::uint32_t material = 0) {
         positions.push_back(position);
@@ -77,7 +78,8 @@ struct Points {
         materials.push_back(material);
     }
     GBuffer gbuffer() const {
-        GBuffer g(int(positions.size()), 1);
+        const int w = width > 0 ? width : int(positions.size());
+        GBuffer g(w, int(positions.size()) / w);
         for (std::size_t i = 0; i < positions.size(); ++i) g.set(i, positions[i], normals[i], materials[i]);
         return g;
     }
@@ -611,6 +613,7 @@ void add_culling_cases(std::vector<StabilityCase>& out) {
     // in full at most pixels, the adversarial case for a bound that sums dropped lights.
     std::mt19937_64 rng(kSeed + 11);
     Points points;
+    points.width = 64;
     for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 64; ++x)
             points.add({(float(x) - 31.5f) * 0.1f, -1.0f, -3.0f - float(y) * 0.1f}, {0.0f, 1.0f, 0.0f});
@@ -622,13 +625,10 @@ void add_culling_cases(std::vector<StabilityCase>& out) {
         light.diffuse = light.specular = glm::vec3(0.02f);
         lights.push_back(light);
     }
-    StabilityCase c = gbuffer_case("culling", "many weak lights", "", NAN,
-                                   "1,024 point lights 0 to 0.9 above a floor of 64×64 points, each adding 0.02 "
-                                   "at most (kq = 4): culling may drop what sums to its budget",
-                                   points, inputs_with({case_material(32.0f)}, std::move(lights)));
-    c.gbuffer.width = 64;
-    c.gbuffer.height = 64;
-    out.push_back(std::move(c));
+    out.push_back(gbuffer_case("culling", "many weak lights", "", NAN,
+                               "1,024 point lights 0 to 0.9 above a floor of 64×64 points, each adding 0.02 at most "
+                               "(kq = 4): culling may drop what sums to its budget",
+                               points, inputs_with({case_material(32.0f)}, std::move(lights))));
 }
 
 }  // namespace

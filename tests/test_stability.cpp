@@ -248,7 +248,7 @@ TEST_CASE("Every entry of the measured errors names a case and a method that exi
     }
 }
 
-TEST_CASE("Stability, quick: the exact kernel, the C++ loop, Gouraud and flat on every hard input", "[stability]") {
+TEST_CASE("Stability (quick): the exact kernel and the C++ loop per pixel and Gouraud and flat on every hard input", "[stability]") {
     const std::vector<std::string> quick = {"opencl-exact", "cpp-loop", "gouraud", "flat"};
     for (const StabilityCase& c : quick_stability_cases()) {
         const StabilityReference reference = stability_reference(c);
@@ -256,7 +256,7 @@ TEST_CASE("Stability, quick: the exact kernel, the C++ loop, Gouraud and flat on
     }
 }
 
-TEST_CASE("0^0 is 1, as OpenGL defines it: q = 0 gives the full highlight where R.V <= 0", "[stability]") {
+TEST_CASE("0^0 is 1 as OpenGL defines it: q = 0 gives the full highlight where R.V <= 0", "[stability]") {
     // The shininess case at q = 0, its last point: R.V = -0.3 for L = V = (0,0,1), N at half
     // of acos(-0.3) from +z, so N.L = cos(acos(-0.3)/2) = sqrt(0.35). Red, worked out by hand:
     // e + A ka + Ia ka + Id kd N.L + Is ks 0^0 = 0.02 + 0.1*0.2 + 0.05*0.2 + 0.7*0.6*sqrt(0.35) + 0.7*0.5.
@@ -279,7 +279,7 @@ TEST_CASE("0^0 is 1, as OpenGL defines it: q = 0 gives the full highlight where 
     FAIL("no case named 'shininess, q = 0'");
 }
 
-TEST_CASE("A scene 1e6 units from the origin: float would move eye space by a hundredth, double keeps it", "[stability]") {
+TEST_CASE("A scene 1e6 units from the origin: float would move eye space by a hundredth and double keeps it", "[stability]") {
     for (const StabilityCase& c : stability_cases()) {
         if (c.name != "scene far from the origin, distance = 1e+06") continue;
         // Composing the camera's and the object's transforms in float loses 1e6 * 2^-24 and more;
@@ -293,16 +293,16 @@ TEST_CASE("A scene 1e6 units from the origin: float would move eye space by a hu
     FAIL("no case named 'scene far from the origin, distance = 1e+06'");
 }
 
-TEST_CASE("Stability, normals: every method", "[stability][slow]") { check_group("normals"); }
-TEST_CASE("Stability, lights: every method", "[stability][slow]") { check_group("lights"); }
-TEST_CASE("Stability, powers: every method", "[stability][slow]") { check_group("powers"); }
-TEST_CASE("Stability, depth cue: every method", "[stability][slow]") { check_group("depth cue"); }
-TEST_CASE("Stability, scale: every method", "[stability][slow]") { check_group("scale"); }
-TEST_CASE("Stability, interpolation: every method", "[stability][slow]") { check_group("interpolation"); }
-TEST_CASE("Stability, denormals and non-finite G-buffers: every method", "[stability][slow]") {
+TEST_CASE("Stability of the normals cases: every method", "[stability][slow]") { check_group("normals"); }
+TEST_CASE("Stability of the lights cases: every method", "[stability][slow]") { check_group("lights"); }
+TEST_CASE("Stability of the powers cases: every method", "[stability][slow]") { check_group("powers"); }
+TEST_CASE("Stability of the depth cue cases: every method", "[stability][slow]") { check_group("depth cue"); }
+TEST_CASE("Stability of the scale cases: every method", "[stability][slow]") { check_group("scale"); }
+TEST_CASE("Stability of the interpolation cases: every method", "[stability][slow]") { check_group("interpolation"); }
+TEST_CASE("Stability of the denormal and non-finite G-buffer cases: every method", "[stability][slow]") {
     check_group("denormals");
 }
-TEST_CASE("Stability, culling at its adversarial case: every method", "[stability][slow]") { check_group("culling"); }
+TEST_CASE("Stability of light culling at its adversarial case: every method", "[stability][slow]") { check_group("culling"); }
 
 namespace {
 
