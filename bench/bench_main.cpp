@@ -376,13 +376,13 @@ int run_stability_part(const BenchOptions& o, ClRuntime& runtime, const Ceilings
             std::snprintf(key, sizeof key, "eye_space_float_error.d%.0f", c.value);
             csv.write_entry(key, format_number(float_eye_space_error(c)));
         }
-        if (c.inputs.lights.size() >= 65536) {
+        if (c.family == "L lights of 1/L each") {
             const SummationStudy study = study_summation(c);
-            csv.write_entry("summation.lights", std::to_string(study.lights));
-            csv.write_entry("summation.largest_sum", format_number(study.largest_sum));
-            csv.write_entry("summation.plain_float_error", format_number(study.plain_float_error));
-            csv.write_entry("summation.kahan_float_error", format_number(study.kahan_float_error));
-            csv.write_entry("summation.pairwise_float_error", format_number(study.pairwise_float_error));
+            const std::string key = "summation.l" + std::to_string(study.lights) + ".";
+            csv.write_entry(key + "largest_sum", format_number(study.largest_sum));
+            csv.write_entry(key + "plain_float_error", format_number(study.plain_float_error));
+            csv.write_entry(key + "kahan_float_error", format_number(study.kahan_float_error));
+            csv.write_entry(key + "pairwise_float_error", format_number(study.pairwise_float_error));
         }
     }
     progress.finish();

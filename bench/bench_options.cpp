@@ -224,7 +224,7 @@ std::string bench_usage() {
            "options:\n"
            "  --quick           every method once on a 64x64 frame, L = 1 and 8, shininess 32 and\n"
            "                    96.078431, the many-light part at L = 16 and 64, the stability part\n"
-           "                    without its 65,536-light case, no charts (seconds)\n"
+           "                    without its cases of 4,096 lights and more, no charts (seconds)\n"
            "  --methods A,B     only these methods:\n" +
            methods +
            "  --lights K,...    light kinds: point, directional, spot (default all; the threads,\n"

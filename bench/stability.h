@@ -79,7 +79,7 @@ struct StabilityResult {
 StabilityResult run_stability_method(ClRuntime& runtime, const StabilityCase& c, const StabilityMethod& method,
                                      const StabilityReference& reference);
 
-// 65,536 lights of 1/65,536 (or any case): each pixel's diffuse sum over the lights, in the
+// L lights of 1/L (or any case): each pixel's diffuse sum over the lights, in the
 // kernel's order, in float plainly, with Kahan's compensation and pairwise, against double.
 struct SummationStudy {
     int lights = 0;

@@ -263,22 +263,27 @@ void add_light_cases(std::vector<StabilityCase>& out) {
                                    points, inputs_with({case_material(32.0f)}, {light})));
     }
     {
-        // 65,536 lights of 1/65,536 each: the float sum against the double one.
+        // L lights of 1/L each, up to 65,536 of 1/65,536: the float sum against the double
+        // one. The lights of a smaller L are the first of the largest, made brighter.
+        std::mt19937_64 sum_rng(kSeed + 5);
         Points points;
         for (int k = 0; k < 32; ++k) points.add(p + glm::vec3(0.02f * float(k % 8), 0.02f * float(k / 8), 0.0f),
-                                               random_facing_normal(rng));
-        std::vector<Light> lights;
+                                               random_facing_normal(sum_rng));
+        std::vector<Light> all;
         std::uniform_real_distribution<float> spread(-4.0f, 4.0f);
         for (int m = 0; m < 65536; ++m) {
-            Light light = point_light(p + glm::vec3(spread(rng), spread(rng), 4.0f + 0.5f * spread(rng)));
+            Light light = point_light(p + glm::vec3(spread(sum_rng), spread(sum_rng), 4.0f + 0.5f * spread(sum_rng)));
             light.ambient = glm::vec3(0.0f);
-            light.diffuse = light.specular = glm::vec3(1.0f / 65536.0f);
-            lights.push_back(light);
+            all.push_back(light);
         }
-        out.push_back(gbuffer_case("lights", "65,536 lights of 1/65,536", "", NAN,
-                                   "65,536 point lights of intensity 2^-16 each, spread over a 8×8×4 box in front "
-                                   "of the points: the sum is about as bright as one light",
-                                   points, inputs_with({case_material(32.0f)}, std::move(lights))));
+        for (int count : {1, 16, 256, 4096, 65536}) {
+            std::vector<Light> lights(all.begin(), all.begin() + count);
+            for (Light& light : lights) light.diffuse = light.specular = glm::vec3(1.0f / float(count));
+            out.push_back(gbuffer_case("lights", "L lights of 1/L each", "L", count,
+                                       "L point lights of intensity 1/L each (a power of two), spread over an 8×8×4 "
+                                       "box in front of the points: the sum is about as bright as one light",
+                                       points, inputs_with({case_material(32.0f)}, std::move(lights))));
+        }
     }
     {
         // 1,000 lights that each add about 1/600: the sum crosses 1 across the row of normals.

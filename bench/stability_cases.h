@@ -59,8 +59,8 @@ struct StabilityCase {
 // Every case, in table order. Deterministic: a fixed seed, so every run shades the same pixels.
 std::vector<StabilityCase> stability_cases();
 
-// The same list without the cases that take seconds for the double reference (65,536 lights),
-// for a quick run.
+// The same list without the cases of 4,096 lights and more (the 65,536-light one takes seconds
+// for the double reference), for a quick run.
 std::vector<StabilityCase> quick_stability_cases();
 
 // The groups in table order.
