@@ -216,6 +216,8 @@ if(PHONGCL_BUILD_BENCH)
         bench/many_lights.cpp
         bench/frames.cpp
         bench/pixel_sample.cpp
+        bench/stability.cpp
+        bench/stability_cases.cpp
         bench/thread_child.cpp
     )
     target_link_libraries(phongcl_bench_harness PUBLIC phongcl_bench_support
@@ -247,7 +249,7 @@ if(PHONGCL_BUILD_BENCH)
     endif()
     # The benchmark program's tests, including a --quick run of it, so it never rots.
     if(PHONGCL_BUILD_TESTS)
-        target_sources(phongcl_tests PRIVATE tests/test_bench_program.cpp)
+        target_sources(phongcl_tests PRIVATE tests/test_bench_program.cpp tests/test_stability.cpp)
         target_link_libraries(phongcl_tests PRIVATE phongcl_bench_harness)
         target_compile_definitions(phongcl_tests PRIVATE PHONGCL_BENCH="$<TARGET_FILE:phongcl_bench>")
         add_dependencies(phongcl_tests phongcl_bench)
@@ -281,6 +283,7 @@ set(_phongcl_test_cost_test_plot_script 40)
 set(_phongcl_test_cost_test_kernel_vs_reference 29)
 set(_phongcl_test_cost_test_kernel_specialization 27)
 set(_phongcl_test_cost_test_bench_program 23)
+set(_phongcl_test_cost_test_stability 20)
 set(_phongcl_test_cost_test_lecture_scenes 20)
 set(_phongcl_test_cost_test_gallery_scenes 19)
 set(_phongcl_test_cost_test_cli_robustness 14)

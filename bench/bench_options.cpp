@@ -50,6 +50,7 @@ const char* to_string(BenchPart part) {
     case BenchPart::resolution: return "resolution";
     case BenchPart::many_lights: return "many-lights";
     case BenchPart::frames: return "frames";
+    case BenchPart::stability: return "stability";
     }
     return "sweep";
 }
@@ -155,11 +156,12 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args, const std
                 else if (p == "resolution") o.parts.push_back(BenchPart::resolution);
                 else if (p == "many-lights") o.parts.push_back(BenchPart::many_lights);
                 else if (p == "frames") o.parts.push_back(BenchPart::frames);
+                else if (p == "stability") o.parts.push_back(BenchPart::stability);
                 else throw UsageError("--parts: '" + p +
-                                      "' is none of threads, sweep, shininess, resolution, many-lights, frames");
+                                      "' is none of threads, sweep, shininess, resolution, many-lights, frames, stability");
             }
             if (o.parts.empty())
-                throw UsageError("--parts wants threads, sweep, shininess, resolution, many-lights and/or frames");
+                throw UsageError("--parts wants threads, sweep, shininess, resolution, many-lights, frames and/or stability");
         } else if (arg == "--size") {
             o.size = parse_frame_size(value(), arg);
         } else if (arg == "--max-lights") {
@@ -231,7 +233,8 @@ std::string bench_usage() {
            "\n"
            "options:\n"
            "  --quick           every method once on a 64x64 frame, L = 1 and 8, shininess 32 and\n"
-           "                    96.078431, the many-light part at L = 16 and 64, no charts (seconds)\n"
+           "                    96.078431, the many-light part at L = 16 and 64, the stability part\n"
+           "                    without its cases of 4,096 lights and more, no charts (seconds)\n"
            "  --methods A,B     only these methods:\n" +
            methods +
            "  --lights K,...    light kinds: point, directional, spot (default all; the threads,\n"
@@ -243,7 +246,10 @@ std::string bench_usage() {
            "                    under pools of light and on the bunny; writes DIR/many_lights.csv),\n"
            "                    frames (a sequence of the bunny in one process: raster, shade and PNG\n"
            "                    encode per frame, against a `phongcl render` process per frame; writes\n"
-           "                    DIR/frames.csv) (default all)\n"
+           "                    DIR/frames.csv),\n"
+           "                    stability (every method on every hard input against the double\n"
+           "                    reference, with each case's condition; writes DIR/stability.csv)\n"
+           "                    (default all)\n"
            "  --size WxH        the sweep's, the many-light part's and the frame part's frame (default\n"
            "                    1920x1080)\n"
            "  --max-lights N    sweep L = 1, 2, 4, ... up to N (default 65536)\n"

@@ -7,6 +7,7 @@
 #include "bench/csv_writer.h"
 #include "bench/frames.h"
 #include "bench/many_lights.h"
+#include "bench/stability.h"
 #include "bench/measurement.h"
 #include "bench/pixel_sample.h"
 #include "cli/cli.h"
@@ -134,6 +135,11 @@ TEST_CASE("benchmark options: the defaults, --quick, and options after it", "[be
     CHECK(frames.frame_lights == std::vector<int>{2, 32});
     CHECK(frames.sequence_frames == 6);
     CHECK(std::string(to_string(BenchPart::frames)) == "frames");
+
+    const BenchOptions stability = parse({"--parts", "stability"});
+    CHECK(stability.parts == std::vector<BenchPart>{BenchPart::stability});
+    CHECK(std::string(to_string(BenchPart::stability)) == "stability");
+    CHECK(std::count(defaults.parts.begin(), defaults.parts.end(), BenchPart::stability) == 1);
 }
 
 TEST_CASE("benchmark options: a bad value names its option and what it wants", "[bench]") {
@@ -510,6 +516,17 @@ TEST_CASE("phongcl_bench --quick measures every method and writes them all to it
         CHECK(field_number(row, fc, "process_ms") > field_number(row, fc, "png_sequence_ms"));
     }
     CHECK_FALSE(header_value(frames, "run_seconds").empty());
+    // The stability part, in a file of its own: every method on every quick case, none of
+    // them NaN, Inf or out of range.
+    std::ifstream stability_file(out / "stability.csv");
+    REQUIRE(stability_file);
+    const CsvContents stability = read_csv(stability_file, "stability.csv");
+    REQUIRE(stability.columns == stability_columns());
+    CHECK(stability.rows.size() == quick_stability_cases().size() * stability_methods().size());
+    const std::size_t verdict = std::size_t(std::find(stability.columns.begin(), stability.columns.end(), "verdict") -
+                                            stability.columns.begin());
+    for (const auto& row : stability.rows) CHECK(row[verdict].rfind("fails: ", 0) != 0);
+    CHECK_FALSE(header_value(stability, "run_seconds").empty());
 }
 
 TEST_CASE("phongcl_bench refuses a bad option with exit status 2 and names it", "[bench]") {

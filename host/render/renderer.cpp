@@ -46,7 +46,7 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
     const ViewGeometry view = transform_to_view(scene, meshes, table.object_materials, table.object_back_materials);
     frame.camera = view.camera;
     frame.material_names = table.names;
-    frame.inputs = make_shading_inputs(scene, view.camera.view_from_world, table);
+    frame.inputs = make_shading_inputs(scene, view_from_world_double(scene.camera), table);
 
     FramePipeline pipeline;
     pipeline.render(view, lighting_rate_of(options.method), *make_shader(runtime, options), frame.inputs, request,
@@ -63,7 +63,12 @@ ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, cons
         throw InputError(gbuffer_file, "--method", "a saved G-buffer is shaded per pixel: phong or reference");
     const MaterialTable table =
         materials_for_gbuffer(gbuffer, material_names, scene, build_scene_meshes(scene), gbuffer_file);
-    ShadingInputs inputs = make_shading_inputs(scene, camera.view_from_world, table);
+    // A G-buffer saved from this scene's camera holds that camera's float matrix: then its
+    // double form moves the lights as render did, so shade gives render's image bit for bit.
+    // Another camera (another tool's G-buffer) has only its float matrix.
+    const bool scene_camera = camera.view_from_world == view_from_world(scene.camera);
+    ShadingInputs inputs = scene_camera ? make_shading_inputs(scene, view_from_world_double(scene.camera), table)
+                                        : make_shading_inputs(scene, camera.view_from_world, table);
     inputs.near = camera.near;
     inputs.far = camera.far;
     ShadedImage image;
