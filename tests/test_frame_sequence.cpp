@@ -275,3 +275,24 @@ TEST_CASE("A camera that degenerates between two keys is refused naming the fram
     CHECK_THROWS_WITH(sequence.render(2, image),
                       "swap.json: animation.camera: frame 2 (time 0.5): eye and target meet between the keys");
 }
+
+TEST_CASE("A sequence lights back faces with their back material as a single render does", "[sequence][render]") {
+    // The open teapot: glaze outside, clay inside, seen through the missing lid.
+    Scene scene = load_scene(fs::path(PHONGCL_SCENE_DIR) / "teapot_open.json");
+    scene.image.width = 96;
+    scene.image.height = 72;
+    SequenceSettings settings;
+    settings.frames = 2;
+    settings.orbit_degrees = 90.0;
+    const ShadeRequest request{true, false, true};
+    RenderOptions options;
+    FrameSequence sequence(test_runtime(), scene, options, request, settings);
+    ShadedImage image;
+    for (int k = 0; k < settings.frames; ++k) {
+        INFO("frame " << k);
+        sequence.render(k, image);
+        const Frame single = render_scene(test_runtime(), scene_at_frame(scene, k, settings.frames, 90.0), options, request);
+        CHECK(single.image.rgba8 == image.rgba8);
+        CHECK(same_bits(single.image.red, image.red));
+    }
+}

@@ -129,10 +129,11 @@ TEST_CASE("Every extension OpenImageIO lists for writing is written and read bac
             const float tolerance = !eight_bit ? (format == "hdr" ? 0.012f * (hdr ? 3.0f : 1.0f) : 1e-6f)
                                                : tolerance_of(format);
             CHECK(largest_difference(back, image, hdr, eight_bit) <= tolerance);
-            // RGB in every format: the engine's alpha is always opaque.
+            // RGB in every format: the engine's alpha is always opaque. (GIF's and ICO's readers
+            // give RGBA whatever the file holds.)
             auto in = OIIO::ImageInput::open(path.string());
             REQUIRE(in);
-            CHECK(in->spec().nchannels == 3);
+            CHECK(in->spec().nchannels == (format == "gif" || format == "ico" ? 4 : 3));
             ++written;
             as_float += eight_bit ? 0 : 1;
         }

@@ -99,9 +99,10 @@ FrameStageTimes FrameSequence::render(int frame, ShadedImage& image) {
                     sphere_segments_[i] = segments;
                 }
             }
-            view_ = transform_to_view(still, meshes_, table_.object_materials);
+            view_ = transform_to_view(still, meshes_, table_.object_materials, table_.object_back_materials);
         }
-        const ShadingInputs inputs = make_shading_inputs(still, view_.camera.view_from_world, table_);
+        // In double, as render_scene composes it, so a frame is the single render's bit for bit.
+        const ShadingInputs inputs = make_shading_inputs(still, view_from_world_double(still.camera), table_);
         if (keep_gbuffer) {
             pipeline_.shade_gbuffer(pipeline_.gbuffer(), *shader_, inputs, request_, image);
         } else {
