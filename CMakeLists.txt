@@ -85,6 +85,7 @@ add_library(phongcl_core STATIC
     host/shading/reference_shader.cpp
     host/shading/kernel_variants.cpp
     host/shading/kernel_plan.cpp
+    host/shading/light_bounds.cpp
     host/shading/light_culling.cpp
     host/shading/power_approximation.cpp
     host/shading/cl_shader.cpp

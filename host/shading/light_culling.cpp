@@ -17,85 +17,20 @@ namespace {
 
 // Fine tiles per coarse tile along each axis.
 constexpr unsigned kCoarseFactor = 8;
-
-// The bounds are worked out in double from float data the kernel also rounds its own way
-// (normals through rsqrt, L through rsqrt, attenuation through a float division), so every
-// cone is widened by this angle and every bound scaled up by kBoundScale. Both dwarf float
-// rounding (about 1e-7 relative) and cost nothing measurable in culled lights.
-constexpr double kAngleSlack = 1e-5;
-constexpr double kBoundScale = 1.0 + 1e-5;
+// Lights per block of a bounding pass: one per lane of the float kernel.
+constexpr std::size_t kBlock = 16;
 
 glm::dvec3 to_d(const phongcl_float4& v) { return {v.s[0], v.s[1], v.s[2]}; }
-
-// A cone of directions: every direction within `angle` of the unit `axis`, with the angle's
-// cosine and sine kept instead of the angle, so composing cones needs no trigonometry.
-struct Cone {
-    glm::dvec3 axis{0.0, 0.0, 1.0};
-    double cos = 1.0, sin = 0.0;
-    bool full = false;  // every direction
-
-    static Cone everything() {
-        Cone c;
-        c.full = true;
-        c.cos = -1.0;
-        return c;
-    }
-    static Cone around(const glm::dvec3& axis, double cos_angle) {
-        Cone c;
-        c.axis = axis;
-        c.cos = std::clamp(cos_angle, -1.0, 1.0);
-        c.sin = std::sqrt(std::max(0.0, 1.0 - c.cos * c.cos));
-        c.full = c.cos <= -1.0;
-        return c;
-    }
-};
-
-// The cone widened by an angle given as its cosine and sine (angles add).
-Cone widened(const Cone& cone, double cos_b, double sin_b) {
-    if (cone.full) return cone;
-    Cone out = cone;
-    out.cos = cone.cos * cos_b - cone.sin * sin_b;
-    out.sin = cone.sin * cos_b + cone.cos * sin_b;
-    if (out.sin < 0.0 || out.cos <= -1.0) return Cone::everything();  // past pi
-    return out;
-}
-
-Cone widened(const Cone& cone, const Cone& by) {
-    if (by.full) return Cone::everything();
-    return widened(cone, by.cos, by.sin);
-}
-
-const double kSlackCos = std::cos(kAngleSlack), kSlackSin = std::sin(kAngleSlack);
-
-Cone with_slack(const Cone& cone) { return widened(cone, kSlackCos, kSlackSin); }
-
-// The largest cosine between the unit `direction` and any direction of the cone:
-// cos(max(0, angle(axis, direction) − angle)).
-double largest_cos(const Cone& cone, const glm::dvec3& direction) {
-    if (cone.full) return 1.0;
-    const double d = std::clamp(glm::dot(cone.axis, direction), -1.0, 1.0);
-    if (d >= cone.cos) return 1.0;
-    const double sin_d = std::sqrt(std::max(0.0, 1.0 - d * d));
-    return d * cone.cos + sin_d * cone.sin;
-}
-
-// Directions from the points of a box (bounded by its sphere) toward a point, or from the
-// point toward the box when `toward_box`; everything when the point is inside the sphere.
-Cone directions_between(const glm::dvec3& center, double radius, const glm::dvec3& point, bool toward_box) {
-    const glm::dvec3 v = point - center;
-    const double distance = glm::length(v);
-    if (!(distance > radius)) return Cone::everything();
-    const double sin_angle = radius / distance;
-    return Cone::around((toward_box ? -v : v) / distance, std::sqrt(std::max(0.0, 1.0 - sin_angle * sin_angle)));
-}
-
-double distance_to_box(const glm::dvec3& point, const glm::dvec3& lo, const glm::dvec3& hi) {
-    return glm::length(glm::clamp(point, lo, hi) - point);
-}
 
 bool all_zero(const glm::dvec3& v) { return v.x == 0.0 && v.y == 0.0 && v.z == 0.0; }
 
 double largest_channel(const glm::dvec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
+
+// The float at or above v: a bound stays a bound.
+float rounded_up(double v) {
+    const float f = float(v);
+    return double(f) < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
 
 }  // namespace
 
@@ -117,26 +52,6 @@ TileGrid make_tile_grid(int width, int height, unsigned tile_size) {
     const std::size_t pixels = std::size_t(width) * std::size_t(height);
     grid.items = (pixels + PHONGCL_PIXELS_PER_ITEM - 1) / PHONGCL_PIXELS_PER_ITEM;
     return grid;
-}
-
-void TileBounds::merge(const TileBounds& other) {
-    if (!other.lit) return;
-    if (!lit) {
-        *this = other;
-        return;
-    }
-    position_min = glm::min(position_min, other.position_min);
-    position_max = glm::max(position_max, other.position_max);
-    normal_min = glm::min(normal_min, other.normal_min);
-    normal_max = glm::max(normal_max, other.normal_max);
-    ambient_max = glm::max(ambient_max, other.ambient_max);
-    diffuse_max = glm::max(diffuse_max, other.diffuse_max);
-    specular_max = glm::max(specular_max, other.specular_max);
-    shininess_min = std::min(shininess_min, other.shininess_min);
-    plane_offset_min = std::min(plane_offset_min, other.plane_offset_min);
-    mirror_min = glm::min(mirror_min, other.mirror_min);
-    mirror_max = glm::max(mirror_max, other.mirror_max);
-    mirror_offset_min = std::min(mirror_offset_min, other.mirror_offset_min);
 }
 
 namespace {
@@ -196,154 +111,6 @@ std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::s
         t.mirror_offset_min = b.mirror_min.s[3];
     }
     return tiles;
-}
-
-namespace {
-
-// Everything about a tile that light_bound needs, worked out once per tile, not per light.
-struct PreparedTile {
-    bool lit = false;
-    glm::dvec3 lo{0.0}, hi{0.0}, center{0.0};
-    double radius = 0.0;
-    double offset_slack = 0.0;  // on N·P and M·P, which the kernel rounds in float
-    Cone normals;               // with slack
-    double normal_chord = 2.0;  // |N − a| for every N of the cone
-    double plane_offset_min = 0.0;
-    Cone mirrors;               // of M, with slack
-    double mirror_chord = 2.0;
-    double mirror_offset_min = 0.0;
-    glm::dvec3 ka{0.0}, kd{0.0}, ks{0.0};
-    unsigned whole_shininess = 0;  // floor of the smallest shininess: x^q ≤ x^floor(q) on [0, 1]
-};
-
-// The cone of unit vectors in a box of them: a·u is linear, so its least value over the box
-// (at a corner) bounds the angle to the axis for every unit vector inside.
-Cone cone_of_box(const glm::dvec3& lo, const glm::dvec3& hi) {
-    const glm::dvec3 middle = 0.5 * (lo + hi);
-    const double length = glm::length(middle);
-    if (!(length > 1e-6)) return Cone::everything();
-    const glm::dvec3 a = middle / length;
-    double cos_angle = 0.0;
-    for (int i = 0; i < 3; ++i) cos_angle += std::min(a[i] * lo[i], a[i] * hi[i]);
-    return Cone::around(a, cos_angle);
-}
-
-double chord_of(const Cone& cone) { return cone.full ? 2.0 : std::sqrt(std::max(0.0, 2.0 - 2.0 * cone.cos)); }
-
-PreparedTile prepare(const TileBounds& t) {
-    PreparedTile p;
-    p.lit = t.lit;
-    if (!t.lit) return p;
-    p.lo = t.position_min;
-    p.hi = t.position_max;
-    p.center = 0.5 * (p.lo + p.hi);
-    p.radius = 0.5 * glm::length(p.hi - p.lo);
-    p.offset_slack = 1e-5 * std::max(glm::length(glm::abs(p.lo)), glm::length(glm::abs(p.hi)));
-    p.normals = with_slack(cone_of_box(t.normal_min, t.normal_max));
-    p.normal_chord = chord_of(p.normals);
-    p.plane_offset_min = t.plane_offset_min;
-    p.mirrors = with_slack(cone_of_box(t.mirror_min, t.mirror_max));
-    p.mirror_chord = chord_of(p.mirrors);
-    p.mirror_offset_min = t.mirror_offset_min;
-    p.ka = t.ambient_max;
-    p.kd = t.diffuse_max;
-    p.ks = t.specular_max;
-    p.whole_shininess = unsigned(std::clamp(std::floor(t.shininess_min), 0.0, 1024.0));
-    return p;
-}
-
-// x^e for x in [0, 1] and a whole e, by squaring.
-double whole_power(double x, unsigned e) {
-    double result = 1.0;
-    for (; e != 0; e >>= 1, x *= x)
-        if (e & 1u) result *= x;
-    return result;
-}
-
-// max over the tile's pixels of U·(p_L − P)/|p_L − P| for the per-pixel unit vectors U (N or
-// M) of a cone with the given least U·P: U·(p_L − P) ≤ a·p_L + |U − a| |p_L| − min U·P, over
-// the nearest distance. Far from the tile (or for a tilted floor, which a box cannot tell)
-// this is the light's height over the pixels' planes divided by its distance.
-double largest_cos_by_offset(const Cone& cone, double chord, double offset_min, const PreparedTile& tile,
-                             const glm::dvec3& light_position, double light_distance, double d_min) {
-    if (cone.full || !(d_min > 0.0)) return 1.0;
-    const double along = glm::dot(cone.axis, light_position) + chord * light_distance - offset_min + tile.offset_slack;
-    return std::clamp(along / d_min, 0.0, 1.0);
-}
-
-// Below this distance, in tile radii, the cones of L from the tile are wide enough that the
-// offset bounds are weak, and both are worked out (each is an upper bound: the least wins).
-constexpr double kNearRadii = 4.0;
-// |U − a| above which a tile's normals or mirrored views count as spread (about 6 degrees).
-constexpr double kWideChord = 0.1;
-
-glm::dvec3 bound_on(const PhongclLight& light, LightLoop kind, const PreparedTile& tile, const CullingModel& model) {
-    if (!tile.lit) return glm::dvec3(0.0);
-    const glm::dvec3 light_position = to_d(light.position);
-
-    double weight = 1.0;  // att·spot
-    double n_dot_l = 1.0, highlight_base = 1.0;
-    bool ambient_in_loop = false;
-    if (kind == LightLoop::directional) {
-        // One direction; the host folded any spot factor into the colours.
-        n_dot_l = largest_cos(tile.normals, light_position);
-        highlight_base = largest_cos(tile.mirrors, light_position);
-    } else {
-        ambient_in_loop = kind == LightLoop::spot || model.point_ambient_in_loop;
-        const double d_min = distance_to_box(light_position, tile.lo, tile.hi);
-        const double kc = light.attenuation.s[0], kl = light.attenuation.s[1], kq = light.attenuation.s[2];
-        const double denominator = kc + kl * d_min + kq * d_min * d_min;
-        weight = denominator > 0.0 ? std::min(1.0 / denominator, double(PHONGCL_ATTENUATION_MAX))
-                                   : double(PHONGCL_ATTENUATION_MAX);
-        const double light_distance = glm::length(light_position);
-        n_dot_l = largest_cos_by_offset(tile.normals, tile.normal_chord, tile.plane_offset_min, tile, light_position,
-                                        light_distance, d_min);
-        highlight_base = largest_cos_by_offset(tile.mirrors, tile.mirror_chord, tile.mirror_offset_min, tile,
-                                               light_position, light_distance, d_min);
-        // Near the tile, or over a curved one (its N or M spread wide, so the offsets bound
-        // little), the cones are worked out too.
-        const bool near = d_min < kNearRadii * tile.radius || tile.normal_chord > kWideChord ||
-                          tile.mirror_chord > kWideChord;
-        if (kind == LightLoop::spot || near) {
-            const Cone to_light = directions_between(tile.center, tile.radius, light_position, false);
-            if (kind == LightLoop::spot) {
-                // −L·S over the directions from the light to the box; zero outside the cone.
-                // The kernel's float −L·S is off by a few 1e-8 however small the angle, where
-                // the angular slack moves a cosine near 1 by almost nothing: hence 1e-6 on c.
-                const Cone from_light = with_slack(directions_between(tile.center, tile.radius, light_position, true));
-                const double c = std::min(1.0, largest_cos(from_light, to_d(light.spot)) + 1e-6);
-                if (c < light.spot.s[3]) return glm::dvec3(0.0);
-                const double exponent = light.attenuation.s[3];
-                const double x = std::max(c, 0.0);
-                weight *= exponent == 0.0 ? 1.0
-                          : exponent == std::floor(exponent) ? whole_power(x, unsigned(std::min(exponent, 1024.0)))
-                                                               : std::pow(x, exponent);
-            }
-            if (near) {
-                const glm::dvec3 axis = to_light.full ? glm::dvec3(0.0, 0.0, 1.0) : to_light.axis;
-                n_dot_l = std::min(n_dot_l, largest_cos(widened(tile.normals, to_light), axis));
-                highlight_base = std::min(highlight_base, largest_cos(widened(tile.mirrors, to_light), axis));
-            }
-        }
-    }
-
-    glm::dvec3 bound = ambient_in_loop ? to_d(light.ambient) * tile.ka : glm::dvec3(0.0);
-    if (n_dot_l > 0.0) {
-        double highlight = 1.0;  // Blinn's N·H is bounded by 1 only
-        if (!model.blinn) {
-            // x^q falls as q grows on [0, 1]: the smallest shininess bounds every material.
-            highlight = whole_power(std::clamp(highlight_base, 0.0, 1.0), tile.whole_shininess);
-            if (model.power != PowerApproximation::exact) highlight = std::min(1.0, highlight + model.power_error);
-        }
-        bound += to_d(light.diffuse) * tile.kd * n_dot_l + to_d(light.specular) * tile.ks * highlight;
-    }
-    return bound * weight * kBoundScale;
-}
-
-}  // namespace
-
-glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const TileBounds& tile, const CullingModel& model) {
-    return bound_on(light, kind, prepare(tile), model);
 }
 
 LightLoop LightArray::kind_of(std::size_t index) const {
@@ -409,100 +176,173 @@ void drop_within_budget(std::vector<Bounded>& entries, glm::dvec3& spent, double
 
 }  // namespace
 
+void HostLightBounder::bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model,
+                             std::vector<float>& out) {
+    out.assign(pass.blocks.size() * 3 * kBlock, 0.0f);
+    const std::vector<PhongclLight>& all = *lights.lights;
+    constexpr std::size_t kChunk = 64;  // blocks per task
+    auto bound_chunk = [&](std::size_t chunk, int) {
+        for (std::size_t b = chunk * kChunk; b < std::min(pass.blocks.size(), (chunk + 1) * kChunk); ++b) {
+            const cl_uint4 block = pass.blocks[b];
+            const PreparedTile& tile = (*pass.tiles)[block.s[0]];
+            const std::vector<cl_uint>& set = pass.sets[block.s[1]];
+            for (std::size_t j = 0; j < kBlock; ++j) {
+                const std::size_t k = std::size_t(block.s[2]) * kBlock + j;
+                if (k >= set.size()) break;
+                const glm::dvec3 v = light_bound(all[set[k]], lights.kind_of(set[k]), tile, model);
+                for (int c = 0; c < 3; ++c) out[(b * 3 + std::size_t(c)) * kBlock + j] = rounded_up(v[c]);
+            }
+        }
+    };
+    const std::size_t chunks = (pass.blocks.size() + kChunk - 1) / kChunk;
+    if (pool_)
+        pool_->run(chunks, bound_chunk);
+    else
+        for (std::size_t c = 0; c < chunks; ++c) bound_chunk(c, 0);
+}
+
+namespace {
+
+// A pass under construction: the blocks of each tile are consecutive, from first_block[tile].
+struct PassLayout {
+    BoundingPass pass;
+    std::vector<std::size_t> first_block;
+
+    void add_tile(std::size_t tile, std::size_t set) {
+        first_block[tile] = pass.blocks.size();
+        const std::size_t n = pass.sets[set].size();
+        for (std::size_t b = 0; b * kBlock < n; ++b)
+            pass.blocks.push_back(cl_uint4{{cl_uint(tile), cl_uint(set), cl_uint(b), 0}});
+    }
+};
+
+// The nonzero bounds of `set` over `tile` as evaluated by the pass, in set order.
+void append_bounds(std::vector<Bounded>& entries, const std::vector<float>& out, std::size_t first_block,
+                   const std::vector<cl_uint>& set) {
+    for (std::size_t k = 0; k < set.size(); ++k) {
+        const std::size_t b = first_block + k / kBlock, j = k % kBlock;
+        const glm::dvec3 v(out[(b * 3 + 0) * kBlock + j], out[(b * 3 + 1) * kBlock + j], out[(b * 3 + 2) * kBlock + j]);
+        if (!all_zero(v)) entries.push_back({set[k], v, largest_channel(v)});
+    }
+}
+
+}  // namespace
+
 TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBounds>& tiles, const TileGrid& grid,
                            const CullingModel& model, double error_budget, WorkerPool* pool,
-                           double give_up_fraction) {
+                           double give_up_fraction, LightBounder* bounder) {
     if (!(error_budget >= 0.0) || error_budget == std::numeric_limits<double>::infinity())
         throw InternalError("cull_lights: the error budget must be finite and >= 0");
     if (tiles.size() != grid.tile_count()) throw InternalError("cull_lights: one bound per tile");
+    HostLightBounder host_bounder(pool);
+    if (!bounder) bounder = &host_bounder;
     const std::vector<PhongclLight>& all = *lights.lights;
     const std::size_t light_count = std::size_t(lights.directional) + lights.point + lights.spot;
     const unsigned coarse_x = (grid.tiles_x + kCoarseFactor - 1) / kCoarseFactor;
     const unsigned coarse_y = (grid.tiles_y + kCoarseFactor - 1) / kCoarseFactor;
-
-    // Pass 1: each coarse tile drops what it can with half the budget.
-    const std::size_t coarse_count = std::size_t(coarse_x) * coarse_y;
-    std::vector<std::vector<Bounded>> survivors(coarse_count);
-    std::vector<glm::dvec3> coarse_spent(coarse_count, glm::dvec3(0.0));
-    std::vector<char> coarse_lit(coarse_count, 0);
-    auto region_of = [&](std::size_t coarse, unsigned& x0, unsigned& y0, unsigned& x1, unsigned& y1) {
-        x0 = unsigned(coarse % coarse_x) * kCoarseFactor;
-        y0 = unsigned(coarse / coarse_x) * kCoarseFactor;
-        x1 = std::min(grid.tiles_x, x0 + kCoarseFactor);
-        y1 = std::min(grid.tiles_y, y0 + kCoarseFactor);
-    };
-    auto cull_coarse_tile = [&](std::size_t coarse, int) {
-        unsigned x0, y0, x1, y1;
-        region_of(coarse, x0, y0, x1, y1);
-        TileBounds merged;
-        for (unsigned y = y0; y < y1; ++y)
-            for (unsigned x = x0; x < x1; ++x) merged.merge(tiles[std::size_t(y) * grid.tiles_x + x]);
-        const PreparedTile region = prepare(merged);
-        if (!region.lit) return;
-        coarse_lit[coarse] = 1;
-        std::vector<Bounded> entries;
-        for (std::size_t i = 0; i < light_count; ++i) {
-            const glm::dvec3 b = bound_on(all[i], lights.kind_of(i), region, model);
-            if (!all_zero(b)) entries.push_back({cl_uint(i), b, largest_channel(b)});
-        }
-        drop_within_budget(entries, coarse_spent[coarse], 0.5 * error_budget);
-        survivors[coarse] = std::move(entries);
-    };
     auto run = [&](std::size_t count, const std::function<void(std::size_t, int)>& work) {
         if (pool)
             pool->run(count, work);
         else
             for (std::size_t c = 0; c < count; ++c) work(c, 0);
     };
-    run(coarse_count, cull_coarse_tile);
+    // Directional lights are few and never worth a kernel: bounded here, ahead of the rest
+    // (they come first in the array, so the entries stay in index order).
+    auto bound_directional = [&](const std::vector<cl_uint>& which, const PreparedTile& tile,
+                                 std::vector<Bounded>& entries) {
+        for (cl_uint i : which) {
+            const glm::dvec3 b = light_bound(all[i], LightLoop::directional, tile, model);
+            if (!all_zero(b)) entries.push_back({i, b, largest_channel(b)});
+        }
+    };
+
+    // Pass 1: each coarse tile drops what it can with half the budget.
+    const std::size_t coarse_count = std::size_t(coarse_x) * coarse_y;
+    std::vector<PreparedTile> coarse(coarse_count);
+    for (std::size_t c = 0; c < coarse_count; ++c) {
+        const unsigned x0 = unsigned(c % coarse_x) * kCoarseFactor, y0 = unsigned(c / coarse_x) * kCoarseFactor;
+        const unsigned x1 = std::min(grid.tiles_x, x0 + kCoarseFactor), y1 = std::min(grid.tiles_y, y0 + kCoarseFactor);
+        TileBounds merged;
+        for (unsigned y = y0; y < y1; ++y)
+            for (unsigned x = x0; x < x1; ++x) merged.merge(tiles[std::size_t(y) * grid.tiles_x + x]);
+        coarse[c] = prepare_tile(merged);
+    }
+    std::vector<cl_uint> every_directional, every_positional;
+    for (std::size_t i = 0; i < light_count; ++i)
+        (i < lights.directional ? every_directional : every_positional).push_back(cl_uint(i));
+    PassLayout coarse_layout;
+    coarse_layout.pass.tiles = &coarse;
+    coarse_layout.pass.sets = {every_positional};
+    coarse_layout.first_block.assign(coarse_count, 0);
+    for (std::size_t c = 0; c < coarse_count; ++c)
+        if (coarse[c].lit) coarse_layout.add_tile(c, 0);
+    std::vector<float> bounds;
+    bounder->bound(coarse_layout.pass, lights, model, bounds);
+
+    std::vector<std::vector<cl_uint>> directional_survivors(coarse_count);
+    PassLayout fine_layout;  // its sets are the coarse tiles' positional survivors
+    fine_layout.pass.sets.resize(coarse_count);
+    std::vector<glm::dvec3> coarse_spent(coarse_count, glm::dvec3(0.0));
+    run(coarse_count, [&](std::size_t c, int) {
+        if (!coarse[c].lit) return;
+        std::vector<Bounded> entries;
+        bound_directional(every_directional, coarse[c], entries);
+        append_bounds(entries, bounds, coarse_layout.first_block[c], every_positional);
+        drop_within_budget(entries, coarse_spent[c], 0.5 * error_budget);
+        for (const Bounded& e : entries)
+            (e.index < lights.directional ? directional_survivors[c] : fine_layout.pass.sets[c]).push_back(e.index);
+    });
 
     // Pass 2: each fine tile bounds only what its coarse tile kept, with the rest of the budget.
     std::vector<PreparedTile> prepared(grid.tile_count());
-    for (std::size_t t = 0; t < grid.tile_count(); ++t) prepared[t] = prepare(tiles[t]);
+    for (std::size_t t = 0; t < grid.tile_count(); ++t) prepared[t] = prepare_tile(tiles[t]);
+    fine_layout.pass.tiles = &prepared;
     std::vector<std::vector<cl_uint>> kept(grid.tile_count());
     std::vector<double> dropped_sum(grid.tile_count(), 0.0);
-    auto cull_fine_tile = [&](std::size_t t) {
-        const std::size_t coarse =
-            std::size_t((t / grid.tiles_x) / kCoarseFactor) * coarse_x + (t % grid.tiles_x) / kCoarseFactor;
-        std::vector<Bounded> entries;
-        entries.reserve(survivors[coarse].size());
-        for (const Bounded& s : survivors[coarse]) {
-            const glm::dvec3 b = bound_on(all[s.index], lights.kind_of(s.index), prepared[t], model);
-            if (!all_zero(b)) entries.push_back({s.index, b, largest_channel(b)});
-        }
-        glm::dvec3 spent = coarse_spent[coarse];
-        drop_within_budget(entries, spent, error_budget);
-        dropped_sum[t] = largest_channel(spent);
-        kept[t].clear();
-        kept[t].reserve(entries.size());
-        for (const Bounded& e : entries) kept[t].push_back(e.index);
+    auto coarse_of = [&](std::size_t t) {
+        return std::size_t((t / grid.tiles_x) / kCoarseFactor) * coarse_x + (t % grid.tiles_x) / kCoarseFactor;
+    };
+    auto cull_fine_tiles = [&](const std::vector<std::size_t>& which) {
+        fine_layout.pass.blocks.clear();
+        fine_layout.first_block.assign(grid.tile_count(), 0);
+        for (std::size_t t : which) fine_layout.add_tile(t, coarse_of(t));
+        bounder->bound(fine_layout.pass, lights, model, bounds);
+        constexpr std::size_t kChunk = 16;
+        run((which.size() + kChunk - 1) / kChunk, [&](std::size_t chunk, int) {
+            std::vector<Bounded> entries;
+            for (std::size_t k = chunk * kChunk; k < std::min(which.size(), (chunk + 1) * kChunk); ++k) {
+                const std::size_t t = which[k], c = coarse_of(t);
+                entries.clear();
+                bound_directional(directional_survivors[c], prepared[t], entries);
+                append_bounds(entries, bounds, fine_layout.first_block[t], fine_layout.pass.sets[c]);
+                glm::dvec3 spent = coarse_spent[c];
+                drop_within_budget(entries, spent, error_budget);
+                dropped_sum[t] = largest_channel(spent);
+                kept[t].clear();
+                kept[t].reserve(entries.size());
+                for (const Bounded& e : entries) kept[t].push_back(e.index);
+            }
+        });
     };
     std::vector<std::size_t> lit_tiles;
     for (std::size_t t = 0; t < grid.tile_count(); ++t)
         if (tiles[t].lit) lit_tiles.push_back(t);
-    constexpr std::size_t kChunk = 16;
-    auto cull_fine_tiles = [&](const std::vector<std::size_t>& which) {
-        run((which.size() + kChunk - 1) / kChunk, [&](std::size_t chunk, int) {
-            for (std::size_t k = chunk * kChunk; k < std::min(which.size(), (chunk + 1) * kChunk); ++k)
-                cull_fine_tile(which[k]);
-        });
-    };
 
     TileLightLists out;
     // Whether it pays is judged before the fine tiles are done: on the coarse tiles (which keep
     // at least what their fine tiles do), then on a sample of one lit fine tile in 64.
     if (give_up_fraction < 1.0 && light_count > 0 && !lit_tiles.empty()) {
-        std::vector<std::size_t> sample;
         std::size_t coarse_kept = 0, lit_coarse = 0;
         for (std::size_t c = 0; c < coarse_count; ++c)
-            if (coarse_lit[c]) {
-                coarse_kept += survivors[c].size();
+            if (coarse[c].lit) {
+                coarse_kept += directional_survivors[c].size() + fine_layout.pass.sets[c].size();
                 ++lit_coarse;
             }
         if (double(coarse_kept) > 0.97 * double(lit_coarse * light_count)) {
             out.gave_up = true;
             return out;
         }
+        std::vector<std::size_t> sample;
         for (std::size_t k = 0; k < lit_tiles.size(); k += 64) sample.push_back(lit_tiles[k]);
         cull_fine_tiles(sample);
         std::size_t sampled_kept = 0;

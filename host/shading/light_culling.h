@@ -23,7 +23,7 @@
 #pragma once
 
 #include "kernels/phongcl_shared.h"
-#include "shading/power_approximation.h"
+#include "shading/light_bounds.h"
 
 #include <glm/glm.hpp>
 
@@ -49,42 +49,8 @@ struct TileGrid {
 
 TileGrid make_tile_grid(int width, int height, unsigned tile_size = PHONGCL_TILE_SIZE);
 
-// What the lit pixels of a tile span.
-struct TileBounds {
-    bool lit = false;  // some pixel is lit; a tile without one needs no lights at all
-    glm::dvec3 position_min{0.0}, position_max{0.0};
-    glm::dvec3 normal_min{0.0}, normal_max{0.0};  // of the unit normals
-    double plane_offset_min = 0.0;                // the least N·P over the pixels (N unit, P position)
-    glm::dvec3 mirror_min{0.0}, mirror_max{0.0};  // of M = 2(N·V)N − V, the view mirrored about N
-    double mirror_offset_min = 0.0;               // the least M·P
-    glm::dvec3 ambient_max{0.0}, diffuse_max{0.0}, specular_max{0.0};
-    double shininess_min = 0.0;
-
-    void merge(const TileBounds& other);
-};
-
 // The tiles' bounds from bound_work_items's records, one per work-item.
 std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::size_t count, const TileGrid& grid);
-
-// How the equation is evaluated, as far as the bounds need to know.
-struct CullingModel {
-    bool local_viewer = false;
-    bool blinn = false;
-    // Whether the kernel sums point lights' ambient per pixel (else the host folded it, and
-    // dropping a point light does not drop its ambient).
-    bool point_ambient_in_loop = true;
-    PowerApproximation power = PowerApproximation::exact;
-    // For an approximate power: its largest error over the scene's shininess values, added
-    // to the highlight's bound.
-    double power_error = 0.0;
-};
-
-// The kernel loop a light is summed in (they differ in what the host folded into the light).
-enum class LightLoop { directional, point, spot };
-
-// An upper bound, per channel, of what `light` (packed as the kernel reads it) adds to the
-// unclamped sum at any lit pixel of `tile`: 0 exactly when it adds nothing there.
-glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const TileBounds& tile, const CullingModel& model);
 
 // The lights of the kernel's array, first `directional` directional ones, then `point`
 // point lights, then the spot lights.
@@ -92,6 +58,37 @@ struct LightArray {
     const std::vector<PhongclLight>* lights = nullptr;
     unsigned directional = 0, point = 0, spot = 0;
     LightLoop kind_of(std::size_t index) const;
+};
+
+// One pass of the binning: the lights of a candidate set bounded over every tile that reads
+// the set, 16 lights at a time (what kernels/bound_tile_lights.cl takes).
+struct BoundingPass {
+    const std::vector<PreparedTile>* tiles = nullptr;
+    std::vector<std::vector<cl_uint>> sets;  // indices of positional lights, ascending
+    // Per block of 16 lights: x the tile, y the set, z the block's first light in the set / 16.
+    std::vector<cl_uint4> blocks;
+};
+
+// Evaluates a pass's bounds: out[48 b + 16 c + j] is channel c of the bound of light
+// 16 blocks[b].z + j of the block's set over its tile (0 past the set's end), in float,
+// rounded up. The binning's hot loop, so it has two implementations: on the host in double
+// (HostLightBounder, light_bound itself) and on the OpenCL device in float, 16 lights per
+// work-item (ClLightBounder, cl_light_bounder.h).
+class LightBounder {
+public:
+    virtual ~LightBounder() = default;
+    virtual void bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model,
+                       std::vector<float>& out) = 0;
+};
+
+class HostLightBounder : public LightBounder {
+public:
+    explicit HostLightBounder(WorkerPool* pool) : pool_(pool) {}
+    void bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model,
+               std::vector<float>& out) override;
+
+private:
+    WorkerPool* pool_;
 };
 
 // Every tile's list, as the kernel reads it (PHONGCL_LIGHT_LISTS), and what it took.
@@ -109,11 +106,12 @@ struct TileLightLists {
 };
 
 // Culls `lights` for every tile within `error_budget` (≥ 0, in the [0,1] units of the
-// clamped colour, per channel). `pool` shares the coarse tiles among threads (may be null).
+// clamped colour, per channel). `pool` shares the selection among threads (may be null);
+// `bounder` evaluates the positional lights' bounds (null: HostLightBounder on `pool`).
 // When the coarse tiles keep more than `give_up_fraction` of the lights on average, stops
 // before the fine tiles, which would cost the most, and says so (gave_up).
 TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBounds>& tiles, const TileGrid& grid,
                            const CullingModel& model, double error_budget, WorkerPool* pool,
-                           double give_up_fraction = 1.0);
+                           double give_up_fraction = 1.0, LightBounder* bounder = nullptr);
 
 }  // namespace phongcl
