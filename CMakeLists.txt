@@ -43,6 +43,7 @@ set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/shade_phong.cl
     ${CMAKE_SOURCE_DIR}/kernels/shade_per_pixel.cl
     ${CMAKE_SOURCE_DIR}/kernels/pack_half_gbuffer.cl
+    ${CMAKE_SOURCE_DIR}/kernels/bound_tile_lights.cl
 )
 set(PHONGCL_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
 # A command argument would split the list at its semicolons; $<SEMICOLON> keeps it whole.
@@ -87,6 +88,7 @@ add_library(phongcl_core STATIC
     host/shading/kernel_plan.cpp
     host/shading/light_bounds.cpp
     host/shading/light_culling.cpp
+    host/shading/cl_light_bounder.cpp
     host/shading/power_approximation.cpp
     host/shading/cl_shader.cpp
     host/shading/half_gbuffer_packer.cpp

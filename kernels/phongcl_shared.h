@@ -10,11 +10,13 @@
 
 #ifdef __OPENCL_C_VERSION__
 typedef float4 phongcl_float4;
+typedef float16 phongcl_float16;
 typedef uint4 phongcl_uint4;
 typedef uint phongcl_uint;
 #else
 #include <CL/cl_platform.h>
 typedef cl_float4 phongcl_float4;
+typedef cl_float16 phongcl_float16;
 typedef cl_uint4 phongcl_uint4;
 typedef cl_uint phongcl_uint;
 #endif
@@ -121,6 +123,39 @@ enum PhongclBoundsArgument {
     PHONGCL_BOUNDS_ARG_OUT,
     PHONGCL_BOUNDS_ARG_COUNT
 };
+
+/* The binning's bounds in float (kernels/bound_tile_lights.cl; host/shading/cl_light_bounder.cpp
+ * fills these from host/shading/light_bounds.h's PreparedTile and the lights, rounding every
+ * value outward: cosines and offsets down, sines, chords, radii and slacks up). */
+typedef struct {
+    phongcl_float4 lo;             /* xyz: the box of the lit positions */
+    phongcl_float4 hi;             /* xyz; w: the radius of the box's sphere */
+    phongcl_float4 center;         /* xyz; w: the slack on N·P and M·P */
+    phongcl_float4 normals;        /* xyz: the normal cone's axis; w: its cosine */
+    phongcl_float4 normals_more;   /* x: its sine; y: |N − axis| for every N; z: the least N·P; w: 1 when it holds every direction */
+    phongcl_float4 mirrors;        /* the same for M = 2(N·V)N − V */
+    phongcl_float4 mirrors_more;
+    phongcl_float4 ka;             /* rgb: the largest of the pixels' materials; w: the floor of their smallest shininess */
+    phongcl_float4 kd;             /* rgb; w: 1 when the cones are worked out for lights at any distance (spread normals or mirrors) */
+    phongcl_float4 ks;             /* rgb; w: unused */
+} PhongclCullTile;
+
+/* Sixteen positional lights, one per lane; lanes past the set's end have zero colours. */
+typedef struct {
+    phongcl_float16 x, y, z;          /* eye-space position */
+    phongcl_float16 distance;         /* |position| */
+    phongcl_float16 kc, kl, kq;
+    phongcl_float16 spot_x, spot_y, spot_z, spot_cos;
+    phongcl_float16 spot_exponent;    /* the floor of the exponent (x^e <= x^floor(e) on [0, 1]); -1: a point light */
+    phongcl_float16 ambient_r, ambient_g, ambient_b;  /* 0 where the shading kernel does not sum it per pixel */
+    phongcl_float16 diffuse_r, diffuse_g, diffuse_b;
+    phongcl_float16 specular_r, specular_g, specular_b;
+} PhongclLightBlock;
+
+/* One bound per lane and channel: what bound_tile_lights writes per (tile, block). */
+typedef struct {
+    phongcl_float16 r, g, b;
+} PhongclBlockBounds;
 
 /* The approximate powers of the highlight, x^q for x in [0, 1] (host/shading/power_approximation.h
  * models them in double for the tests and the error bounds; kernels/shade_phong.cl computes them).

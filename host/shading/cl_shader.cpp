@@ -187,7 +187,9 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         LightArray array{&plan.lights, plan.directional_count, plan.point_count, plan.spot_count};
         if (!culling_pool_) culling_pool_ = std::make_unique<WorkerPool>(int(std::thread::hardware_concurrency()) - 1);
         const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;
-        TileLightLists lists = cull_lights(array, tiles, grid, model, options_.error_budget, culling_pool_.get(), give_up);
+        if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_);
+        TileLightLists lists = cull_lights(array, tiles, grid, model, options_.error_budget, culling_pool_.get(), give_up,
+                                           options_.binning == CullingBinning::device ? bounder_.get() : nullptr);
 
         culled = !lists.gave_up &&
                  (options_.culling == LightCulling::always || lists.mean_kept_fraction <= kDenseAboveKeptFraction);

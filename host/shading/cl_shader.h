@@ -2,6 +2,7 @@
 #pragma once
 
 #include "cl/runtime.h"
+#include "shading/cl_light_bounder.h"
 #include "shading/kernel_plan.h"
 #include "shading/half_gbuffer_packer.h"
 #include "shading/light_culling.h"
@@ -65,6 +66,7 @@ private:
     AlignedVector<PhongclItemBounds> item_records_;  // bound_work_items's records, reused between frames
     std::unique_ptr<HalfGBufferPacker> packer_;  // made on the first half_gbuffer shade()
     std::unique_ptr<WorkerPool> culling_pool_;   // made on the first culled shade()
+    std::unique_ptr<ClLightBounder> bounder_;    // likewise, when the bounds go to the device
 };
 
 }  // namespace phongcl

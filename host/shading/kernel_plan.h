@@ -29,6 +29,12 @@ enum class LightCulling {
     always,     // whenever the variant can (for tests and benchmarks)
 };
 
+// Where light culling evaluates its per-tile bounds (bench/NOTES.md, "Binning on the device").
+enum class CullingBinning {
+    device,  // 16 lights per work-item in float, kernels/bound_tile_lights.cl
+    host,    // in double, light_bounds.h, on the host's threads
+};
+
 struct ClShaderOptions {
     KernelVariant variant = KernelVariant::exact;
     // The largest error, per pixel and RGB channel in the [0,1] units of the clamped colour,
@@ -37,6 +43,7 @@ struct ClShaderOptions {
     double error_budget = 0.0;
     LightCulling culling = LightCulling::automatic;
     unsigned tile_size = PHONGCL_TILE_SIZE;  // culling tiles' side in pixels (bench/NOTES.md measures the choice)
+    CullingBinning binning = CullingBinning::device;
     // Compile only what the scene uses. Off: one generic program with every feature, which
     // exists so benchmarks can measure what specialization buys.
     bool specialize = true;

@@ -176,8 +176,8 @@ void drop_within_budget(std::vector<Bounded>& entries, glm::dvec3& spent, double
 
 }  // namespace
 
-void HostLightBounder::bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model,
-                             std::vector<float>& out) {
+const float* HostLightBounder::bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model) {
+    std::vector<float>& out = out_;
     out.assign(pass.blocks.size() * 3 * kBlock, 0.0f);
     const std::vector<PhongclLight>& all = *lights.lights;
     constexpr std::size_t kChunk = 64;  // blocks per task
@@ -199,6 +199,7 @@ void HostLightBounder::bound(const BoundingPass& pass, const LightArray& lights,
         pool_->run(chunks, bound_chunk);
     else
         for (std::size_t c = 0; c < chunks; ++c) bound_chunk(c, 0);
+    return out.data();
 }
 
 namespace {
@@ -217,7 +218,7 @@ struct PassLayout {
 };
 
 // The nonzero bounds of `set` over `tile` as evaluated by the pass, in set order.
-void append_bounds(std::vector<Bounded>& entries, const std::vector<float>& out, std::size_t first_block,
+void append_bounds(std::vector<Bounded>& entries, const float* out, std::size_t first_block,
                    const std::vector<cl_uint>& set) {
     for (std::size_t k = 0; k < set.size(); ++k) {
         const std::size_t b = first_block + k / kBlock, j = k % kBlock;
@@ -276,8 +277,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     coarse_layout.first_block.assign(coarse_count, 0);
     for (std::size_t c = 0; c < coarse_count; ++c)
         if (coarse[c].lit) coarse_layout.add_tile(c, 0);
-    std::vector<float> bounds;
-    bounder->bound(coarse_layout.pass, lights, model, bounds);
+    const float* bounds = bounder->bound(coarse_layout.pass, lights, model);
 
     std::vector<std::vector<cl_uint>> directional_survivors(coarse_count);
     PassLayout fine_layout;  // its sets are the coarse tiles' positional survivors
@@ -306,7 +306,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
         fine_layout.pass.blocks.clear();
         fine_layout.first_block.assign(grid.tile_count(), 0);
         for (std::size_t t : which) fine_layout.add_tile(t, coarse_of(t));
-        bounder->bound(fine_layout.pass, lights, model, bounds);
+        bounds = bounder->bound(fine_layout.pass, lights, model);
         constexpr std::size_t kChunk = 16;
         run((which.size() + kChunk - 1) / kChunk, [&](std::size_t chunk, int) {
             std::vector<Bounded> entries;

@@ -69,26 +69,25 @@ struct BoundingPass {
     std::vector<cl_uint4> blocks;
 };
 
-// Evaluates a pass's bounds: out[48 b + 16 c + j] is channel c of the bound of light
+// Evaluates a pass's bounds: bound()[48 b + 16 c + j] is channel c of the bound of light
 // 16 blocks[b].z + j of the block's set over its tile (0 past the set's end), in float,
-// rounded up. The binning's hot loop, so it has two implementations: on the host in double
+// rounded up; the array stays the bounder's and is valid until its next bound(). The binning's hot loop, so it has two implementations: on the host in double
 // (HostLightBounder, light_bound itself) and on the OpenCL device in float, 16 lights per
 // work-item (ClLightBounder, cl_light_bounder.h).
 class LightBounder {
 public:
     virtual ~LightBounder() = default;
-    virtual void bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model,
-                       std::vector<float>& out) = 0;
+    virtual const float* bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model) = 0;
 };
 
 class HostLightBounder : public LightBounder {
 public:
     explicit HostLightBounder(WorkerPool* pool) : pool_(pool) {}
-    void bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model,
-               std::vector<float>& out) override;
+    const float* bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model) override;
 
 private:
     WorkerPool* pool_;
+    std::vector<float> out_;
 };
 
 // Every tile's list, as the kernel reads it (PHONGCL_LIGHT_LISTS), and what it took.

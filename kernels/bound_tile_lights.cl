@@ -1,0 +1,154 @@
+/* Light culling's hot loop: host/shading/light_bounds.cpp's light_bound, one tile against 16
+ * positional lights at a time, one per lane of explicit float16 vectors (PoCL vectorizes these
+ * across the full register; its implicit vectorization across work-items would not survive
+ * the loops below).
+ *
+ * The double version is the one to read; this one follows it step by step and differs only
+ * where float needs it to stay an upper bound of what the shading kernel can add:
+ *  - the distance to the box is shrunk by CULL_SHRINK, so attenuation is overestimated;
+ *  - the offset bounds get a slack of CULL_OFFSET_SLACK·|p_L| for the rounding of a·p_L;
+ *  - the cones of directions worked out here are widened by CULL_SLACK_COS/SIN (1e-4 rad),
+ *    sines come from |a × d|, not sqrt(1 − cos²), which cancels near 0, and every largest
+ *    cosine gets CULL_COS_MARGIN;
+ *  - the result is scaled by CULL_SCALE, which covers the powers by squaring (each squaring
+ *    doubles the relative error: 1024·2^-24 ≈ 6e-5 at the largest exponent);
+ *  - a bound the double version would give as positive but that underflowed here becomes
+ *    CULL_TINY, so "exactly 0" means the same in both: a light outside its spot cone or
+ *    behind every surface. */
+
+#define CULL_SHRINK (1.0f - 1e-5f)
+#define CULL_OFFSET_SLACK 1e-5f
+#define CULL_SLACK_COS 0.999999995f  /* cos(1e-4) */
+#define CULL_SLACK_SIN 1e-4f
+#define CULL_COS_MARGIN 1e-5f
+#define CULL_SCALE (1.0f + 2e-4f)
+#define CULL_TINY 1e-30f
+#define CULL_NEAR_RADII 4.0f
+
+/* x^e for x in [0, 1] and whole e in [0, 1024] per lane, by squaring. */
+float16 cull_whole_power(float16 x, float16 e) {
+    const int16 bits = convert_int16(e);
+    float16 result = (float16)(1.0f);
+    for (int k = 0; k < 11; ++k) {
+        result = select(result, result * x, ((bits >> k) & 1) != 0);
+        x = x * x;
+    }
+    return result;
+}
+
+/* The largest cosine between the unit directions (dx, dy, dz) and any direction of the cone
+ * about the axis (ax, ay, az) with the given cosine and sine: cos(max(0, angle − half-angle)). */
+float16 cull_largest_cos(float16 ax, float16 ay, float16 az, float16 cone_cos, float16 cone_sin, int16 full,
+                         float16 dx, float16 dy, float16 dz) {
+    const float16 d = ax * dx + ay * dy + az * dz;
+    const float16 cx = ay * dz - az * dy, cy = az * dx - ax * dz, cz = ax * dy - ay * dx;
+    const float16 sin_d = sqrt(cx * cx + cy * cy + cz * cz);
+    const float16 c = min(d * cone_cos + sin_d * cone_sin + CULL_COS_MARGIN, 1.0f);
+    return select(c, (float16)(1.0f), full | (d >= cone_cos));
+}
+
+/* The offset bound of U·L over the tile, U the per-pixel N or M: (a·p_L + |U − a| |p_L| −
+ * min U·P + slack) / d_min, held to [0, 1]; 1 where it says nothing. */
+float16 cull_offset_cos(float4 axis, float4 more, float offset_slack, __global const PhongclLightBlock* b,
+                        float16 d_min) {
+    if (more.w != 0.0f) return (float16)(1.0f);
+    const float16 along = axis.x * b->x + axis.y * b->y + axis.z * b->z + more.y * b->distance - more.z +
+                          offset_slack + CULL_OFFSET_SLACK * b->distance;
+    return select(clamp(along / d_min, 0.0f, 1.0f), (float16)(1.0f), !(d_min > 0.0f));
+}
+
+__kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global const PhongclLightBlock* blocks,
+                                __global const uint4* pairs, const uint pair_count, const int blinn,
+                                const float power_error, __global PhongclBlockBounds* out) {
+    const uint p = get_global_id(0);
+    if (p >= pair_count) return;
+    const uint4 pair = pairs[p];
+    const PhongclCullTile t = tiles[pair.x];
+    __global const PhongclLightBlock* b = blocks + pair.w;
+
+    const float16 qx = clamp(b->x, t.lo.x, t.hi.x) - b->x;
+    const float16 qy = clamp(b->y, t.lo.y, t.hi.y) - b->y;
+    const float16 qz = clamp(b->z, t.lo.z, t.hi.z) - b->z;
+    const float16 d_min = sqrt(qx * qx + qy * qy + qz * qz) * CULL_SHRINK;
+    const float16 denominator = b->kc + b->kl * d_min + b->kq * d_min * d_min;
+    float16 weight = select((float16)(PHONGCL_ATTENUATION_MAX),
+                            min(1.0f / denominator, PHONGCL_ATTENUATION_MAX), denominator > 0.0f);
+
+    float16 n_dot_l = cull_offset_cos(t.normals, t.normals_more, t.center.w, b, d_min);
+    float16 highlight_base = cull_offset_cos(t.mirrors, t.mirrors_more, t.center.w, b, d_min);
+
+    const float radius = t.hi.w;
+    const int16 spot = b->spot_exponent >= 0.0f;
+    const int16 near = (d_min < CULL_NEAR_RADII * radius) | (t.kd.w != 0.0f);
+    int16 outside_cone = (int16)(0);
+    if (any(spot | near)) {
+        // The cone of directions from the box (its sphere) to the light, widened by the slack.
+        const float16 vx = b->x - t.center.x, vy = b->y - t.center.y, vz = b->z - t.center.z;
+        const float16 distance = sqrt(vx * vx + vy * vy + vz * vz);
+        const int16 around = !(distance > radius);  // inside the sphere: every direction
+        const float16 ux = vx / distance, uy = vy / distance, uz = vz / distance;
+        const float16 sin_a = min(radius / distance, 1.0f);
+        const float16 cos_a = sqrt(max(1.0f - sin_a * sin_a, 0.0f));
+        const float16 cos_w = cos_a * CULL_SLACK_COS - sin_a * CULL_SLACK_SIN;
+        const float16 sin_w = sin_a * CULL_SLACK_COS + cos_a * CULL_SLACK_SIN;
+        const int16 every = around | (sin_w < 0.0f) | (cos_w <= -1.0f);
+
+        // −L·S over the directions from the light to the box; zero outside the spot's cone.
+        const float16 c = min(cull_largest_cos(-ux, -uy, -uz, cos_w, sin_w, every, b->spot_x, b->spot_y, b->spot_z) +
+                                  CULL_COS_MARGIN,
+                              1.0f);
+        outside_cone = spot & (c < b->spot_cos);
+        const float16 spot_factor =
+            select((float16)(1.0f), cull_whole_power(max(c, 0.0f), b->spot_exponent), spot & (b->spot_exponent != 0.0f));
+        weight = select(weight, weight * spot_factor, spot);
+
+        // N·L and R·V over the tile's cones widened by the directions to the light.
+        const float16 axis_x = select(ux, (float16)(0.0f), around), axis_y = select(uy, (float16)(0.0f), around);
+        const float16 axis_z = select(uz, (float16)(1.0f), around);
+        const float4 cones[2] = {t.normals, t.mirrors};
+        const float4 mores[2] = {t.normals_more, t.mirrors_more};
+        float16 by_cone[2];
+        for (int k = 0; k < 2; ++k) {
+            const float16 widened_cos = cones[k].w * cos_w - mores[k].x * sin_w;
+            const float16 widened_sin = mores[k].x * cos_w + cones[k].w * sin_w;
+            const int16 widened_full =
+                every | (int16)(-(mores[k].w != 0.0f)) | (widened_sin < 0.0f) | (widened_cos <= -1.0f);
+            by_cone[k] = cull_largest_cos((float16)(cones[k].x), (float16)(cones[k].y), (float16)(cones[k].z),
+                                          widened_cos, widened_sin, widened_full, axis_x, axis_y, axis_z);
+        }
+        n_dot_l = select(n_dot_l, min(n_dot_l, by_cone[0]), near);
+        highlight_base = select(highlight_base, min(highlight_base, by_cone[1]), near);
+    }
+
+    float16 highlight = (float16)(1.0f);  // Blinn's N·H is bounded by 1 only
+    if (!blinn) {
+        highlight = cull_whole_power(clamp(highlight_base, 0.0f, 1.0f), (float16)(t.ka.w));
+        highlight = min(highlight + power_error, 1.0f);
+    }
+    const int16 lit = n_dot_l > 0.0f;
+    const float16 zero = (float16)(0.0f);
+    float16 r = b->ambient_r * t.ka.x + select(zero, b->diffuse_r * t.kd.x * n_dot_l + b->specular_r * t.ks.x * highlight, lit);
+    float16 g = b->ambient_g * t.ka.y + select(zero, b->diffuse_g * t.kd.y * n_dot_l + b->specular_g * t.ks.y * highlight, lit);
+    float16 bl = b->ambient_b * t.ka.z + select(zero, b->diffuse_b * t.kd.z * n_dot_l + b->specular_b * t.ks.z * highlight, lit);
+    const float16 scale = weight * CULL_SCALE;
+    r *= scale;
+    g *= scale;
+    bl *= scale;
+    // Whether the double version would give a positive bound: some term's factors are all
+    // positive (the highlight's base is, even where its power underflowed).
+    const int16 positive_highlight = highlight_base > 0.0f;
+    const int16 adds = (b->ambient_r * t.ka.x > 0.0f) | (b->ambient_g * t.ka.y > 0.0f) | (b->ambient_b * t.ka.z > 0.0f) |
+                       (lit & ((b->diffuse_r * t.kd.x > 0.0f) | (b->diffuse_g * t.kd.y > 0.0f) |
+                               (b->diffuse_b * t.kd.z > 0.0f) |
+                               (((b->specular_r * t.ks.x > 0.0f) | (b->specular_g * t.ks.y > 0.0f) |
+                                 (b->specular_b * t.ks.z > 0.0f)) &
+                                (positive_highlight | (int16)(-(blinn != 0))))));
+    const int16 underflowed = adds & (weight > 0.0f) & (r == 0.0f) & (g == 0.0f) & (bl == 0.0f);
+    r = select(r, (float16)(CULL_TINY), underflowed);
+    r = select(r, zero, outside_cone);
+    g = select(g, zero, outside_cone);
+    bl = select(bl, zero, outside_cone);
+    out[p].r = r;
+    out[p].g = g;
+    out[p].b = bl;
+}
