@@ -161,6 +161,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_kernel_specialization.cpp
         tests/test_kernel_rewrites.cpp
         tests/test_light_culling.cpp
+        tests/test_cl_light_bounder.cpp
         tests/test_approximate_kernels.cpp
         tests/test_lecture_scenes.cpp
         tests/test_gallery_scenes.cpp

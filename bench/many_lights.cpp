@@ -278,9 +278,10 @@ std::vector<std::string> many_lights_row(const ManyLightsRow& r) {
 namespace {
 
 struct MethodSpec {
-    std::string method;  // dense, culled, automatic
+    std::string method;  // dense, culled, culled-host, automatic
     double budget = NAN;
     LightCulling culling = LightCulling::off;
+    CullingBinning binning = CullingBinning::device;
 };
 
 // One method's state across the light counts of a sweep.
@@ -330,7 +331,10 @@ public:
         std::vector<MethodSpec> specs = {{"dense", NAN, LightCulling::off}};
         std::vector<double> budgets = settings_.budgets;
         std::sort(budgets.rbegin(), budgets.rend());  // the largest first: the cheapest
-        for (double e : budgets) specs.push_back({"culled", e, LightCulling::always});
+        for (double e : budgets) specs.push_back({"culled", e, LightCulling::always, CullingBinning::device});
+        // The binning on the host in double, at one budget: which of the two binnings wins.
+        if (settings_.host_binning_budget >= 0)
+            specs.push_back({"culled-host", settings_.host_binning_budget, LightCulling::always, CullingBinning::host});
         std::map<std::size_t, MethodState> states;
         double reference_rate = 0;
         for (int lights : settings_.lights) {
@@ -413,6 +417,7 @@ private:
                 options.variant = KernelVariant::exact;
                 options.culling = spec.culling;
                 options.error_budget = std::isnan(spec.budget) ? 0.0 : spec.budget;
+                options.binning = spec.binning;
                 state.shader = std::make_unique<ClShader>(runtime_, options);
             }
             Active a{&spec, &state, {}, {}, predicted, false, 0, {}};

@@ -48,6 +48,9 @@ struct ManyLightsSettings {
     std::vector<std::string> scenes{"floor", "bunny"};
     std::vector<int> lights{256, 1024, 4096, 16384, 65536};
     std::vector<double> budgets{0.0, 1.0 / 510.0, 1.0 / 255.0, 4.0 / 255.0};
+    // The method culled-host: culling at this budget with the bounds on the host in double
+    // (ClShaderOptions::binning), beside the device's; negative: not run.
+    double host_binning_budget = 1.0 / 510.0;
     // A method whose one run is predicted (linear in L from its previous point) to take more
     // is not run at this L or any larger one; nor is a budget below one whose run took more.
     double run_limit_seconds = 10.0;
@@ -113,7 +116,7 @@ struct ManyLightsRow {
     int lights = 0;
     int width = 0, height = 0;
     int threads = 0;
-    std::string method;        // dense, culled, automatic
+    std::string method;        // dense, culled, culled-host (binning on the host), automatic
     double error_budget = 0;   // E; NaN for dense
     int repetitions = 0;
     double binning_s = NAN, shading_s = NAN, shading_s_min = NAN, shading_s_max = NAN;

@@ -533,18 +533,22 @@ def read_many_lights(path):
 def budget_label(row):
     if row["method"] == "dense":
         return "dense (culling off)"
+    # culled-host: the same budget with the binning's bounds on the host (in double).
+    where = ", host binning" if row["method"] == "culled-host" else ""
     e = row["error_budget"]
     if e == 0:
-        return "E = 0"
+        return "E = 0" + where
     for denominator in (255, 510):
         steps = e * denominator
         if abs(steps - round(steps)) < 1e-6:
-            return f"E = {round(steps)}/{denominator}"
-    return f"E = {e:g}"
+            return f"E = {round(steps)}/{denominator}{where}"
+    return f"E = {e:g}{where}"
 
 
 def budget_order(row):
-    return -1.0 if row["method"] == "dense" else row["error_budget"]
+    if row["method"] == "dense":
+        return -1.0
+    return row["error_budget"] + (1e-9 if row["method"] == "culled-host" else 0.0)
 
 
 def many_lights_labels(rows):

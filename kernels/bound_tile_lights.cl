@@ -6,7 +6,10 @@
  * The double version is the one to read; this one follows it step by step and differs only
  * where float needs it to stay an upper bound of what the shading kernel can add:
  *  - the distance to the box is shrunk by CULL_SHRINK, so attenuation is overestimated;
- *  - the offset bounds get a slack of CULL_OFFSET_SLACK·|p_L| for the rounding of a·p_L;
+ *  - the offset bounds a·p_L + chord·|p_L| − min U·P are summed as a·(p_L − c) + chord·|p_L| + K,
+ *    c the tile's center and K = a·c − min U·P from the host in double, so that the large
+ *    a·p_L and min U·P of a far tile do not cancel in float; the rest of their rounding gets
+ *    a slack of CULL_OFFSET_SLACK·(|p_L − c| + chord·|p_L|);
  *  - the cones of directions worked out here are widened by CULL_SLACK_COS/SIN (1e-4 rad),
  *    sines come from |a × d|, not sqrt(1 − cos²), which cancels near 0, and every largest
  *    cosine gets CULL_COS_MARGIN;
@@ -17,7 +20,7 @@
  *    behind every surface. */
 
 #define CULL_SHRINK (1.0f - 1e-5f)
-#define CULL_OFFSET_SLACK 1e-5f
+#define CULL_OFFSET_SLACK 1e-6f
 #define CULL_SLACK_COS 0.999999995f  /* cos(1e-4) */
 #define CULL_SLACK_SIN 1e-4f
 #define CULL_COS_MARGIN 1e-5f
@@ -36,6 +39,14 @@ float16 cull_whole_power(float16 x, float16 e) {
     return result;
 }
 
+/* x^e for x in [0, 1] and one whole e for every lane: as many squarings as e has bits. */
+float16 cull_whole_power_uniform(float16 x, uint e) {
+    float16 result = (float16)(1.0f);
+    for (; e != 0u; e >>= 1, x = x * x)
+        if (e & 1u) result = result * x;
+    return result;
+}
+
 /* The largest cosine between the unit directions (dx, dy, dz) and any direction of the cone
  * about the axis (ax, ay, az) with the given cosine and sine: cos(max(0, angle − half-angle)). */
 float16 cull_largest_cos(float16 ax, float16 ay, float16 az, float16 cone_cos, float16 cone_sin, int16 full,
@@ -47,13 +58,14 @@ float16 cull_largest_cos(float16 ax, float16 ay, float16 az, float16 cone_cos, f
     return select(c, (float16)(1.0f), full | (d >= cone_cos));
 }
 
-/* The offset bound of U·L over the tile, U the per-pixel N or M: (a·p_L + |U − a| |p_L| −
- * min U·P + slack) / d_min, held to [0, 1]; 1 where it says nothing. */
-float16 cull_offset_cos(float4 axis, float4 more, float offset_slack, __global const PhongclLightBlock* b,
-                        float16 d_min) {
+/* The offset bound of U·L over the tile, U the per-pixel N or M: (a·(p_L − c) + |U − a| |p_L|
+ * + K + slack) / d_min, held to [0, 1]; 1 where it says nothing. (vx, vy, vz) = p_L − c. */
+float16 cull_offset_cos(float4 axis, float4 more, float offset_slack, float16 vx, float16 vy, float16 vz,
+                        float16 distance, float16 light_distance, float16 d_min) {
     if (more.w != 0.0f) return (float16)(1.0f);
-    const float16 along = axis.x * b->x + axis.y * b->y + axis.z * b->z + more.y * b->distance - more.z +
-                          offset_slack + CULL_OFFSET_SLACK * b->distance;
+    const float16 spread_term = more.y * light_distance;
+    const float16 along = axis.x * vx + axis.y * vy + axis.z * vz + spread_term + more.z + offset_slack +
+                          CULL_OFFSET_SLACK * (distance + spread_term);
     return select(clamp(along / d_min, 0.0f, 1.0f), (float16)(1.0f), !(d_min > 0.0f));
 }
 
@@ -74,17 +86,19 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
     float16 weight = select((float16)(PHONGCL_ATTENUATION_MAX),
                             min(1.0f / denominator, PHONGCL_ATTENUATION_MAX), denominator > 0.0f);
 
-    float16 n_dot_l = cull_offset_cos(t.normals, t.normals_more, t.center.w, b, d_min);
-    float16 highlight_base = cull_offset_cos(t.mirrors, t.mirrors_more, t.center.w, b, d_min);
+    const float16 vx = b->x - t.center.x, vy = b->y - t.center.y, vz = b->z - t.center.z;
+    const float16 distance = sqrt(vx * vx + vy * vy + vz * vz);  // from the tile's center
+    float16 n_dot_l = cull_offset_cos(t.normals, t.normals_more, t.center.w, vx, vy, vz, distance, b->distance, d_min);
+    float16 highlight_base = cull_offset_cos(t.mirrors, t.mirrors_more, t.center.w, vx, vy, vz, distance, b->distance, d_min);
 
     const float radius = t.hi.w;
     const int16 spot = b->spot_exponent >= 0.0f;
-    const int16 near = (d_min < CULL_NEAR_RADII * radius) | (t.kd.w != 0.0f);
+    // A scalar comparison gives 1 where a vector one gives -1 (all bits, what select reads).
+    const int16 near = (d_min < CULL_NEAR_RADII * radius) | (int16)(-(t.kd.w != 0.0f));
     int16 outside_cone = (int16)(0);
+    int16 positive_weight = weight > 0.0f;  // before a spot factor that may underflow
     if (any(spot | near)) {
         // The cone of directions from the box (its sphere) to the light, widened by the slack.
-        const float16 vx = b->x - t.center.x, vy = b->y - t.center.y, vz = b->z - t.center.z;
-        const float16 distance = sqrt(vx * vx + vy * vy + vz * vz);
         const int16 around = !(distance > radius);  // inside the sphere: every direction
         const float16 ux = vx / distance, uy = vy / distance, uz = vz / distance;
         const float16 sin_a = min(radius / distance, 1.0f);
@@ -101,6 +115,7 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
         const float16 spot_factor =
             select((float16)(1.0f), cull_whole_power(max(c, 0.0f), b->spot_exponent), spot & (b->spot_exponent != 0.0f));
         weight = select(weight, weight * spot_factor, spot);
+        positive_weight &= ~spot | (c > 0.0f) | (b->spot_exponent == 0.0f);
 
         // N·L and R·V over the tile's cones widened by the directions to the light.
         const float16 axis_x = select(ux, (float16)(0.0f), around), axis_y = select(uy, (float16)(0.0f), around);
@@ -122,7 +137,7 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
 
     float16 highlight = (float16)(1.0f);  // Blinn's N·H is bounded by 1 only
     if (!blinn) {
-        highlight = cull_whole_power(clamp(highlight_base, 0.0f, 1.0f), (float16)(t.ka.w));
+        highlight = cull_whole_power_uniform(clamp(highlight_base, 0.0f, 1.0f), (uint)(t.ka.w));
         highlight = min(highlight + power_error, 1.0f);
     }
     const int16 lit = n_dot_l > 0.0f;
@@ -134,17 +149,21 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
     r *= scale;
     g *= scale;
     bl *= scale;
-    // Whether the double version would give a positive bound: some term's factors are all
-    // positive (the highlight's base is, even where its power underflowed).
-    const int16 positive_highlight = highlight_base > 0.0f;
-    const int16 adds = (b->ambient_r * t.ka.x > 0.0f) | (b->ambient_g * t.ka.y > 0.0f) | (b->ambient_b * t.ka.z > 0.0f) |
-                       (lit & ((b->diffuse_r * t.kd.x > 0.0f) | (b->diffuse_g * t.kd.y > 0.0f) |
-                               (b->diffuse_b * t.kd.z > 0.0f) |
-                               (((b->specular_r * t.ks.x > 0.0f) | (b->specular_g * t.ks.y > 0.0f) |
-                                 (b->specular_b * t.ks.z > 0.0f)) &
-                                (positive_highlight | (int16)(-(blinn != 0))))));
-    const int16 underflowed = adds & (weight > 0.0f) & (r == 0.0f) & (g == 0.0f) & (bl == 0.0f);
-    r = select(r, (float16)(CULL_TINY), underflowed);
+    // Where the double version gives a positive bound that underflowed here: each channel
+    // whose terms have all their factors positive (the highlight's base is, even where its
+    // power underflowed). Rare, so worked out only when some lane is that small.
+    if (any((r < CULL_TINY) | (g < CULL_TINY) | (bl < CULL_TINY))) {
+        const int16 highlight_positive = lit & ((highlight_base > 0.0f) | (int16)(-(blinn != 0)));
+        const int16 r_adds = (b->ambient_r * t.ka.x > 0.0f) | (lit & (b->diffuse_r * t.kd.x > 0.0f)) |
+                             (highlight_positive & (b->specular_r * t.ks.x > 0.0f));
+        const int16 g_adds = (b->ambient_g * t.ka.y > 0.0f) | (lit & (b->diffuse_g * t.kd.y > 0.0f)) |
+                             (highlight_positive & (b->specular_g * t.ks.y > 0.0f));
+        const int16 b_adds = (b->ambient_b * t.ka.z > 0.0f) | (lit & (b->diffuse_b * t.kd.z > 0.0f)) |
+                             (highlight_positive & (b->specular_b * t.ks.z > 0.0f));
+        r = select(r, (float16)(CULL_TINY), positive_weight & r_adds & (r < CULL_TINY));
+        g = select(g, (float16)(CULL_TINY), positive_weight & g_adds & (g < CULL_TINY));
+        bl = select(bl, (float16)(CULL_TINY), positive_weight & b_adds & (bl < CULL_TINY));
+    }
     r = select(r, zero, outside_cone);
     g = select(g, zero, outside_cone);
     bl = select(bl, zero, outside_cone);

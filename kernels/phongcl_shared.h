@@ -132,7 +132,7 @@ typedef struct {
     phongcl_float4 hi;             /* xyz; w: the radius of the box's sphere */
     phongcl_float4 center;         /* xyz; w: the slack on N·P and M·P */
     phongcl_float4 normals;        /* xyz: the normal cone's axis; w: its cosine */
-    phongcl_float4 normals_more;   /* x: its sine; y: |N − axis| for every N; z: the least N·P; w: 1 when it holds every direction */
+    phongcl_float4 normals_more;   /* x: its sine; y: |N − axis| for every N; z: axis·c − min N·P (c: center.xyz), rounded up; w: 1 when it holds every direction */
     phongcl_float4 mirrors;        /* the same for M = 2(N·V)N − V */
     phongcl_float4 mirrors_more;
     phongcl_float4 ka;             /* rgb: the largest of the pixels' materials; w: the floor of their smallest shininess */
@@ -143,7 +143,7 @@ typedef struct {
 /* Sixteen positional lights, one per lane; lanes past the set's end have zero colours. */
 typedef struct {
     phongcl_float16 x, y, z;          /* eye-space position */
-    phongcl_float16 distance;         /* |position| */
+    phongcl_float16 distance;         /* |position|, rounded up */
     phongcl_float16 kc, kl, kq;
     phongcl_float16 spot_x, spot_y, spot_z, spot_cos;
     phongcl_float16 spot_exponent;    /* the floor of the exponent (x^e <= x^floor(e) on [0, 1]); -1: a point light */

@@ -365,7 +365,9 @@ void check_many_lights_rows(const CsvContents& csv, const std::vector<int>& ligh
             CHECK(field_number(row, c, "shading_ratio") == 1);
             continue;
         }
-        REQUIRE(method == "culled");
+        REQUIRE((method == "culled" || method == "culled-host"));
+        // The host's double bounds and the device's float ones cull the same scene.
+        if (method == "culled-host") CHECK(e == Approx(1.0 / 510.0));
         CHECK(row[column(c, "culled")] == "1");
         CHECK(field_number(row, c, "max_error_vs_dense") <= limit);
         CHECK(field_number(row, c, "largest_dropped_bound") <= e);
@@ -380,6 +382,7 @@ void check_many_lights_rows(const CsvContents& csv, const std::vector<int>& ligh
             INFO(scene << " L = " << l);
             CHECK(points.count(std::string(scene) + " " + std::to_string(l) + " dense") == 1);
             CHECK(points.count(std::string(scene) + " " + std::to_string(l) + " culled") == 4);
+            CHECK(points.count(std::string(scene) + " " + std::to_string(l) + " culled-host") == 1);
         }
 }
 

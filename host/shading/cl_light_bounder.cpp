@@ -26,14 +26,20 @@ float down(double v) {
 phongcl_float4 f4(float x, float y, float z, float w) { return phongcl_float4{{x, y, z, w}}; }
 
 // A cone's cosine and sine rounded outward, after widening by 1e-6 rad for the rounding of
-// its axis to float (about 6e-8 rad).
-void pack_cone(const Cone& cone, double chord, double offset_min, phongcl_float4& axis_cos, phongcl_float4& more) {
+// its axis to float (about 6e-8 rad), and the constant of its offset bound about the tile's
+// center as the kernel holds it (bound_tile_lights.cl): K = a·c − min U·P, with
+// the float a and c the kernel multiplies, so that a·p_L = a·(p_L − c) + a·c exactly.
+void pack_cone(const Cone& cone, double chord, double offset_min, const phongcl_float4& center,
+               phongcl_float4& axis_cos, phongcl_float4& more) {
     constexpr double kAxisSlack = 1e-6;
     const double c = cone.cos * std::cos(kAxisSlack) - cone.sin * std::sin(kAxisSlack);
     const double s = cone.sin * std::cos(kAxisSlack) + cone.cos * std::sin(kAxisSlack);
     const bool full = cone.full || s < 0.0 || c <= -1.0;
     axis_cos = f4(float(cone.axis.x), float(cone.axis.y), float(cone.axis.z), full ? -1.0f : down(c));
-    more = f4(full ? 0.0f : up(s), up(chord + 1e-6), down(offset_min), full ? 1.0f : 0.0f);
+    const float chord_f = up(chord + 1e-6);
+    const glm::dvec3 a(axis_cos.s[0], axis_cos.s[1], axis_cos.s[2]), m(center.s[0], center.s[1], center.s[2]);
+    const double k = glm::dot(a, m) - offset_min;
+    more = f4(full ? 0.0f : up(s), chord_f, up(k + 1e-12 * std::abs(k)), full ? 1.0f : 0.0f);
 }
 
 }  // namespace
@@ -47,8 +53,8 @@ PhongclCullTile pack_cull_tile(const PreparedTile& t) {
     p.lo = f4(down(t.lo.x), down(t.lo.y), down(t.lo.z), 1.0f);
     p.hi = f4(up(t.hi.x), up(t.hi.y), up(t.hi.z), up(t.radius * (1.0 + 1e-6) + center_error));
     p.center = f4(float(t.center.x), float(t.center.y), float(t.center.z), up(t.offset_slack));
-    pack_cone(t.normals, t.normal_chord, t.plane_offset_min, p.normals, p.normals_more);
-    pack_cone(t.mirrors, t.mirror_chord, t.mirror_offset_min, p.mirrors, p.mirrors_more);
+    pack_cone(t.normals, t.normal_chord, t.plane_offset_min, p.center, p.normals, p.normals_more);
+    pack_cone(t.mirrors, t.mirror_chord, t.mirror_offset_min, p.center, p.mirrors, p.mirrors_more);
     p.ka = f4(up(t.ka.x), up(t.ka.y), up(t.ka.z), float(t.whole_shininess));
     p.kd = f4(up(t.kd.x), up(t.kd.y), up(t.kd.z), t.spread ? 1.0f : 0.0f);
     p.ks = f4(up(t.ks.x), up(t.ks.y), up(t.ks.z), 0.0f);
@@ -148,6 +154,7 @@ const float* ClLightBounder::bound(const BoundingPass& pass, const LightArray& l
     queue.finish();
     last_kernel_seconds_ = double(done.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
                                   done.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-9;
+    total_kernel_seconds_ += last_kernel_seconds_;
     return reinterpret_cast<const float*>(out_.data());
 }
 

@@ -17,8 +17,10 @@ public:
     explicit ClLightBounder(ClRuntime& runtime) : runtime_(runtime) {}
     const float* bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model) override;
 
-    // The device time of the last bound()'s kernel.
+    // The device time of the last bound()'s kernel, and of every bound() since the last reset.
     double last_kernel_seconds() const { return last_kernel_seconds_; }
+    double total_kernel_seconds() const { return total_kernel_seconds_; }
+    void reset_total() { total_kernel_seconds_ = 0.0; }
 
 private:
     ClRuntime& runtime_;
@@ -27,6 +29,7 @@ private:
     std::vector<cl_uint4> pairs_;
     AlignedVector<PhongclBlockBounds> out_;  // kept between passes and frames
     double last_kernel_seconds_ = 0.0;
+    double total_kernel_seconds_ = 0.0;
 };
 
 // A prepared tile as the kernel reads it, every value rounded outward.

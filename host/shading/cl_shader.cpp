@@ -170,10 +170,13 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         bounds.setArg(PHONGCL_BOUNDS_ARG_MATERIALS, materials);
         bounds.setArg(PHONGCL_BOUNDS_ARG_PARAMETERS, sizeof(parameters), &parameters);
         bounds.setArg(PHONGCL_BOUNDS_ARG_OUT, bounds_buffer);
-        queue.enqueueNDRangeKernel(bounds, cl::NullRange, cl::NDRange(global), cl::NDRange(group));
+        cl::Event bounded;
+        queue.enqueueNDRangeKernel(bounds, cl::NullRange, cl::NDRange(global), cl::NDRange(group), nullptr, &bounded);
         void* mapped = queue.enqueueMapBuffer(bounds_buffer, CL_TRUE, CL_MAP_READ, 0, items * sizeof(PhongclItemBounds));
         queue.enqueueUnmapMemObject(bounds_buffer, mapped);
         queue.finish();
+        last_culling_.tile_bounds_seconds = double(bounded.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
+                                                   bounded.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-9;
         const std::vector<TileBounds> tiles = merge_item_bounds(item_records_.data(), items, grid);
 
         CullingModel model;
@@ -188,6 +191,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         if (!culling_pool_) culling_pool_ = std::make_unique<WorkerPool>(int(std::thread::hardware_concurrency()) - 1);
         const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;
         if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_);
+        if (bounder_) bounder_->reset_total();
         TileLightLists lists = cull_lights(array, tiles, grid, model, options_.error_budget, culling_pool_.get(), give_up,
                                            options_.binning == CullingBinning::device ? bounder_.get() : nullptr);
 
@@ -199,6 +203,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
             parameters.tiles = cl_uint4{{cl_uint(grid.width), grid.tile_size, grid.tile_size, grid.tiles_x}};
         }
         last_culling_.tried = true;
+        if (options_.binning == CullingBinning::device) last_culling_.light_bounds_seconds = bounder_->total_kernel_seconds();
         last_culling_.culled = culled;
         // Given up: every light is shaded at every pixel.
         last_culling_.mean_kept = lists.gave_up ? double(plan.point_count + plan.spot_count + plan.directional_count)

@@ -21,6 +21,9 @@ struct CullingReport {
     bool tried = false;        // bounds were computed (the options and the scene asked for it)
     bool culled = false;       // the kernel read per-tile lists; else it ran dense
     double binning_seconds = 0.0;  // bounding, merging and culling, wall time
+    // Of which: bound_work_items's device time (the tiles' bounds), and bound_tile_lights's
+    // (the lights' bounds over them; 0 when the host evaluates those).
+    double tile_bounds_seconds = 0.0, light_bounds_seconds = 0.0;
     double mean_kept = 0.0;        // lights a lit tile kept, on average
     double mean_kept_fraction = 0.0;
     double largest_dropped_bound = 0.0;  // at most the error budget

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -124,54 +126,98 @@ namespace {
 struct Bounded {
     cl_uint index;
     glm::dvec3 bound;
-    double key;  // the largest channel: lights are dropped in increasing order of it
 };
 
-// Drops from `entries` (in index order) the lights of smallest bound while their sum, added to
-// `spent`, stays within `budget` in every channel, and adds the dropped sum to `spent`; the
-// rest stay in index order. The same lights as sorting by bound and dropping a prefix, in
+// floor(log2(x)) for a positive, normal x, from its bits: the buckets below need only that it
+// grows with x.
+int binary_exponent(double x) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    return int((bits >> 52) & 0x7FF) - 1023;
+}
+
+// A tile's candidates: a few lights bounded here (directional ones, in index order, all
+// before the rest) and a set whose bounds a pass evaluated, from its block `first_block`.
+// for_each calls f(index, bound, key) for each nonzero bound in index order; key is the
+// largest channel, the order in which lights are dropped.
+struct Candidates {
+    const std::vector<Bounded>* here = nullptr;
+    const float* pass = nullptr;
+    std::size_t first_block = 0;
+    const std::vector<cl_uint>* set = nullptr;
+
+    template <class F>
+    void for_each(F&& f) const {
+        for (const Bounded& b : *here) f(b.index, b.bound, std::max(b.bound.x, std::max(b.bound.y, b.bound.z)));
+        for (std::size_t k = 0; k < set->size(); ++k) {
+            const float* block = pass + (first_block + k / kBlock) * 3 * kBlock + k % kBlock;
+            const float r = block[0], g = block[kBlock], b = block[2 * kBlock];
+            const float key = std::max(r, std::max(g, b));
+            if (key > 0.0f) f((*set)[k], glm::dvec3(r, g, b), double(key));
+        }
+    }
+};
+
+// The lights of `candidates` kept once those of smallest bound are dropped while their sum,
+// added to `spent`, stays within `budget` in every channel (the dropped sum is added to
+// `spent`), in index order. The same lights as sorting by bound and dropping a prefix, in
 // linear time: bounds are bucketed by powers of two below the budget, whole buckets go from
 // the smallest up, and only the bucket where the budget runs out is sorted.
-void drop_within_budget(std::vector<Bounded>& entries, glm::dvec3& spent, double budget) {
-    if (budget <= 0.0 || entries.empty()) return;
+void select_within_budget(const Candidates& candidates, glm::dvec3& spent, double budget, std::vector<cl_uint>& kept) {
+    kept.clear();
+    if (budget <= 0.0) {
+        candidates.for_each([&](cl_uint i, const glm::dvec3&, double) { kept.push_back(i); });
+        return;
+    }
     constexpr int kBuckets = 64;
-    // Scratch kept per thread: this runs once per tile, thousands of times a frame.
-    thread_local std::vector<int> bucket;
-    thread_local std::vector<char> dropped;
-    bucket.assign(entries.size(), -1);  // -1: larger than the budget, never dropped
+    const int top = binary_exponent(budget);
+    auto bucket_of = [&](double key) { return std::min(kBuckets - 1, top - binary_exponent(key)); };
     std::array<glm::dvec3, kBuckets> sums{};
     std::array<std::size_t, kBuckets> counts{};
-    for (std::size_t k = 0; k < entries.size(); ++k) {
-        if (entries[k].key > budget) continue;
-        const int halvings = std::min(kBuckets - 1, int(std::floor(std::log2(budget / entries[k].key))));
-        bucket[k] = halvings;
-        sums[std::size_t(halvings)] += entries[k].bound;
-        ++counts[std::size_t(halvings)];
-    }
+    candidates.for_each([&](cl_uint, const glm::dvec3& bound, double key) {
+        if (key > budget) return;  // never dropped
+        const int b = bucket_of(key);
+        sums[std::size_t(b)] += bound;
+        ++counts[std::size_t(b)];
+    });
     auto fits = [&](const glm::dvec3& next) { return next.x <= budget && next.y <= budget && next.z <= budget; };
-    dropped.assign(entries.size(), 0);
     int whole = kBuckets;  // buckets [whole, kBuckets) are dropped entirely
     while (whole > 0 && fits(spent + sums[std::size_t(whole - 1)])) {
         --whole;
         spent += sums[std::size_t(whole)];
     }
-    for (std::size_t k = 0; k < entries.size(); ++k) dropped[k] = bucket[k] >= whole;
-    if (whole > 0 && counts[std::size_t(whole - 1)] > 0) {
-        std::vector<std::size_t> boundary;
-        for (std::size_t k = 0; k < entries.size(); ++k)
-            if (bucket[k] == whole - 1) boundary.push_back(k);
-        std::sort(boundary.begin(), boundary.end(),
-                  [&](std::size_t x, std::size_t y) { return entries[x].key < entries[y].key; });
-        for (std::size_t k : boundary) {
-            if (!fits(spent + entries[k].bound)) break;
-            spent += entries[k].bound;
-            dropped[k] = 1;
+    // The bucket where the budget runs out, in index order, and which of its lights go.
+    // Scratch kept per thread: this runs once per tile, thousands of times a frame.
+    struct Boundary {
+        double key;
+        glm::dvec3 bound;
+        std::size_t order;
+    };
+    thread_local std::vector<Boundary> boundary;
+    thread_local std::vector<char> dropped;
+    boundary.clear();
+    const int edge = whole - 1;
+    if (edge >= 0 && counts[std::size_t(edge)] > 0) {
+        candidates.for_each([&](cl_uint, const glm::dvec3& bound, double key) {
+            if (key <= budget && bucket_of(key) == edge) boundary.push_back({key, bound, boundary.size()});
+        });
+        std::sort(boundary.begin(), boundary.end(), [](const Boundary& x, const Boundary& y) { return x.key < y.key; });
+        dropped.assign(boundary.size(), 0);
+        for (const Boundary& b : boundary) {
+            if (!fits(spent + b.bound)) break;
+            spent += b.bound;
+            dropped[b.order] = 1;
         }
     }
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < entries.size(); ++k)
-        if (!dropped[k]) entries[kept++] = entries[k];
-    entries.resize(kept);
+    std::size_t next_boundary = 0;
+    candidates.for_each([&](cl_uint i, const glm::dvec3&, double key) {
+        if (key > budget) {
+            kept.push_back(i);
+            return;
+        }
+        const int b = bucket_of(key);
+        if (b < edge || (b == edge && !dropped[next_boundary++])) kept.push_back(i);
+    });
 }
 
 }  // namespace
@@ -217,16 +263,6 @@ struct PassLayout {
     }
 };
 
-// The nonzero bounds of `set` over `tile` as evaluated by the pass, in set order.
-void append_bounds(std::vector<Bounded>& entries, const float* out, std::size_t first_block,
-                   const std::vector<cl_uint>& set) {
-    for (std::size_t k = 0; k < set.size(); ++k) {
-        const std::size_t b = first_block + k / kBlock, j = k % kBlock;
-        const glm::dvec3 v(out[(b * 3 + 0) * kBlock + j], out[(b * 3 + 1) * kBlock + j], out[(b * 3 + 2) * kBlock + j]);
-        if (!all_zero(v)) entries.push_back({set[k], v, largest_channel(v)});
-    }
-}
-
 }  // namespace
 
 TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBounds>& tiles, const TileGrid& grid,
@@ -253,7 +289,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
                                  std::vector<Bounded>& entries) {
         for (cl_uint i : which) {
             const glm::dvec3 b = light_bound(all[i], LightLoop::directional, tile, model);
-            if (!all_zero(b)) entries.push_back({i, b, largest_channel(b)});
+            if (!all_zero(b)) entries.push_back({i, b});
         }
     };
 
@@ -285,12 +321,12 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     std::vector<glm::dvec3> coarse_spent(coarse_count, glm::dvec3(0.0));
     run(coarse_count, [&](std::size_t c, int) {
         if (!coarse[c].lit) return;
-        std::vector<Bounded> entries;
-        bound_directional(every_directional, coarse[c], entries);
-        append_bounds(entries, bounds, coarse_layout.first_block[c], every_positional);
-        drop_within_budget(entries, coarse_spent[c], 0.5 * error_budget);
-        for (const Bounded& e : entries)
-            (e.index < lights.directional ? directional_survivors[c] : fine_layout.pass.sets[c]).push_back(e.index);
+        std::vector<Bounded> here;
+        bound_directional(every_directional, coarse[c], here);
+        std::vector<cl_uint> kept;
+        select_within_budget({&here, bounds, coarse_layout.first_block[c], &every_positional}, coarse_spent[c],
+                             0.5 * error_budget, kept);
+        for (cl_uint i : kept) (i < lights.directional ? directional_survivors[c] : fine_layout.pass.sets[c]).push_back(i);
     });
 
     // Pass 2: each fine tile bounds only what its coarse tile kept, with the rest of the budget.
@@ -309,18 +345,15 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
         bounds = bounder->bound(fine_layout.pass, lights, model);
         constexpr std::size_t kChunk = 16;
         run((which.size() + kChunk - 1) / kChunk, [&](std::size_t chunk, int) {
-            std::vector<Bounded> entries;
+            std::vector<Bounded> here;
             for (std::size_t k = chunk * kChunk; k < std::min(which.size(), (chunk + 1) * kChunk); ++k) {
                 const std::size_t t = which[k], c = coarse_of(t);
-                entries.clear();
-                bound_directional(directional_survivors[c], prepared[t], entries);
-                append_bounds(entries, bounds, fine_layout.first_block[t], fine_layout.pass.sets[c]);
+                here.clear();
+                bound_directional(directional_survivors[c], prepared[t], here);
                 glm::dvec3 spent = coarse_spent[c];
-                drop_within_budget(entries, spent, error_budget);
+                select_within_budget({&here, bounds, fine_layout.first_block[t], &fine_layout.pass.sets[c]}, spent,
+                                     error_budget, kept[t]);
                 dropped_sum[t] = largest_channel(spent);
-                kept[t].clear();
-                kept[t].reserve(entries.size());
-                for (const Bounded& e : entries) kept[t].push_back(e.index);
             }
         });
     };

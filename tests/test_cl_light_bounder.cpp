@@ -1,0 +1,210 @@
+// Tests, shading: the binning's float bounds on the device (kernels/bound_tile_lights.cl)
+// against the double bound they stand for (light_bounds.h), which the culling tests check
+// against the equation itself.
+#include "shading/cl_light_bounder.h"
+#include "shading/light_bounds.h"
+#include "shading_test_support.h"
+#include "support/test_runtime.h"
+
+#include <catch2/catch.hpp>
+#include <glm/gtc/constants.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace phongcl;
+using namespace phongcl::test;
+
+namespace {
+
+phongcl_float4 f4(double x, double y, double z, double w = 0.0) {
+    return phongcl_float4{{float(x), float(y), float(z), float(w)}};
+}
+
+glm::dvec3 random_unit(Rng& rng) {
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (;;) {
+        const glm::dvec3 v(n(rng), n(rng), n(rng));
+        if (glm::length(v) > 1e-3) return glm::normalize(v);
+    }
+}
+
+// A tile as merge_item_bounds makes it from real pixels: points of a patch (flat, or curved
+// with the normals spread up to `spread` radians) seen by the infinite viewer V = +z.
+TileBounds tile_of_patch(Rng& rng, const glm::dvec3& center, double size, double spread) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const glm::dvec3 n0 = random_unit(rng);
+    const glm::dvec3 t1 = glm::normalize(glm::cross(n0, std::abs(n0.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+    const glm::dvec3 t2 = glm::cross(n0, t1);
+    TileBounds t;
+    const glm::vec3 v(0.0f, 0.0f, 1.0f);
+    for (int k = 0; k < 48; ++k) {
+        const double a = u(rng), b = u(rng);
+        const glm::vec3 p = glm::vec3(center + size * (a * t1 + b * t2));
+        const glm::vec3 n = glm::normalize(glm::vec3(n0 + std::tan(spread) * (a * t1 + b * t2)));
+        const glm::vec3 m = 2.0f * glm::dot(n, v) * n - v;
+        TileBounds one;
+        one.lit = true;
+        one.position_min = one.position_max = glm::dvec3(p);
+        one.normal_min = one.normal_max = glm::dvec3(n);
+        one.plane_offset_min = double(glm::dot(n, p));
+        one.mirror_min = one.mirror_max = glm::dvec3(m);
+        one.mirror_offset_min = double(glm::dot(m, p));
+        one.ambient_max = glm::dvec3(0.2, 0.1, 0.0);
+        one.diffuse_max = glm::dvec3(0.8, 0.5, 0.3);
+        one.specular_max = glm::dvec3(0.5, 0.5, 0.5);
+        one.shininess_min = k % 2 ? 32.0 : 96.078431;
+        t.merge(one);
+    }
+    return t;
+}
+
+// A positional light as plan_shading_kernel packs it, at `distance` from `center`.
+PhongclLight random_light(Rng& rng, const glm::dvec3& center, double distance, bool spot) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const glm::dvec3 p = center + distance * random_unit(rng);
+    PhongclLight l{};
+    l.position = f4(p.x, p.y, p.z, 1.0);
+    l.ambient = f4(0.05 * u(rng), 0.0, 0.05 * u(rng));
+    l.diffuse = f4(u(rng), u(rng), u(rng));
+    l.specular = f4(u(rng), 0.0, u(rng));
+    const double kc = u(rng) < 0.2 ? 0.0 : 1.0;
+    l.attenuation = f4(kc, u(rng) < 0.5 ? 0.0 : u(rng), kc == 0.0 || u(rng) < 0.7 ? 10.0 * u(rng) + 0.01 : 0.0);
+    l.spot = f4(0, 0, -1, -2.0);
+    if (spot) {
+        // Aimed near the tile, so that its cone's edge often crosses it.
+        const glm::dvec3 s = glm::normalize(glm::normalize(center - p) + 0.5 * random_unit(rng));
+        const double cutoff = (2.0 + 88.0 * u(rng)) * glm::pi<double>() / 180.0;
+        const double exponents[] = {0.0, 1.0, 2.5, 8.0, 128.0};
+        l.spot = f4(s.x, s.y, s.z, std::cos(cutoff));
+        l.attenuation.s[3] = float(exponents[std::size_t(u(rng) * 5.0) % 5]);
+    }
+    return l;
+}
+
+struct Pair {
+    glm::dvec3 device, host;
+};
+
+// Every light of `lights` bounded over every tile, on the device and by light_bound.
+std::vector<Pair> bound_both(const std::vector<PreparedTile>& tiles, const std::vector<PhongclLight>& lights,
+                             unsigned point_count, const CullingModel& model) {
+    const LightArray array{&lights, 0, point_count, unsigned(lights.size()) - point_count};
+    BoundingPass pass;
+    pass.tiles = &tiles;
+    pass.sets.resize(1);
+    for (std::size_t i = 0; i < lights.size(); ++i) pass.sets[0].push_back(cl_uint(i));
+    for (std::size_t t = 0; t < tiles.size(); ++t)
+        for (std::size_t b = 0; b * 16 < lights.size(); ++b)
+            pass.blocks.push_back(cl_uint4{{cl_uint(t), 0, cl_uint(b), 0}});
+    ClLightBounder bounder(test_runtime());
+    const float* out = bounder.bound(pass, array, model);
+    std::vector<Pair> pairs;
+    for (std::size_t k = 0; k < pass.blocks.size(); ++k) {
+        const cl_uint4 block = pass.blocks[k];
+        for (std::size_t j = 0; j < 16; ++j) {
+            const std::size_t i = std::size_t(block.s[2]) * 16 + j;
+            if (i >= lights.size()) break;
+            Pair p;
+            for (int c = 0; c < 3; ++c) p.device[c] = out[(k * 3 + std::size_t(c)) * 16 + j];
+            p.host = light_bound(lights[i], array.kind_of(i), tiles[block.s[0]], model);
+            pairs.push_back(p);
+        }
+    }
+    return pairs;
+}
+
+}  // namespace
+
+TEST_CASE("the device's float bounds never fall below the double bound, are zero only where it is, and are tight",
+          "[culling][opencl]") {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<PreparedTile> tiles;
+    std::vector<glm::dvec3> centers;
+    for (int k = 0; k < 24; ++k) {
+        const glm::dvec3 center(40.0 * u(rng) - 20.0, 40.0 * u(rng) - 20.0, -1.0 - 60.0 * u(rng));
+        const double spreads[] = {0.0, 0.02, 0.3, 1.2};
+        const double size = std::pow(10.0, -3.0 + 3.0 * u(rng));
+        tiles.push_back(prepare_tile(tile_of_patch(rng, center, size, spreads[k % 4])));
+        centers.push_back(center);
+    }
+    // Lights from inside the tiles' boxes to a thousand times their size away, around each tile.
+    std::vector<PhongclLight> points, spots;
+    for (int k = 0; k < 400; ++k) {
+        const glm::dvec3& c = centers[std::size_t(k) % centers.size()];
+        const double distance = std::pow(10.0, -3.5 + 5.0 * u(rng));
+        (k % 2 ? spots : points).push_back(random_light(rng, c, distance, k % 2 == 1));
+    }
+    std::vector<PhongclLight> lights = points;
+    lights.insert(lights.end(), spots.begin(), spots.end());
+
+    for (int m = 0; m < 3; ++m) {
+        CullingModel model;
+        model.blinn = m == 1;
+        model.point_ambient_in_loop = m != 2;
+        if (m == 2) {
+            model.power = PowerApproximation::table;
+            model.power_error = 3e-3;
+        }
+        INFO("model " << m);
+        const std::vector<Pair> pairs = bound_both(tiles, lights, unsigned(points.size()), model);
+        REQUIRE(pairs.size() == tiles.size() * lights.size());
+        std::vector<double> ratios;
+        std::size_t zeros = 0;
+        for (const Pair& p : pairs) {
+            for (int c = 0; c < 3; ++c) {
+                INFO("channel " << c << ": device " << p.device[c] << ", double " << p.host[c]);
+                REQUIRE(std::isfinite(p.device[c]));
+                // Above the double bound, up to the float rounding of the result itself.
+                REQUIRE(p.device[c] >= p.host[c] * (1.0 - 1e-6));
+            }
+            const bool device_zero = p.device == glm::dvec3(0.0), host_zero = p.host == glm::dvec3(0.0);
+            // Zero means no contribution: the device may never call zero what double does not.
+            if (device_zero) REQUIRE(host_zero);
+            zeros += host_zero;
+            const double h = std::max({p.host.x, p.host.y, p.host.z});
+            // Above the kernel's floor for an underflowed bound (a ratio there says nothing).
+            if (h > 1e-20) ratios.push_back(std::max({p.device.x, p.device.y, p.device.z}) / h);
+        }
+        // Both kinds of zero occur (outside cones, behind surfaces), and most bounds do not.
+        CHECK(zeros > pairs.size() / 20);
+        CHECK(ratios.size() > pairs.size() / 3);
+        std::sort(ratios.begin(), ratios.end());
+        // Tight: the margins cost nothing in the common case; the rare large ratios are spot
+        // exponents taken down to a whole number (x^2 for x^2.5) far off a cone's axis.
+        // Measured: median 1.0002, 90th percentile 1.001, 99th 1.2 to 1.5.
+        CHECK(ratios[ratios.size() / 2] < 1.001);
+        CHECK(ratios[ratios.size() * 9 / 10] < 1.01);
+        CHECK(ratios[ratios.size() * 99 / 100] < 2.0);
+    }
+}
+
+TEST_CASE("the device bounds lanes past a set's end as zero and reads each block of its set", "[culling][opencl]") {
+    // 21 lights: one full block and one of 5; above a flat tile, each bound is known in double.
+    Rng rng(7);
+    std::vector<PreparedTile> tiles = {prepare_tile(tile_of_patch(rng, glm::dvec3(0, 0, -5), 0.1, 0.0))};
+    std::vector<PhongclLight> lights;
+    for (int k = 0; k < 21; ++k) lights.push_back(random_light(rng, glm::dvec3(0, 0, -5), 1.0 + k, false));
+    const LightArray array{&lights, 0, 21, 0};
+    BoundingPass pass;
+    pass.tiles = &tiles;
+    pass.sets = {{}, {}};
+    for (cl_uint i = 0; i < 21; ++i) pass.sets[1].push_back(i);
+    pass.blocks = {cl_uint4{{0, 1, 1, 0}}, cl_uint4{{0, 1, 0, 0}}};  // the second block first
+    ClLightBounder bounder(test_runtime());
+    const float* out = bounder.bound(pass, array, CullingModel{});
+    for (std::size_t j = 0; j < 16; ++j) {
+        INFO("lane " << j);
+        const glm::dvec3 first = light_bound(lights[j], LightLoop::point, tiles[0], CullingModel{});
+        CHECK(double(out[(1 * 3 + 0) * 16 + j]) == Approx(first.x).epsilon(1e-3));
+        if (j < 5) {
+            const glm::dvec3 second = light_bound(lights[16 + j], LightLoop::point, tiles[0], CullingModel{});
+            CHECK(double(out[(0 * 3 + 2) * 16 + j]) == Approx(second.z).epsilon(1e-3));
+        } else {
+            for (int c = 0; c < 3; ++c) CHECK(out[(0 * 3 + std::size_t(c)) * 16 + j] == 0.0f);
+        }
+    }
+}
