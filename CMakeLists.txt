@@ -43,6 +43,7 @@ set(PHONGCL_KERNEL_FILES
     ${CMAKE_SOURCE_DIR}/kernels/shade_phong.cl
     ${CMAKE_SOURCE_DIR}/kernels/shade_per_pixel.cl
     ${CMAKE_SOURCE_DIR}/kernels/pack_half_gbuffer.cl
+    ${CMAKE_SOURCE_DIR}/kernels/bound_tile_lights.cl
 )
 set(PHONGCL_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
 # A command argument would split the list at its semicolons; $<SEMICOLON> keeps it whole.
@@ -88,7 +89,9 @@ add_library(phongcl_core STATIC
     host/shading/reference_shader.cpp
     host/shading/kernel_variants.cpp
     host/shading/kernel_plan.cpp
+    host/shading/light_bounds.cpp
     host/shading/light_culling.cpp
+    host/shading/cl_light_bounder.cpp
     host/shading/power_approximation.cpp
     host/shading/cl_shader.cpp
     host/shading/half_gbuffer_packer.cpp
@@ -169,6 +172,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_kernel_specialization.cpp
         tests/test_kernel_rewrites.cpp
         tests/test_light_culling.cpp
+        tests/test_cl_light_bounder.cpp
         tests/test_approximate_kernels.cpp
         tests/test_lecture_scenes.cpp
         tests/test_gallery_scenes.cpp
