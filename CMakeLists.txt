@@ -70,6 +70,7 @@ add_library(phongcl_core STATIC
     # geometry
     host/geometry/transforms.cpp
     host/geometry/vertex_normals.cpp
+    host/geometry/normal_cap_sums.cpp
     host/geometry/primitives.cpp
     host/geometry/sphere_tessellation.cpp
     host/geometry/scene_meshes.cpp
@@ -136,6 +137,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_obj_robustness.cpp
         tests/test_transforms.cpp
         tests/test_vertex_normals.cpp
+        tests/test_normal_cap_sums.cpp
         tests/test_primitives.cpp
         tests/test_scene_meshes.cpp
         tests/test_clipping.cpp

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 using namespace phongcl;
 
@@ -162,4 +163,79 @@ TEST_CASE("A 300,000-triangle fan with a crease angle gets its normals in n log 
     CHECK(fan.positions.size() == std::size_t(triangles) + 2);  // one plane: no vertex splits
     for (const glm::vec3& n : fan.normals) REQUIRE(n == glm::vec3(0, 0, 1));
     CHECK(seconds < 20.0);  // well under a second on two cores
+}
+
+TEST_CASE("A 300,000-triangle cone apex with a crease angle gets every face's creased normal", "[normals][robust]") {
+    // The apex of a 45° cone over the unit circle: every face around it has its own normal, and
+    // a 30° crease takes about a quarter of them into each corner's sum. Summing them one by
+    // one for each corner took 300,000 × 300,000 steps (minutes); the cap tree takes a second.
+    const int triangles = 300000;
+    const double two_pi = 6.283185307179586;
+    Mesh cone;
+    cone.positions.emplace_back(0.0f, 0.0f, 1.0f);
+    for (int i = 0; i < triangles; ++i) {
+        const double azimuth = two_pi * i / triangles;
+        cone.positions.emplace_back(float(std::cos(azimuth)), float(std::sin(azimuth)), 0.0f);
+    }
+    for (int i = 0; i < triangles; ++i)
+        cone.triangles.emplace_back(0u, std::uint32_t(1 + i), std::uint32_t(1 + (i + 1) % triangles));
+    compute_vertex_normals(cone, 30.0f);
+    require_unit_and_finite(cone);
+    // The two faces at a rim vertex lie within the crease of each other, so both corners there
+    // share one sum and the rim is not split (the apex is, into as many copies as its corners
+    // have distinct normals).
+    for (int i = 0; i < triangles; ++i) {
+        REQUIRE(cone.triangles[std::size_t(i)].y == std::uint32_t(1 + i));
+        REQUIRE(cone.triangles[std::size_t(i)].z == std::uint32_t(1 + (i + 1) % triangles));
+    }
+    // Face normals are n(φ) = (cos φ, sin φ, 1)/√2; n(φ)·n(φ') ≥ cos 30° where cos Δφ ≥
+    // (cos 30° − ½)/½, so |Δφ| ≤ Φ = acos(√3 − 1). The faces there have equal apex angles, so the
+    // corner's normal is their mean, ∝ (sin Φ/Φ · cos φ, sin Φ/Φ · sin φ, 1), toward the axis.
+    const double window = std::acos(std::sqrt(3.0) - 1.0);
+    const double shrink = std::sin(window) / window;
+    // The faces' own normals from the float positions, which carry their rounding (rim points
+    // 2π/n apart differ only in their last bits), and the angle at a corner, as the definition.
+    const glm::dvec3 apex(0.0, 0.0, 1.0);
+    const auto position = [&](std::size_t v) { return glm::dvec3(cone.positions[v]); };
+    const auto face_normal = [&](std::size_t f) {
+        const glm::dvec3 p1 = position(1 + f), p2 = position(1 + (f + 1) % std::size_t(triangles));
+        const glm::dvec3 cross = glm::cross(p1 - apex, p2 - apex);
+        return cross / glm::length(cross);
+    };
+    const auto angle = [](glm::dvec3 a, glm::dvec3 b) { return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)); };
+    const auto apex_angle = [&](std::size_t f) {
+        return angle(position(1 + f) - apex, position(1 + (f + 1) % std::size_t(triangles)) - apex);
+    };
+    std::vector<glm::dvec3> face_normals(std::size_t(triangles), glm::dvec3(0.0));
+    std::vector<double> apex_angles(std::size_t(triangles), 0.0);
+    for (std::size_t f = 0; f < face_normals.size(); ++f) {
+        face_normals[f] = face_normal(f);
+        apex_angles[f] = apex_angle(f);
+    }
+    for (int i = 0; i < triangles; i += 1999) {
+        const double azimuth = two_pi * (i + 0.5) / triangles;
+        const glm::dvec3 expected =
+            glm::normalize(glm::dvec3(shrink * std::cos(azimuth), shrink * std::sin(azimuth), 1.0));
+        const glm::uvec3 t = cone.triangles[std::size_t(i)];
+        INFO("face " << i);
+        REQUIRE(cone.positions[t.x] == glm::vec3(0.0f, 0.0f, 1.0f));
+        // The definition, summed here face by face: the faces within 30° of this one's normal.
+        glm::dvec3 creased(0.0);
+        for (std::size_t g = 0; g < face_normals.size(); ++g)
+            if (glm::dot(face_normals[std::size_t(i)], face_normals[g]) >= std::cos(30.0 * two_pi / 360.0))
+                creased += apex_angles[g] * face_normals[g];
+        REQUIRE(glm::length(glm::dvec3(cone.normals[t.x]) - glm::normalize(creased)) < 1e-6);
+        // The analytic mean: within the tilt that the float positions' rounding gives a face's
+        // own normal, far from the face normal itself (2.7° away).
+        REQUIRE(glm::length(glm::dvec3(cone.normals[t.x]) - expected) < 5e-3);
+        REQUIRE(glm::length(face_normals[std::size_t(i)] - expected) > 0.04);
+        // A rim corner is the angle-weighted mean of its two faces: vertex 1 + i is corner y of
+        // face i and corner z of the face before.
+        const std::size_t before = std::size_t((i + triangles - 1) % triangles);
+        const glm::dvec3 rim = position(1 + std::size_t(i));
+        const glm::dvec3 next = position(1 + (std::size_t(i) + 1) % std::size_t(triangles)), last = position(1 + before);
+        const glm::dvec3 rim_expected = glm::normalize(angle(next - rim, apex - rim) * face_normal(std::size_t(i)) +
+                                                       angle(apex - rim, last - rim) * face_normal(before));
+        REQUIRE(glm::length(glm::dvec3(cone.normals[t.y]) - rim_expected) < 1e-6);
+    }
 }

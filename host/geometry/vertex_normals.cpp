@@ -1,8 +1,11 @@
 // Stage 2, geometry: vertex normals for meshes that come without them.
 #include "geometry/vertex_normals.h"
 
+#include "geometry/normal_cap_sums.h"
+
 #include <glm/gtc/constants.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -66,10 +69,43 @@ void smooth_normals(Mesh& mesh, const FaceNormals& faces) {
     for (std::size_t v = 0; v < sums.size(); ++v) mesh.normals[v] = unit_or_fallback(sums[v]);
 }
 
+// The terms of a vertex's creased sums (each corner's angle times its face's unit normal) as
+// FixedVectors in units of 2^exponent, chosen from the largest term so that the sum of all of
+// them fits an int64: the largest keeps 62 - bit_width(count) bits, more than a double sum of
+// many terms keeps of its smaller ones, and adding becomes exact, so a creased sum is the same
+// whichever order or grouping adds its terms.
+int bit_width(std::size_t n) {
+    int bits = 0;
+    for (; n != 0; n >>= 1) ++bits;
+    return bits;
+}
+
+struct FixedTerms {
+    int exponent = 0;
+    std::vector<NormalCapSums::Point> points;
+
+    void quantize(const std::vector<glm::dvec3>& normals, const std::vector<glm::dvec3>& terms) {
+        double largest = 0.0;
+        for (const glm::dvec3& t : terms) largest = std::max({largest, std::abs(t.x), std::abs(t.y), std::abs(t.z)});
+        int largest_exponent = 0;
+        std::frexp(largest, &largest_exponent);  // largest < 2^largest_exponent
+        exponent = largest_exponent - (62 - bit_width(terms.size()));
+        points.resize(terms.size());
+        for (std::size_t i = 0; i < terms.size(); ++i) {
+            points[i].normal = normals[i];
+            for (int k = 0; k < 3; ++k)
+                points[i].weight[std::size_t(k)] = std::llround(std::ldexp(terms[i][k], -exponent));
+        }
+    }
+    glm::dvec3 to_double(const FixedVector& sum) const {
+        return {std::ldexp(double(sum[0]), exponent), std::ldexp(double(sum[1]), exponent),
+                std::ldexp(double(sum[2]), exponent)};
+    }
+};
+
 void creased_normals(Mesh& mesh, const FaceNormals& faces, double cos_crease) {
     const std::size_t vertex_count = mesh.positions.size();
-    // The corners around each vertex, as (face, k) pairs in face order, so every sum below adds
-    // its terms in the same order and corners with the same neighbour set agree bit for bit.
+    // The corners around each vertex, as (face, k) pairs in face order.
     std::vector<std::size_t> first(vertex_count + 1, 0);
     for (const glm::uvec3& t : mesh.triangles)
         for (int k = 0; k < 3; ++k) ++first[t[k] + 1];
@@ -83,18 +119,33 @@ void creased_normals(Mesh& mesh, const FaceNormals& faces, double cos_crease) {
     std::vector<std::size_t> corner_vertex;  // the vertex each distinct normal of this vertex became
     // Ordered maps, so a vertex shared by many faces costs n log n, not n², in these lookups:
     // the distinct normals found so far (to their index), and each distinct face normal's
-    // creased sum, which every corner of a face with that same normal shares bit for bit
-    // (the sum runs over the same corners in the same order).
+    // creased sum, which every corner of a face with that same normal shares.
     std::map<std::array<float, 3>, std::size_t> distinct;
     std::map<std::array<double, 3>, glm::vec3> creased_of_face_normal;
+    std::vector<glm::dvec3> corner_normals, corner_terms;
+    FixedTerms fixed;
+    // A creased sum runs over the corners whose face normal lies within the crease angle of
+    // the corner's own: a cap on the sphere of normals. The tree answers each cap from whole
+    // groups of normals, so a vertex with n faces of distinct normals (a fine fan or cone
+    // apex) costs about n log n instead of n² (normals spread over the sphere, which a
+    // vertex of a real surface does not have, cost up to n^1.5).
+    NormalCapSums cap_sums;
     for (std::size_t v = 0; v < vertex_count; ++v) {
         const std::size_t begin = first[v], end = first[v + 1];
         glm::dvec3 smooth_sum(0.0);
+        corner_normals.clear();
+        corner_terms.clear();
         for (std::size_t c = begin; c < end; ++c) {
             const std::size_t g = corners[c] / 3;
-            if (!faces.degenerate[g]) smooth_sum += faces.angles[g][corners[c] % 3] * faces.unit[g];
+            if (faces.degenerate[g]) continue;
+            const glm::dvec3 term = faces.angles[g][corners[c] % 3] * faces.unit[g];
+            smooth_sum += term;
+            corner_normals.push_back(faces.unit[g]);
+            corner_terms.push_back(term);
         }
         const glm::vec3 smooth = unit_or_fallback(smooth_sum);
+        fixed.quantize(corner_normals, corner_terms);
+        cap_sums.build(std::move(fixed.points));
 
         distinct.clear();
         creased_of_face_normal.clear();
@@ -105,15 +156,7 @@ void creased_normals(Mesh& mesh, const FaceNormals& faces, double cos_crease) {
             if (!faces.degenerate[f]) {
                 const glm::dvec3& unit = faces.unit[f];
                 auto [known, inserted] = creased_of_face_normal.try_emplace({unit.x, unit.y, unit.z});
-                if (inserted) {
-                    glm::dvec3 sum(0.0);
-                    for (std::size_t d = begin; d < end; ++d) {
-                        const std::size_t g = corners[d] / 3;
-                        if (!faces.degenerate[g] && glm::dot(unit, faces.unit[g]) >= cos_crease)
-                            sum += faces.angles[g][corners[d] % 3] * faces.unit[g];
-                    }
-                    known->second = unit_or_fallback(sum);
-                }
+                if (inserted) known->second = unit_or_fallback(fixed.to_double(cap_sums.sum_within(unit, cos_crease)));
                 n = known->second;
             }
             const auto [found, is_new] = distinct.try_emplace({n.x, n.y, n.z}, distinct.size());
