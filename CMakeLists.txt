@@ -172,6 +172,17 @@ if(PHONGCL_BUILD_TESTS)
         PHONGCL_HOST_DIR="${CMAKE_SOURCE_DIR}/host"
         PHONGCL_CLI="$<TARGET_FILE:phongcl>")
     add_dependencies(phongcl_tests phongcl)
+    # The soak: a short run among the tests (tests/test_soak.cpp), the long one as its own
+    # program, phongcl_soak (scripts/soak.sh), on the same code.
+    add_library(phongcl_soak_support STATIC tests/soak.cpp)
+    target_link_libraries(phongcl_soak_support PUBLIC phongcl_core PRIVATE phongcl_warnings)
+    target_compile_definitions(phongcl_soak_support PRIVATE PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes")
+    add_executable(phongcl_soak tests/soak_main.cpp)
+    target_link_libraries(phongcl_soak PRIVATE phongcl_soak_support phongcl_warnings)
+    target_compile_definitions(phongcl_soak PRIVATE PHONGCL_CLI="$<TARGET_FILE:phongcl>")
+    add_dependencies(phongcl_soak phongcl)
+    target_sources(phongcl_tests PRIVATE tests/test_soak.cpp)
+    target_link_libraries(phongcl_tests PRIVATE phongcl_soak_support)
     # CTest's entries are made at the end of this file, once every test source is listed.
 endif()
 
