@@ -7,6 +7,7 @@
 #include "support/test_runtime.h"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -52,6 +53,10 @@ std::vector<fs::path> soak_scenes() {
 }
 
 std::size_t resident_bytes() {
+    // glibc keeps freed memory in its arenas, one per thread that allocates (the worker pool's,
+    // PoCL's), and how much it holds at a given moment varies from render to render by several
+    // MiB; handing the free pages back first measures the memory in use, not the free lists.
+    ::malloc_trim(0);
     std::ifstream statm("/proc/self/statm");
     std::size_t pages = 0, resident = 0;
     statm >> pages >> resident;
@@ -72,7 +77,11 @@ SoakFigures soak_in_process(std::size_t renders, const std::vector<fs::path>& sc
         scenes.back().image.width = kWidth;
         scenes.back().image.height = kHeight;
     }
-    const std::size_t cycle = scenes.size() * std::size(kMethods);
+    // The warm-up is two cycles: the first builds the kernel programs, and the resident size
+    // settles during the second (the worker threads' and PoCL's allocations reaching their
+    // working size; 1,200 renders measured: +6% from the first cycle's end, +0.2% from the
+    // second's).
+    const std::size_t warm_up = 2 * scenes.size() * std::size(kMethods);
     SoakFigures figures;
     std::set<fs::path> written;
     for (std::size_t i = 0; i < renders && figures.failure.empty(); ++i) {
@@ -88,7 +97,7 @@ SoakFigures soak_in_process(std::size_t renders, const std::vector<fs::path>& sc
             figures.failure = "render " + std::to_string(i) + ": " + error.what();
         }
         ++figures.renders;
-        if (figures.renders == cycle) {
+        if (figures.renders == warm_up) {
             figures.rss_after_warm_up = resident_bytes();
             figures.fds_after_warm_up = open_descriptors();
         }

@@ -29,12 +29,13 @@ struct SoakFigures {
     double rss_growth() const { return double(rss_at_end) / double(rss_after_warm_up) - 1.0; }
 };
 
-std::size_t resident_bytes();    // /proc/self/statm
+std::size_t resident_bytes();    // /proc/self/statm, after malloc_trim
 std::size_t open_descriptors();  // /proc/self/fd
 
 // `renders` renders through render_scene and write_image (PNG and EXR by turns), cycling
-// through the scenes, each with the methods phong, gouraud and flat; the first cycle (every
-// scene with every method) is the warm-up: it builds every kernel program the runtime keeps.
+// through the scenes, each with the methods phong, gouraud and flat; the first two cycles
+// (every scene with every method, twice) are the warm-up: the first builds every kernel
+// program the runtime keeps. `renders` must be more than two cycles.
 SoakFigures soak_in_process(std::size_t renders, const std::vector<std::filesystem::path>& scenes,
                             const std::filesystem::path& output_folder);
 

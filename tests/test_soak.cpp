@@ -42,7 +42,7 @@ void require_flat(const test::SoakFigures& figures) {
 
 TEST_CASE("Soak: 60 renders in one process keep its memory and descriptors flat after the warm-up", "[soak]") {
     testing::TempFolder folder;
-    // 4 scenes × 3 methods warm up; four more cycles follow.
+    // 4 scenes × 3 methods, twice, warm up; three more cycles follow.
     const test::SoakFigures figures = test::soak_in_process(60, short_soak_scenes(), folder.path);
     REQUIRE(figures.renders == 60);
     require_flat(figures);
