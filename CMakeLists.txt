@@ -10,6 +10,16 @@ endif()
 
 option(PHONGCL_BUILD_TESTS "Build the Catch2 tests" ON)
 option(PHONGCL_BUILD_BENCH "Build the benchmark program" ON)
+# AddressSanitizer and UBSan over every target, in a build folder of its own (build-asan; see
+# docs/robustness.md, "Sanitizers"). -fno-sanitize-recover=undefined makes an undefined-behaviour
+# report abort, so it fails its test instead of scrolling past; ASan stops at its first report
+# anyway. Frame pointers and -g give the reports whole stacks with lines.
+option(PHONGCL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(PHONGCL_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                        -fno-omit-frame-pointer -g)
+    add_link_options(-fsanitize=address,undefined)
+endif()
 
 ######## Dependencies: all Debian 12 packages (scripts/install-deps.sh installs them)
 find_package(OpenCL REQUIRED)                 # ocl-icd-opencl-dev, opencl-headers
@@ -305,7 +315,18 @@ if(PHONGCL_BUILD_TESTS)
             set_tests_properties("tests/${_stem}.cpp" PROPERTIES COST ${_phongcl_test_cost_${_stem}})
         endif()
     endforeach()
-    catch_discover_tests(phongcl_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow COST 200)
+    # Under PHONGCL_SANITIZE, LeakSanitizer's reports from inside the OpenCL platform's kernel
+    # compiler (PoCL, LLVM, Clang: no frame of ours) are suppressed by this file, which names only
+    # those libraries; every entry, and every phongcl a test starts, inherits the variable.
+    set(_phongcl_test_environment "")
+    if(PHONGCL_SANITIZE)
+        set(_phongcl_test_environment ENVIRONMENT
+            "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan.supp:print_suppressions=0")
+        get_property(_phongcl_quick_tests DIRECTORY PROPERTY TESTS)
+        set_tests_properties(${_phongcl_quick_tests} PROPERTIES ${_phongcl_test_environment})
+    endif()
+    catch_discover_tests(phongcl_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow COST 200
+                         ${_phongcl_test_environment})
 endif()
 
 ######## Fuzz targets (libFuzzer, clang only): scripts/run-fuzzers.sh builds and runs them
