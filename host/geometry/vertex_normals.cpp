@@ -69,17 +69,17 @@ void smooth_normals(Mesh& mesh, const FaceNormals& faces) {
     for (std::size_t v = 0; v < sums.size(); ++v) mesh.normals[v] = unit_or_fallback(sums[v]);
 }
 
-// The terms of a vertex's creased sums (each corner's angle times its face's unit normal) as
-// FixedVectors in units of 2^exponent, chosen from the largest term so that the sum of all of
-// them fits an int64: the largest keeps 62 - bit_width(count) bits, more than a double sum of
-// many terms keeps of its smaller ones, and adding becomes exact, so a creased sum is the same
-// whichever order or grouping adds its terms.
 int bit_width(std::size_t n) {
     int bits = 0;
     for (; n != 0; n >>= 1) ++bits;
     return bits;
 }
 
+// The terms of a vertex's creased sums (each corner's angle times its face's unit normal) as
+// FixedVectors in units of 2^exponent, chosen from the largest term so that the sum of all of
+// them fits an int64: the largest keeps 62 - bit_width(count) bits, more than a double sum of
+// many terms keeps of its smaller ones, and adding becomes exact, so a creased sum is the same
+// whichever order or grouping adds its terms.
 struct FixedTerms {
     int exponent = 0;
     std::vector<NormalCapSums::Point> points;
