@@ -319,10 +319,14 @@ if(PHONGCL_BUILD_TESTS)
     # Under PHONGCL_SANITIZE, LeakSanitizer's reports from inside the OpenCL platform's kernel
     # compiler (PoCL, LLVM, Clang: no frame of ours) are suppressed by this file, which names only
     # those libraries; every entry, and every phongcl a test starts, inherits the variable.
+    # intercept_tls_get_addr=0: GCC 12's LeakSanitizer records a bogus range for a dynamically
+    # loaded library's thread-local block (0x3c49-0x800004d4b, seen with PoCL's cache in a
+    # fresh folder) and crashes scanning it at exit ("Tracer caught signal 11"), after every
+    # test passed; without the interception it scans the same threads' static TLS and stacks.
     set(_phongcl_test_environment "")
     if(PHONGCL_SANITIZE)
         set(_phongcl_test_environment ENVIRONMENT
-            "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan.supp:print_suppressions=0")
+            "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan.supp:print_suppressions=0:intercept_tls_get_addr=0")
         get_property(_phongcl_quick_tests DIRECTORY PROPERTY TESTS)
         set_tests_properties(${_phongcl_quick_tests} PROPERTIES ${_phongcl_test_environment})
     endif()
