@@ -10,6 +10,16 @@ endif()
 
 option(PHONGCL_BUILD_TESTS "Build the Catch2 tests" ON)
 option(PHONGCL_BUILD_BENCH "Build the benchmark program" ON)
+# AddressSanitizer and UBSan over every target, in a build folder of its own (build-asan; see
+# docs/robustness.md, "Sanitizers"). -fno-sanitize-recover=undefined makes an undefined-behaviour
+# report abort, so it fails its test instead of scrolling past; ASan stops at its first report
+# anyway. Frame pointers and -g give the reports whole stacks with lines.
+option(PHONGCL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(PHONGCL_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                        -fno-omit-frame-pointer -g)
+    add_link_options(-fsanitize=address,undefined)
+endif()
 
 ######## Dependencies: all Debian 12 packages (scripts/install-deps.sh installs them)
 find_package(OpenCL REQUIRED)                 # ocl-icd-opencl-dev, opencl-headers
@@ -73,6 +83,7 @@ add_library(phongcl_core STATIC
     # geometry
     host/geometry/transforms.cpp
     host/geometry/vertex_normals.cpp
+    host/geometry/normal_cap_sums.cpp
     host/geometry/primitives.cpp
     host/geometry/sphere_tessellation.cpp
     host/geometry/scene_meshes.cpp
@@ -147,6 +158,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_obj_robustness.cpp
         tests/test_transforms.cpp
         tests/test_vertex_normals.cpp
+        tests/test_normal_cap_sums.cpp
         tests/test_primitives.cpp
         tests/test_scene_meshes.cpp
         tests/test_clipping.cpp
@@ -186,6 +198,17 @@ if(PHONGCL_BUILD_TESTS)
         PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
         PHONGCL_CLI="$<TARGET_FILE:phongcl>")
     add_dependencies(phongcl_tests phongcl)
+    # The soak: a short run among the tests (tests/test_soak.cpp), the long one as its own
+    # program, phongcl_soak (scripts/soak.sh), on the same code.
+    add_library(phongcl_soak_support STATIC tests/soak.cpp)
+    target_link_libraries(phongcl_soak_support PUBLIC phongcl_core PRIVATE phongcl_warnings)
+    target_compile_definitions(phongcl_soak_support PRIVATE PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes")
+    add_executable(phongcl_soak tests/soak_main.cpp)
+    target_link_libraries(phongcl_soak PRIVATE phongcl_soak_support phongcl_warnings)
+    target_compile_definitions(phongcl_soak PRIVATE PHONGCL_CLI="$<TARGET_FILE:phongcl>")
+    add_dependencies(phongcl_soak phongcl)
+    target_sources(phongcl_tests PRIVATE tests/test_soak.cpp)
+    target_link_libraries(phongcl_tests PRIVATE phongcl_soak_support)
     # CTest's entries are made at the end of this file, once every test source is listed.
 endif()
 
@@ -292,6 +315,7 @@ set(_phongcl_test_cost_test_lecture_scenes 20)
 set(_phongcl_test_cost_test_gallery_scenes 19)
 set(_phongcl_test_cost_test_cli_robustness 14)
 set(_phongcl_test_cost_test_cli 12)
+set(_phongcl_test_cost_test_soak 10)
 if(PHONGCL_BUILD_TESTS)
     get_target_property(_phongcl_test_sources phongcl_tests SOURCES)
     foreach(_source IN LISTS _phongcl_test_sources)
@@ -315,7 +339,22 @@ if(PHONGCL_BUILD_TESTS)
             set_tests_properties("tests/${_stem}.cpp" PROPERTIES COST ${_phongcl_test_cost_${_stem}})
         endif()
     endforeach()
-    catch_discover_tests(phongcl_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow COST 200)
+    # Under PHONGCL_SANITIZE, LeakSanitizer's reports from inside the OpenCL platform's kernel
+    # compiler (PoCL, LLVM, Clang: no frame of ours) are suppressed by this file, which names only
+    # those libraries; every entry, and every phongcl a test starts, inherits the variable.
+    # intercept_tls_get_addr=0: GCC 12's LeakSanitizer records a bogus range for a dynamically
+    # loaded library's thread-local block (0x3c49-0x800004d4b, seen with PoCL's cache in a
+    # fresh folder) and crashes scanning it at exit ("Tracer caught signal 11"), after every
+    # test passed; without the interception it scans the same threads' static TLS and stacks.
+    set(_phongcl_test_environment "")
+    if(PHONGCL_SANITIZE)
+        set(_phongcl_test_environment ENVIRONMENT
+            "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan.supp:print_suppressions=0:intercept_tls_get_addr=0")
+        get_property(_phongcl_quick_tests DIRECTORY PROPERTY TESTS)
+        set_tests_properties(${_phongcl_quick_tests} PROPERTIES ${_phongcl_test_environment})
+    endif()
+    catch_discover_tests(phongcl_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow COST 200
+                         ${_phongcl_test_environment})
 endif()
 
 ######## Fuzz targets (libFuzzer, clang only): scripts/run-fuzzers.sh builds and runs them
