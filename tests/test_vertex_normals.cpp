@@ -5,7 +5,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cmath>
 
 #include <cmath>
@@ -156,13 +155,12 @@ TEST_CASE("A 300,000-triangle fan with a crease angle gets its normals in n log 
         fan.positions.emplace_back(float(std::cos(angle)), float(std::sin(angle)), 0.0f);
     }
     for (int i = 1; i <= triangles; ++i) fan.triangles.emplace_back(0u, std::uint32_t(i), std::uint32_t(i + 1));
-    const auto start = std::chrono::steady_clock::now();
+    // No clock here (speed is the benchmarks' to show): the quadratic sums would take this far
+    // past CTest's time limit for the entry, which fails it.
     compute_vertex_normals(fan, 30.0f);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     REQUIRE(fan.normals.size() == fan.positions.size());
     CHECK(fan.positions.size() == std::size_t(triangles) + 2);  // one plane: no vertex splits
     for (const glm::vec3& n : fan.normals) REQUIRE(n == glm::vec3(0, 0, 1));
-    CHECK(seconds < 20.0);  // well under a second on two cores
 }
 
 TEST_CASE("A 300,000-triangle cone apex with a crease angle gets every face's creased normal", "[normals][robust]") {
