@@ -257,6 +257,17 @@ bool has_classic_part(const BenchOptions& o) {
     return false;
 }
 
+// Draws a results file's charts into `out_dir` with bench/plot.py (its extra `options`
+// appended); false, having said so, when the script failed.
+bool plot_results(const fs::path& csv_path, const fs::path& out_dir, const std::string& options = "") {
+    const std::string command = "'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv_path.string() + "' --out '" +
+                                out_dir.string() + "'" + options + " > /dev/null";
+    const int status = std::system(command.c_str());
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
+    std::cerr << "phongcl_bench: bench/plot.py failed on " << csv_path << "\n";
+    return false;
+}
+
 // The many-light part: OUT/many_lights.csv, its own columns (bench/many_lights.h), and its
 // charts. 0, or kExitFailed when a row's error exceeded its limit or the charts failed.
 int run_many_lights_part(const BenchOptions& o, ClRuntime& runtime, const Ceilings& ceilings,
@@ -319,15 +330,7 @@ int run_many_lights_part(const BenchOptions& o, ClRuntime& runtime, const Ceilin
                   << " many-light rows measured an error over E + 2^-12 (within_limit = 0)\n";
         status = kExitFailed;
     }
-    if (o.plot) {
-        const std::string command = "'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv_path.string() + "' --out '" +
-                                    o.out_dir.string() + "' > /dev/null";
-        const int plotted = std::system(command.c_str());
-        if (!WIFEXITED(plotted) || WEXITSTATUS(plotted) != 0) {
-            std::cerr << "phongcl_bench: bench/plot.py failed on " << csv_path << "\n";
-            return kExitFailed;
-        }
-    }
+    if (o.plot && !plot_results(csv_path, o.out_dir)) return kExitFailed;
     return status;
 }
 
@@ -399,15 +402,7 @@ int run_stability_part(const BenchOptions& o, ClRuntime& runtime, const Ceilings
     std::fprintf(stderr, "phongcl_bench: %zu stability rows in %s after %s\n", rows, csv_path.c_str(),
                  format_duration(elapsed).c_str());
     int status = broken > 0 ? kExitFailed : 0;
-    if (o.plot) {
-        const std::string command = "'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv_path.string() + "' --out '" +
-                                    o.out_dir.string() + "' > /dev/null";
-        const int plotted = std::system(command.c_str());
-        if (!WIFEXITED(plotted) || WEXITSTATUS(plotted) != 0) {
-            std::cerr << "phongcl_bench: bench/plot.py failed on " << csv_path << "\n";
-            return kExitFailed;
-        }
-    }
+    if (o.plot && !plot_results(csv_path, o.out_dir)) return kExitFailed;
     return status;
 }
 
@@ -461,15 +456,7 @@ int run_frames_part(const BenchOptions& o, ClRuntime& runtime, const Ceilings& c
     for (const auto& [key, value] : entries) csv.write_entry(key, value);
     const double elapsed = finish_results_file(csv, file, start, partial_path, csv_path);
     std::fprintf(stderr, "phongcl_bench: frame rows in %s after %s\n", csv_path.c_str(), format_duration(elapsed).c_str());
-    if (o.plot) {
-        const std::string command = "'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv_path.string() + "' --out '" +
-                                    o.out_dir.string() + "' > /dev/null";
-        const int plotted = std::system(command.c_str());
-        if (!WIFEXITED(plotted) || WEXITSTATUS(plotted) != 0) {
-            std::cerr << "phongcl_bench: bench/plot.py failed on " << csv_path << "\n";
-            return kExitFailed;
-        }
-    }
+    if (o.plot && !plot_results(csv_path, o.out_dir)) return kExitFailed;
     return 0;
 }
 
@@ -554,13 +541,7 @@ int run_classic_parts(const BenchOptions& o, ClRuntime& runtime, const Ceilings&
     if (o.plot && !child_mode) {
         // Speed against accuracy at three light counts: the per-pixel setup dominating, balanced,
         // and the light loop dominating; every count would be a chart per L.
-        const std::string command = "'" + std::string(PHONGCL_PLOT_SCRIPT) + "' '" + csv_path.string() + "' --out '" +
-                                    o.out_dir.string() + "' --error-lights 1,64,1024 > /dev/null";
-        const int status = std::system(command.c_str());
-        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-            std::cerr << "phongcl_bench: bench/plot.py failed on " << csv_path << "\n";
-            return kExitFailed;
-        }
+        if (!plot_results(csv_path, o.out_dir, " --error-lights 1,64,1024")) return kExitFailed;
         std::cerr << "phongcl_bench: charts in " << o.out_dir.string() << "\n";
     }
     return 0;
