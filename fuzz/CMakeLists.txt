@@ -14,6 +14,8 @@ set(_phongcl_fuzz_common -g -O1 -fno-omit-frame-pointer -fno-sanitize-recover=al
 add_library(phongcl_fuzz_readers STATIC
     ${CMAKE_SOURCE_DIR}/host/scene/json_fields.cpp
     ${CMAKE_SOURCE_DIR}/host/scene/scene_loader.cpp
+    ${CMAKE_SOURCE_DIR}/host/scene/animation.cpp
+    ${CMAKE_SOURCE_DIR}/host/scene/animation_reader.cpp
     ${CMAKE_SOURCE_DIR}/host/scene/camera_matrices.cpp
     ${CMAKE_SOURCE_DIR}/host/scene/obj_loader.cpp
     ${CMAKE_SOURCE_DIR}/host/input_file.cpp
