@@ -57,6 +57,8 @@ import math
 import os
 import sys
 
+from results_file import ResultsError, read_header_and_lines, slug  # bench/, beside this file
+
 import matplotlib
 
 matplotlib.use("Agg")  # files only, no display needed
@@ -72,26 +74,10 @@ ERROR_METRICS = {"max_abs_error": "max absolute error", "rmse": "RMSE",
 EXACT_FLOOR = 1e-9
 
 
-class ResultsError(Exception):
-    """The results file cannot be used: the message names the file and the reason."""
-
-
 def read_table(path, required, text_columns, integer_columns, row_word):
     """Reads a results file: '# key = value' header lines, then a CSV column row and its rows.
     Returns (header dict, row dicts with numbers parsed, None where empty)."""
-    header = {}
-    lines = []
-    try:
-        with open(path, newline="") as f:
-            for line in f:
-                if line.startswith("#"):
-                    key, sep, value = line[1:].partition("=")
-                    if sep:
-                        header[key.strip()] = value.strip()
-                elif line.strip():
-                    lines.append(line)
-    except OSError as e:
-        raise ResultsError(f"{path}: cannot read: {e.strerror}")
+    header, lines = read_header_and_lines(path)
     if not lines:
         raise ResultsError(f"{path}: no column row and no measurements")
     reader = csv.DictReader(lines)
@@ -794,17 +780,6 @@ def read_stability(path):
     if not rows:
         raise ResultsError(f"{path}: a column row but no rows")
     return header, rows
-
-
-def slug(text):
-    """A family's name in a file name, as bench/stability.h's stability_key makes it."""
-    out = ""
-    for c in text:
-        if c.isascii() and c.isalnum():
-            out += c.lower()
-        elif out and not out.endswith("_"):
-            out += "_"
-    return out.rstrip("_")
 
 
 def plot_stability_family(family, rows, out_dir, written):

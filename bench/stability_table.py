@@ -23,6 +23,8 @@ import csv
 import os
 import sys
 
+from results_file import ResultsError, read_header_and_lines, slug
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 SHORT_NAMES = {
@@ -47,36 +49,13 @@ SUMMARY_METHODS = ["opencl-exact", "opencl-fast-math", "opencl-power-table", "op
 SEVERITY = {"n/a": -1, "ok": 0, "ill-conditioned": 1, "fails": 2, "fails: out of range": 3, "fails: NaN or Inf": 4}
 
 
-class TableError(Exception):
-    pass
-
-
-def slug(text):
-    """A family's key in the header, as bench/stability.h's stability_key makes it."""
-    out = ""
-    for c in text:
-        if c.isascii() and c.isalnum():
-            out += c.lower()
-        elif out and not out.endswith("_"):
-            out += "_"
-    return out.rstrip("_")
+# The table's errors are the results file's (a bad file) and its own (a document to fill).
+TableError = ResultsError
 
 
 def read_rows(path):
     """Returns (header dict, rows)."""
-    header = {}
-    try:
-        with open(path, newline="") as f:
-            lines = []
-            for line in f:
-                if line.startswith("#"):
-                    key, sep, value = line[1:].partition("=")
-                    if sep:
-                        header[key.strip()] = value.strip()
-                elif line.strip():
-                    lines.append(line)
-    except OSError as e:
-        raise TableError(f"{path}: cannot read: {e.strerror}")
+    header, lines = read_header_and_lines(path)
     reader = csv.DictReader(lines)
     needed = {"group", "family", "case", "method", "applies", "max_error_lsb", "condition_lsb", "verdict"}
     missing = needed - set(reader.fieldnames or [])
