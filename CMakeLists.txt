@@ -102,6 +102,7 @@ add_library(phongcl_core STATIC
     host/shading/kernel_plan.cpp
     host/shading/light_bounds.cpp
     host/shading/light_culling.cpp
+    host/shading/culling_outlook.cpp
     host/shading/cl_light_bounder.cpp
     host/shading/power_approximation.cpp
     host/shading/cl_shader.cpp
@@ -185,6 +186,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_kernel_rewrites.cpp
         tests/test_light_culling.cpp
         tests/test_cl_light_bounder.cpp
+        tests/test_culling_outlook.cpp
         tests/test_approximate_kernels.cpp
         tests/test_lecture_scenes.cpp
         tests/test_gallery_scenes.cpp

@@ -454,3 +454,80 @@ TEST_CASE("automatic culling stays dense where it cannot pay, and culls where it
     exact.shade(g, points, kEverything, image);
     CHECK_FALSE(exact.last_culling().tried);
 }
+
+TEST_CASE("automatic culling's look ahead sends a frame to the dense kernel only where its tiles keep most lights",
+          "[culling][opencl]") {
+    Rng rng(23);
+    ShadedImage image, dense_image;
+    ClShader dense_shader(test_runtime(), dense());
+    {
+        // Weak lights reach every pixel: the look ahead gives up before any bound, and the
+        // image is the dense kernel's, bit for bit; binning every tile agrees it could not pay.
+        const GBuffer g = floor_gbuffer(64, 32, rng);
+        ShadingInputs everywhere = pools_inputs(64, rng);
+        for (Light& l : everywhere.lights) {
+            l.quadratic_attenuation = 0.001f;
+            l.spot_cutoff = 180.0f;
+        }
+        ClShader automatic(test_runtime(), culled(kHalfStep, LightCulling::automatic));
+        automatic.shade(g, everywhere, kEverything, image);
+        const CullingReport& report = automatic.last_culling();
+        CHECK(report.tried);
+        CHECK(report.looked_ahead_only);
+        CHECK_FALSE(report.culled);
+        CHECK(report.sampled_pixels >= 16);
+        CHECK(report.least_kept_fraction > 0.5);
+        dense_shader.shade(g, everywhere, kEverything, dense_image);
+        CHECK(bit_identical(image, dense_image));
+        ClShader always(test_runtime(), culled(kHalfStep));
+        always.shade(g, everywhere, kEverything, image);
+        CHECK(always.last_culling().mean_kept_fraction > 0.5);
+    }
+    {
+        // Pools of light over a wide floor: the look ahead lets the binning run, and it culls.
+        ClShader automatic(test_runtime(), culled(kHalfStep, LightCulling::automatic));
+        automatic.shade(floor_gbuffer(256, 128, rng, 4.0f), pools_inputs(256, rng, false, 4.0f), kEverything, image);
+        CHECK_FALSE(automatic.last_culling().looked_ahead_only);
+        CHECK(automatic.last_culling().least_kept_fraction < 0.5);
+        CHECK(automatic.last_culling().culled);
+    }
+    {
+        // With no budget, narrow spot cones: most lights add exactly 0 at a pixel, the look
+        // ahead lets it cull, and the culled image is the dense one bit for bit.
+        const GBuffer g = floor_gbuffer(256, 128, rng, 4.0f);
+        ShadingInputs spots = pools_inputs(120, rng, false, 4.0f);
+        for (Light& l : spots.lights) {
+            l.spot_direction = -kFloorNormal;
+            l.spot_cutoff = 15.0f;
+        }
+        ClShader automatic(test_runtime(), culled(0.0, LightCulling::automatic));
+        automatic.shade(g, spots, kEverything, image);
+        CHECK_FALSE(automatic.last_culling().looked_ahead_only);
+        CHECK(automatic.last_culling().culled);
+        dense_shader.shade(g, spots, kEverything, dense_image);
+        CHECK(bit_identical(image, dense_image));
+    }
+}
+
+TEST_CASE("the look ahead's least kept share is below what binning keeps on a one-tile frame", "[culling][opencl]") {
+    // One 16×16 tile holds every sampled pixel, and each says how many lights the tile keeps
+    // at least: the binning's count must not be below any of them, so not below their mean.
+    Rng rng(29);
+    const GBuffer g = floor_gbuffer(16, 16, rng, 0.3f);
+    const ShadingInputs inputs = pools_inputs(200, rng, false, 0.3f);
+    ShadedImage image;
+    int between = 0;
+    for (double budget : {0.0, kHalfStep, 4.0 / 255.0, 0.05, 0.2}) {
+        INFO("E = " << budget);
+        ClShader automatic(test_runtime(), culled(budget, LightCulling::automatic));
+        automatic.shade(g, inputs, kEverything, image);
+        const double least = automatic.last_culling().least_kept_fraction;
+        REQUIRE(automatic.last_culling().sampled_pixels > 0);
+        ClShader always(test_runtime(), culled(budget));
+        always.shade(g, inputs, kEverything, image);
+        REQUIRE(always.last_culling().lit_tiles == 1);
+        CHECK(always.last_culling().mean_kept >= least * 200.0);
+        between += least > 0.05 && least < 0.95;
+    }
+    CHECK(between >= 2);  // the comparison is not all or nothing
+}

@@ -3,6 +3,7 @@
 
 #include "errors.h"
 #include "kernels/phongcl_shared.h"
+#include "shading/culling_outlook.h"
 #include "support/worker_pool.h"
 
 #include <algorithm>
@@ -111,7 +112,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
 
     const std::size_t max_constant = runtime_.device().getInfo<CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE>();
     const KernelPlan plan = plan_shading_kernel(inputs, request, options_, max_constant);
-    const bool try_culling = should_cull(plan, options_);
+    bool try_culling = should_cull(plan, options_);
     const std::string list_options = plan.build_options + " -DPHONGCL_LIGHT_LISTS";
     last_build_options_ = try_culling ? list_options : plan.build_options;
     runtime_.program(plan.file, last_build_options_);
@@ -156,8 +157,32 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     std::vector<cl_uint4> ranges = {cl_uint4{{0, 0, 0, 0}}};
     std::vector<cl_uint> listed = {0};
     bool culled = false;
+    CullingModel model;
+    model.local_viewer = inputs.light_model.local_viewer;
+    model.blinn = inputs.light_model.specular_model == SpecularModel::blinn;
+    model.point_ambient_in_loop = plan.point_ambient_in_loop;
+    const LightArray array{&plan.lights, plan.directional_count, plan.point_count, plan.spot_count};
+    const auto binning_start = std::chrono::steady_clock::now();
+    if (try_culling && options_.culling == LightCulling::automatic) {
+        // Before any bound: a few pixels tell whether every tile must keep most lights anyway.
+        const CullingOutlook outlook = look_ahead(gbuffer, array, plan.materials, model, options_.error_budget);
+        last_culling_.tried = true;
+        last_culling_.sampled_pixels = outlook.sampled_pixels;
+        last_culling_.least_kept_fraction = outlook.least_kept_fraction;
+        if (outlook.least_kept_fraction > kDenseAboveKeptFraction) {
+            try_culling = false;
+            last_culling_.looked_ahead_only = true;
+            last_culling_.mean_kept = double(plan.lights.size());
+            last_culling_.mean_kept_fraction = 1.0;
+            last_culling_.binning_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - binning_start).count();
+        }
+    }
     if (try_culling) {
-        const auto start = std::chrono::steady_clock::now();
+        model.power = power_approximation_of(options_.variant);
+        if (model.power != PowerApproximation::exact)
+            for (const PhongclMaterial& m : plan.materials)
+                model.power_error = std::max(model.power_error, power_error_of(model.power, m.specular.s[3]));
         const TileGrid grid = make_tile_grid(gbuffer.width, gbuffer.height, options_.tile_size);
         // The bounds kernel lives in the shading program, so it reads the planes as the
         // shading does (half ones included) under the same options.
@@ -179,15 +204,6 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
                                                    bounded.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-9;
         const std::vector<TileBounds> tiles = merge_item_bounds(item_records_.data(), items, grid);
 
-        CullingModel model;
-        model.local_viewer = inputs.light_model.local_viewer;
-        model.blinn = inputs.light_model.specular_model == SpecularModel::blinn;
-        model.point_ambient_in_loop = plan.point_ambient_in_loop;
-        model.power = power_approximation_of(options_.variant);
-        if (model.power != PowerApproximation::exact)
-            for (const PhongclMaterial& m : plan.materials)
-                model.power_error = std::max(model.power_error, power_error_of(model.power, m.specular.s[3]));
-        LightArray array{&plan.lights, plan.directional_count, plan.point_count, plan.spot_count};
         if (!culling_pool_) culling_pool_ = std::make_unique<WorkerPool>(int(std::thread::hardware_concurrency()) - 1);
         const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;
         if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_);
@@ -212,7 +228,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         last_culling_.largest_dropped_bound = lists.largest_dropped_bound;
         last_culling_.lit_tiles = lists.lit_tiles;
         last_culling_.binning_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - binning_start).count();
     }
     last_build_options_ = culled ? list_options : plan.build_options;
     cl::Kernel kernel(runtime_.program(plan.file, last_build_options_), plan.kernel_name.c_str());

@@ -18,7 +18,7 @@ class WorkerPool;
 
 // What the last shade() did about light culling.
 struct CullingReport {
-    bool tried = false;        // bounds were computed (the options and the scene asked for it)
+    bool tried = false;        // the options and the scene asked for culling (bounds, or the look ahead)
     bool culled = false;       // the kernel read per-tile lists; else it ran dense
     double binning_seconds = 0.0;  // bounding, merging and culling, wall time
     // Of which: bound_work_items's device time (the tiles' bounds), and bound_tile_lights's
@@ -28,6 +28,12 @@ struct CullingReport {
     double mean_kept_fraction = 0.0;
     double largest_dropped_bound = 0.0;  // at most the error budget
     std::size_t lit_tiles = 0;
+    // The look ahead of automatic culling (culling_outlook.h), before any bound: the lit pixels
+    // it sampled, the least share of the lights their tiles keep, and whether that alone sent
+    // the frame to the dense kernel (no bounds were computed then).
+    std::size_t sampled_pixels = 0;
+    double least_kept_fraction = 0.0;
+    bool looked_ahead_only = false;
 };
 
 // Shades on the OpenCL device with the kernel variant its options name, compiled for what

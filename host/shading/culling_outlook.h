@@ -1,0 +1,48 @@
+// Stage 4, shading: whether light culling can pay on a frame, judged from a few pixels before
+// any bound is computed.
+//
+// Binning starts with a pass over the whole G-buffer (bound_work_items) and a pass of bounds
+// over the coarse tiles; where every light matters everywhere, all of it is spent only to
+// shade densely after all. A lit pixel p tells, from the lights alone, how much its tile can
+// drop: each light's bound over the tile is at least what the light adds at p, and the
+// dropped bounds sum to at most the budget E in every channel, so the tile drops at most the
+// k lights whose contributions at p, smallest first, still sum to E. A sample of pixels spread
+// over the frame thus gives, for each of their tiles, the least share of the lights it must
+// keep; where that share is large, culling cannot pay and no bound is needed.
+#pragma once
+
+#include "gbuffer/gbuffer.h"
+#include "shading/light_bounds.h"
+#include "shading/light_culling.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace phongcl {
+
+struct CullingOutlook {
+    std::size_t sampled_pixels = 0;  // lit pixels of the sample
+    // The mean, over the sampled pixels, of the least share of the lights their tiles keep at
+    // the budget: the culled frame keeps at least this share there.
+    double least_kept_fraction = 0.0;
+};
+
+// At most about `evaluations` (pixel, light) contributions, on a grid of pixels spread over
+// the frame (at least 16 and at most 256 of them). `materials` is the kernel's table (indexed
+// by the G-buffer's material plane).
+CullingOutlook look_ahead(const GBuffer& gbuffer, const LightArray& lights, const std::vector<PhongclMaterial>& materials,
+                          const CullingModel& model, double error_budget, std::size_t evaluations = 1u << 15);
+
+// Channel c of what `light` adds at least to the unclamped sum at one lit pixel (position p,
+// normal n of any nonzero length, material m): its diffuse and, where the kernel sums it per
+// pixel, its ambient (the highlight is ≥ 0 and left out, so this stays below the light's true
+// term).
+glm::dvec3 least_light_term(const PhongclLight& light, LightLoop kind, const glm::dvec3& p, const glm::dvec3& n,
+                            const PhongclMaterial& m, const CullingModel& model);
+
+// How many of `terms` (each ≥ 0) can be dropped with their sum at most `budget`, or more:
+// the count of the smallest ones that fit, rounded up by bucketing in powers of two (linear
+// time, no sort).
+std::size_t most_droppable(const std::vector<double>& terms, double budget);
+
+}  // namespace phongcl
