@@ -202,9 +202,9 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         queue.finish();
         last_culling_.tile_bounds_seconds = double(bounded.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
                                                    bounded.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-9;
-        const std::vector<TileBounds> tiles = merge_item_bounds(item_records_.data(), items, grid);
 
         if (!culling_pool_) culling_pool_ = std::make_unique<WorkerPool>(int(std::thread::hardware_concurrency()) - 1);
+        const std::vector<TileBounds> tiles = merge_item_bounds(item_records_.data(), items, grid, culling_pool_.get());
         const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;
         if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_);
         if (bounder_) bounder_->reset_total();

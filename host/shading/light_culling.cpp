@@ -67,51 +67,67 @@ void keep_max(phongcl_float4& a, const phongcl_float4& b) {
 
 }  // namespace
 
-std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::size_t count, const TileGrid& grid) {
+std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::size_t count, const TileGrid& grid,
+                                         WorkerPool* pool) {
     // Merged in float as the kernel wrote them (exact: min and max round nothing), then
-    // widened to double once per tile.
-    std::vector<PhongclItemBounds> merged(grid.tile_count());
-    std::vector<char> lit(grid.tile_count(), 0);
-    for (std::size_t item = 0; item < count && item < grid.items; ++item) {
-        const PhongclItemBounds& b = items[item];
-        if (b.position_min.s[3] == 0.0f) continue;  // nothing lit
-        const std::size_t tile = grid.tile_of_item(item);
-        PhongclItemBounds& m = merged[tile];
-        if (!lit[tile]) {
-            m = b;
-            lit[tile] = 1;
-            continue;
-        }
-        keep_min(m.position_min, b.position_min);
-        keep_max(m.position_max, b.position_max);
-        keep_min(m.normal_min, b.normal_min);
-        keep_max(m.normal_max, b.normal_max);
-        keep_max(m.ambient_max, b.ambient_max);
-        keep_max(m.diffuse_max, b.diffuse_max);
-        m.specular_max.s[3] = std::min(m.specular_max.s[3], b.specular_max.s[3]);  // the least shininess
-        for (int i = 0; i < 3; ++i) m.specular_max.s[i] = std::max(m.specular_max.s[i], b.specular_max.s[i]);
-        keep_min(m.mirror_min, b.mirror_min);
-        keep_max(m.mirror_max, b.mirror_max);
-    }
+    // widened to double once per tile. A work-item belongs to the tile of its first pixel, so
+    // the items of one row of tiles are consecutive and the rows merge apart, in parallel.
+    count = std::min(count, grid.items);
+    const std::size_t row_pixels = std::size_t(grid.width) * grid.tile_size;
     std::vector<TileBounds> tiles(grid.tile_count());
-    for (std::size_t tile = 0; tile < grid.tile_count(); ++tile) {
-        if (!lit[tile]) continue;
-        const PhongclItemBounds& b = merged[tile];
-        TileBounds& t = tiles[tile];
-        t.lit = true;
-        t.position_min = to_d(b.position_min);
-        t.position_max = to_d(b.position_max);
-        t.normal_min = to_d(b.normal_min);
-        t.normal_max = to_d(b.normal_max);
-        t.ambient_max = to_d(b.ambient_max);
-        t.diffuse_max = to_d(b.diffuse_max);
-        t.specular_max = to_d(b.specular_max);
-        t.shininess_min = b.specular_max.s[3];
-        t.plane_offset_min = b.normal_min.s[3];
-        t.mirror_min = to_d(b.mirror_min);
-        t.mirror_max = to_d(b.mirror_max);
-        t.mirror_offset_min = b.mirror_min.s[3];
-    }
+    auto merge_row = [&](std::size_t tile_row, int) {
+        const std::size_t first = (tile_row * row_pixels + PHONGCL_PIXELS_PER_ITEM - 1) / PHONGCL_PIXELS_PER_ITEM;
+        const std::size_t last = std::min(count, ((tile_row + 1) * row_pixels + PHONGCL_PIXELS_PER_ITEM - 1) /
+                                                     PHONGCL_PIXELS_PER_ITEM);
+        thread_local std::vector<PhongclItemBounds> merged;
+        thread_local std::vector<char> lit;
+        merged.resize(grid.tiles_x);
+        lit.assign(grid.tiles_x, 0);
+        const std::size_t row_start = tile_row * grid.tiles_x;
+        for (std::size_t item = first; item < last; ++item) {
+            const PhongclItemBounds& b = items[item];
+            if (b.position_min.s[3] == 0.0f) continue;  // nothing lit
+            const std::size_t column = grid.tile_of_item(item) - row_start;
+            PhongclItemBounds& m = merged[column];
+            if (!lit[column]) {
+                m = b;
+                lit[column] = 1;
+                continue;
+            }
+            keep_min(m.position_min, b.position_min);
+            keep_max(m.position_max, b.position_max);
+            keep_min(m.normal_min, b.normal_min);
+            keep_max(m.normal_max, b.normal_max);
+            keep_max(m.ambient_max, b.ambient_max);
+            keep_max(m.diffuse_max, b.diffuse_max);
+            m.specular_max.s[3] = std::min(m.specular_max.s[3], b.specular_max.s[3]);  // the least shininess
+            for (int i = 0; i < 3; ++i) m.specular_max.s[i] = std::max(m.specular_max.s[i], b.specular_max.s[i]);
+            keep_min(m.mirror_min, b.mirror_min);
+            keep_max(m.mirror_max, b.mirror_max);
+        }
+        for (std::size_t column = 0; column < grid.tiles_x; ++column) {
+            if (!lit[column]) continue;
+            const PhongclItemBounds& b = merged[column];
+            TileBounds& t = tiles[row_start + column];
+            t.lit = true;
+            t.position_min = to_d(b.position_min);
+            t.position_max = to_d(b.position_max);
+            t.normal_min = to_d(b.normal_min);
+            t.normal_max = to_d(b.normal_max);
+            t.ambient_max = to_d(b.ambient_max);
+            t.diffuse_max = to_d(b.diffuse_max);
+            t.specular_max = to_d(b.specular_max);
+            t.shininess_min = b.specular_max.s[3];
+            t.plane_offset_min = b.normal_min.s[3];
+            t.mirror_min = to_d(b.mirror_min);
+            t.mirror_max = to_d(b.mirror_max);
+            t.mirror_offset_min = b.mirror_min.s[3];
+        }
+    };
+    if (pool)
+        pool->run(grid.tiles_y, merge_row);
+    else
+        for (std::size_t r = 0; r < grid.tiles_y; ++r) merge_row(r, 0);
     return tiles;
 }
 
@@ -138,22 +154,38 @@ int binary_exponent(double x) {
 
 // A tile's candidates: a few lights bounded here (directional ones, in index order, all
 // before the rest) and a set whose bounds a pass evaluated, from its block `first_block`.
-// for_each calls f(index, bound, key) for each nonzero bound in index order; key is the
-// largest channel, the order in which lights are dropped.
+// Position k counts `here` first, then the set; for_each calls f(k, bound, key) for each in
+// order (key, the largest channel, is the order in which lights are dropped; 0 for a light
+// that adds nothing).
 struct Candidates {
     const std::vector<Bounded>* here = nullptr;
     const float* pass = nullptr;
     std::size_t first_block = 0;
     const std::vector<cl_uint>* set = nullptr;
 
+    std::size_t size() const { return here->size() + set->size(); }
+    cl_uint index(std::size_t k) const { return k < here->size() ? (*here)[k].index : (*set)[k - here->size()]; }
+    glm::dvec3 bound(std::size_t k) const {
+        if (k < here->size()) return (*here)[k].bound;
+        k -= here->size();
+        const float* block = pass + (first_block + k / kBlock) * 3 * kBlock + k % kBlock;
+        return glm::dvec3(block[0], block[kBlock], block[2 * kBlock]);
+    }
+
     template <class F>
     void for_each(F&& f) const {
-        for (const Bounded& b : *here) f(b.index, b.bound, std::max(b.bound.x, std::max(b.bound.y, b.bound.z)));
-        for (std::size_t k = 0; k < set->size(); ++k) {
-            const float* block = pass + (first_block + k / kBlock) * 3 * kBlock + k % kBlock;
-            const float r = block[0], g = block[kBlock], b = block[2 * kBlock];
-            const float key = std::max(r, std::max(g, b));
-            if (key > 0.0f) f((*set)[k], glm::dvec3(r, g, b), double(key));
+        for (std::size_t k = 0; k < here->size(); ++k) {
+            const glm::dvec3& b = (*here)[k].bound;
+            f(k, b, std::max(b.x, std::max(b.y, b.z)));
+        }
+        const std::size_t offset = here->size(), n = set->size();
+        for (std::size_t start = 0; start < n; start += kBlock) {
+            const float* block = pass + (first_block + start / kBlock) * 3 * kBlock;
+            const std::size_t lanes = std::min(kBlock, n - start);
+            for (std::size_t j = 0; j < lanes; ++j) {
+                const float r = block[j], g = block[kBlock + j], b = block[2 * kBlock + j];
+                f(offset + start + j, glm::dvec3(r, g, b), double(std::max(r, std::max(g, b))));
+            }
         }
     }
 };
@@ -162,23 +194,35 @@ struct Candidates {
 // added to `spent`, stays within `budget` in every channel (the dropped sum is added to
 // `spent`), in index order. The same lights as sorting by bound and dropping a prefix, in
 // linear time: bounds are bucketed by powers of two below the budget, whole buckets go from
-// the smallest up, and only the bucket where the budget runs out is sorted.
+// the smallest up, and only the bucket where the budget runs out is sorted. The bounds are
+// read once; each candidate's bucket is kept as a byte for the passes after.
 void select_within_budget(const Candidates& candidates, glm::dvec3& spent, double budget, std::vector<cl_uint>& kept) {
     kept.clear();
+    constexpr std::int8_t kNothing = -2, kAlwaysKept = -1;  // a zero bound; one over the budget
+    // Scratch kept per thread: this runs once per tile, thousands of times a frame.
+    thread_local std::vector<std::int8_t> codes;
+    codes.resize(candidates.size());
     if (budget <= 0.0) {
-        candidates.for_each([&](cl_uint i, const glm::dvec3&, double) { kept.push_back(i); });
+        candidates.for_each([&](std::size_t k, const glm::dvec3&, double key) {
+            if (key > 0.0) kept.push_back(candidates.index(k));
+        });
         return;
     }
     constexpr int kBuckets = 64;
     const int top = binary_exponent(budget);
-    auto bucket_of = [&](double key) { return std::min(kBuckets - 1, top - binary_exponent(key)); };
     std::array<glm::dvec3, kBuckets> sums{};
     std::array<std::size_t, kBuckets> counts{};
-    candidates.for_each([&](cl_uint, const glm::dvec3& bound, double key) {
-        if (key > budget) return;  // never dropped
-        const int b = bucket_of(key);
-        sums[std::size_t(b)] += bound;
-        ++counts[std::size_t(b)];
+    candidates.for_each([&](std::size_t k, const glm::dvec3& bound, double key) {
+        if (!(key > 0.0)) {
+            codes[k] = kNothing;
+        } else if (key > budget) {
+            codes[k] = kAlwaysKept;  // never dropped
+        } else {
+            const int b = std::min(kBuckets - 1, top - binary_exponent(key));
+            codes[k] = std::int8_t(b);
+            sums[std::size_t(b)] += bound;
+            ++counts[std::size_t(b)];
+        }
     });
     auto fits = [&](const glm::dvec3& next) { return next.x <= budget && next.y <= budget && next.z <= budget; };
     int whole = kBuckets;  // buckets [whole, kBuckets) are dropped entirely
@@ -187,7 +231,6 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, doubl
         spent += sums[std::size_t(whole)];
     }
     // The bucket where the budget runs out, in index order, and which of its lights go.
-    // Scratch kept per thread: this runs once per tile, thousands of times a frame.
     struct Boundary {
         double key;
         glm::dvec3 bound;
@@ -198,9 +241,11 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, doubl
     boundary.clear();
     const int edge = whole - 1;
     if (edge >= 0 && counts[std::size_t(edge)] > 0) {
-        candidates.for_each([&](cl_uint, const glm::dvec3& bound, double key) {
-            if (key <= budget && bucket_of(key) == edge) boundary.push_back({key, bound, boundary.size()});
-        });
+        for (std::size_t k = 0; k < codes.size(); ++k)
+            if (codes[k] == edge) {
+                const glm::dvec3 bound = candidates.bound(k);
+                boundary.push_back({std::max(bound.x, std::max(bound.y, bound.z)), bound, boundary.size()});
+            }
         std::sort(boundary.begin(), boundary.end(), [](const Boundary& x, const Boundary& y) { return x.key < y.key; });
         dropped.assign(boundary.size(), 0);
         for (const Boundary& b : boundary) {
@@ -210,14 +255,12 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, doubl
         }
     }
     std::size_t next_boundary = 0;
-    candidates.for_each([&](cl_uint i, const glm::dvec3&, double key) {
-        if (key > budget) {
-            kept.push_back(i);
-            return;
-        }
-        const int b = bucket_of(key);
-        if (b < edge || (b == edge && !dropped[next_boundary++])) kept.push_back(i);
-    });
+    for (std::size_t k = 0; k < codes.size(); ++k) {
+        const int code = codes[k];
+        if (code == kNothing) continue;
+        if (code == kAlwaysKept || code < edge || (code == edge && !dropped[next_boundary++]))
+            kept.push_back(candidates.index(k));
+    }
 }
 
 }  // namespace

@@ -49,8 +49,10 @@ struct TileGrid {
 
 TileGrid make_tile_grid(int width, int height, unsigned tile_size = PHONGCL_TILE_SIZE);
 
-// The tiles' bounds from bound_work_items's records, one per work-item.
-std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::size_t count, const TileGrid& grid);
+// The tiles' bounds from bound_work_items's records, one per work-item; `pool` merges rows of
+// tiles in parallel (may be null).
+std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::size_t count, const TileGrid& grid,
+                                          WorkerPool* pool = nullptr);
 
 // The lights of the kernel's array, first `directional` directional ones, then `point`
 // point lights, then the spot lights.
