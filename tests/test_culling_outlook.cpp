@@ -162,3 +162,26 @@ TEST_CASE("least_light_term stays below the light's bound over a tile around the
     }
     CHECK(nonzero > 1000);  // the comparison is not between zeros
 }
+
+TEST_CASE("look_ahead on a row of pixels that all see the same lights", "[culling]") {
+    // 64 directional lights along every pixel's normal, each adding kd · Id = 2^-6: halved for
+    // the margin, 4 fit a budget of 2^-5, so every tile keeps at least 60 of 64. A frame one
+    // row high (the vertices Gouraud shading lights) still samples at most 256 pixels.
+    GBuffer g(10000, 1);
+    for (std::size_t i = 0; i < g.pixel_count(); ++i) g.set(i, glm::vec3(float(i) * 0.01f, 0.0f, -5.0f), glm::vec3(0, 0, 3), 0);
+    std::vector<PhongclLight> suns(64);
+    for (PhongclLight& l : suns) {
+        l.position = f4(0, 0, 1, 0);
+        l.diffuse = f4(0x1p-6, 0x1p-6, 0x1p-6);
+    }
+    const LightArray lights{&suns, 64, 0, 0};
+    const std::vector<PhongclMaterial> materials = {material(0.0, 1.0)};
+    const CullingOutlook outlook = look_ahead(g, lights, materials, CullingModel{}, 0x1p-5);
+    CHECK(outlook.sampled_pixels == 256);
+    CHECK(outlook.least_kept_fraction == Approx(60.0 / 64.0).epsilon(1e-12));
+    // No budget: nothing adds exactly 0, so every light stays.
+    CHECK(look_ahead(g, lights, materials, CullingModel{}, 0.0).least_kept_fraction == 1.0);
+    // Background everywhere: nothing sampled, nothing decided.
+    const GBuffer empty(64, 64);
+    CHECK(look_ahead(empty, lights, materials, CullingModel{}, 0x1p-5).sampled_pixels == 0);
+}

@@ -99,7 +99,7 @@ CullingOutlook look_ahead(const GBuffer& g, const LightArray& lights, const std:
     // A grid of about `wanted` points as square as the frame.
     const double aspect = double(g.width) / double(g.height);
     const std::size_t across = std::clamp<std::size_t>(std::size_t(std::lround(std::sqrt(double(wanted) * aspect))), 1,
-                                                       std::size_t(g.width));
+                                                       std::min(std::size_t(g.width), wanted));
     const std::size_t down = std::clamp<std::size_t>((wanted + across - 1) / across, 1, std::size_t(g.height));
     std::array<std::vector<double>, 3> terms;
     for (auto& t : terms) t.resize(light_count);
