@@ -10,6 +10,10 @@
  * - The light loop has no data-dependent branches: f = 0 behind the surface, the spot cone
  *   and the shininess bits are selects, so all 16 lanes stay in step. It takes two lights
  *   per iteration so that their independent chains interleave (worth about 6%).
+ * - Per light, L stays the unnormalized X = P_light - P with 1/|X| beside it: the dot
+ *   products with L are dot products with X times 1/|X|, and with V = (0,0,1) the highlight's
+ *   L.M is 2 nz N.L - L.z, one fma on N.L. 1/|X| and the attenuation's 1/den come from
+ *   AVX-512's 14-bit estimates and a Newton step, not from the divider (see reciprocal_sqrt).
  * - Integer powers by repeated squaring (log2(q) + popcount(q) steps) instead of pow/powr,
  *   which cost about 500 cycles a call in PoCL. Exponents above 32 work on t = 1 - x to
  *   stay accurate (see t_square). Non-integer exponents fall back to pow or exp/log1p,
@@ -288,14 +292,65 @@ typedef struct {
     float16 vx, vy, vz;
     float16 mx, my, mz;
     float16 n_dot_v;
+    float16 two_n_dot_v;
 } Surface;
 
 INLINE float16 clamp01(float16 x) { return fmin(fmax(x, 0.0f), 1.0f); }
 
-/* The highlight's base for a unit L, as specular_power takes it: s = R.V = L.M (Phong) or
- * s = N.H (Blinn). */
-INLINE float16 highlight_base(const Surface* s, float16 n_dot_l, float16 lx, float16 ly, float16 lz) {
+/* ---- Reciprocals without the divider -------------------------------------------------
+ * A point light needs 1/|X| and 1/den. PoCL's rsqrt is a square root and a division, and
+ * on AVX-512 cores each of those occupies the vector ports for several cycles besides its
+ * own unit's long occupancy: the three per light cost more than the 40 other instructions
+ * together (bench/NOTES.md, "The dense kernel, per light"). The 14-bit estimates that
+ * AVX-512 has for both, refined by one Newton step on the FMA pipes, are correct to about
+ * 2^-22, far inside the exact kernel's 2^-16, and the lights' loop no longer waits on the
+ * divider. Without AVX-512 (another CPU, a GPU) the correctly rounded operations remain. */
+#if defined(__AVX512F__)
+typedef float Float16Bits __attribute__((vector_size(64)));  /* the builtins' vector type */
+
+/* 1/sqrt(x) for x in [FLT_MIN, FLT_MAX]: y = y0 (1 + e/2) with e = 1 - x y0^2. */
+INLINE float16 reciprocal_sqrt(float16 x) {
+    const Float16Bits bits = __builtin_bit_cast(Float16Bits, x);
+    const float16 y0 = __builtin_bit_cast(float16, __builtin_ia32_rsqrt14ps512_mask(bits, bits, (ushort)0xFFFF));
+    const float16 x_y0 = x * y0;
+    return fma(y0, 0.5f * fma(-x_y0, y0, 1.0f), y0);
+}
+
+/* 1/x for x in [2^-126, FLT_MAX] (0 where 1/x is below FLT_MIN): y = y0 (1 + e), e = 1 - x y0. */
+INLINE float16 reciprocal(float16 x) {
+    const Float16Bits bits = __builtin_bit_cast(Float16Bits, x);
+    const float16 y0 = __builtin_bit_cast(float16, __builtin_ia32_rcp14ps512_mask(bits, bits, (ushort)0xFFFF));
+    return fma(y0, fma(-x, y0, 1.0f), y0);
+}
+#else
+INLINE float16 reciprocal_sqrt(float16 x) { return rsqrt(x); }
+INLINE float16 reciprocal(float16 x) { return 1.0f / x; }
+#endif
+
+/* ---- One light's terms -----------------------------------------------------------------
+ * L is never normalized as a vector: each term keeps X, the vector toward the light, and
+ * 1/|X|, and a dot product with the unit L is the dot product with X times 1/|X|, one
+ * multiplication where normalizing X costs three. N.X has N.L's sign, so the tests on N.L
+ * read N.X; the diffuse weight w*max(N.L, 0) is max(N.X, 0) * (w/|X|). */
+typedef struct {
+    float16 x, y, z;       /* toward the light; a unit vector for a directional light */
+    float16 inv_length;    /* 1/|X| */
+    float16 n_dot_x;       /* N.X = |X| N.L */
+    float16 w;             /* att*spot */
+    float16 w_inv_length;  /* w/|X|, the diffuse weight per unit of N.X */
+} LightTerm;
+
+/* The unit L, only where a form needs its components (Blinn's H, the powers on t). */
+INLINE float16 unit_x(const LightTerm* t) { return t->x * t->inv_length; }
+INLINE float16 unit_y(const LightTerm* t) { return t->y * t->inv_length; }
+INLINE float16 unit_z(const LightTerm* t) { return t->z * t->inv_length; }
+
+/* The highlight's base as specular_power takes it: s = R.V = L.M (Phong) or s = N.H (Blinn),
+ * clamped below at 0 (lanes with N.L <= 0 are discarded after the power). */
+INLINE float16 highlight_base(const Surface* s, const LightTerm* term) {
 #ifdef PHONGCL_BLINN
+    const float16 lx = unit_x(term), ly = unit_y(term), lz = unit_z(term);
+    const float16 n_dot_l = term->n_dot_x * term->inv_length;
     /* H = (L + V)/|L + V|; the floor keeps L = -V finite. */
 #ifdef PHONGCL_LOCAL_VIEWER
     const float16 hx = lx + s->vx, hy = ly + s->vy, hz = lz + s->vz;
@@ -316,21 +371,37 @@ INLINE float16 highlight_base(const Surface* s, float16 n_dot_l, float16 lx, flo
     return clamp01(n_dot_h * rsqrt(h2));
 #endif
 #else
-    const float16 l_dot_m = fma(lx, s->mx, fma(ly, s->my, lz * s->mz));
 #ifdef PHONGCL_SPECULAR_T
+    const float16 lx = unit_x(term), ly = unit_y(term), lz = unit_z(term);
+    const float16 l_dot_m = fma(lx, s->mx, fma(ly, s->my, lz * s->mz));
     return one_minus_cos(lx, ly, lz, s->mx, s->my, s->mz, l_dot_m);
 #else
-    return clamp01(l_dot_m);
+#ifdef PHONGCL_LOCAL_VIEWER
+    const float16 x_dot_m = fma(term->x, s->mx, fma(term->y, s->my, term->z * s->mz));
+#else
+    /* With V = (0,0,1), X.M = X.(2 nz N - V) = 2 nz N.X - X.z: one fma on N.X. */
+    const float16 x_dot_m = fma(s->two_n_dot_v, term->n_dot_x, -term->z);
+#endif
+    const float16 l_dot_m = x_dot_m * term->inv_length;
+#if defined(PHONGCL_POWER_TABLE) || defined(PHONGCL_POWER_EXP2_LOG2) || defined(PHONGCL_POWER_SCHLICK)
+    return clamp01(l_dot_m);  /* the approximations are fitted on [0, 1] */
+#else
+    /* No upper clamp: L.M exceeds 1 by a few ulp at most, which x^q for q <= 32 (larger q
+     * take the powers on t) turns into at most 32 times as many, as the clamp would not undo
+     * the rounding below 1 either. */
+    return fmax(l_dot_m, 0.0f);
+#endif
 #endif
 #endif
 }
 
 /* spot = max(-L.S, 0)^exponent inside the cone (-L.S >= cos cutoff), 0 outside. */
-INLINE float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const PhongclLight* light) {
+INLINE float16 spot_factor(const LightTerm* term, LIGHT_SPACE const PhongclLight* light) {
     const float sx = -light->spot.x, sy = -light->spot.y, sz = -light->spot.z;
-    const float16 c = fma(lx, sx, fma(ly, sy, lz * sz));
     const float exponent = light->attenuation.w;
 #if defined(PHONGCL_SPOT_T)
+    const float16 lx = unit_x(term), ly = unit_y(term), lz = unit_z(term);
+    const float16 c = fma(lx, sx, fma(ly, sy, lz * sz));
     const float16 t = one_minus_cos(lx, ly, lz, sx, sy, sz, c);
 #if defined(PHONGCL_SPOT_EXPONENT)
     const float16 power = 1.0f - t_power_uniform(t, PHONGCL_SPOT_EXPONENT);
@@ -340,6 +411,7 @@ INLINE float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const
     const float16 power = t_power_real(t, (float16)exponent);  /* some spot exponent is not an integer */
 #endif
 #else
+    const float16 c = fma(term->x, sx, fma(term->y, sy, term->z * sz)) * term->inv_length;
     const float16 x = clamp01(c);
 #if defined(PHONGCL_SPOT_EXPONENT)
     const float16 power = power_uniform(x, PHONGCL_SPOT_EXPONENT);
@@ -352,51 +424,51 @@ INLINE float16 spot_factor(float16 lx, float16 ly, float16 lz, LIGHT_SPACE const
     return select((float16)0.0f, power, c >= light->spot.w);
 }
 
-/* ---- One light's terms ----------------------------------------------------------------- */
-
-/* What a light contributes at each lane before its colours: unit L, N.L, and w = att*spot. */
-typedef struct {
-    float16 lx, ly, lz;
-    float16 n_dot_l;
-    float16 w;
-} LightTerm;
-
 INLINE LightTerm directional_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
     LightTerm term;
-    term.lx = light->position.x;
-    term.ly = light->position.y;
-    term.lz = light->position.z;
-    term.n_dot_l = fma(s->nx, term.lx, fma(s->ny, term.ly, s->nz * term.lz));
+    term.x = light->position.x;
+    term.y = light->position.y;
+    term.z = light->position.z;
+    term.inv_length = 1.0f;  /* the host normalized it */
+    term.n_dot_x = fma(s->nx, term.x, fma(s->ny, term.y, s->nz * term.z));
     term.w = 1.0f;  /* the host folded any spot factor into the colours */
+    term.w_inv_length = 1.0f;
     return term;
 }
 
 INLINE LightTerm point_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
     LightTerm term;
-    const float16 x = light->position.x - s->px, y = light->position.y - s->py, z = light->position.z - s->pz;
-    /* The floor keeps a light exactly at the surface point finite: L = 0, no diffuse. */
-    const float16 d2 = fmax(fma(x, x, fma(y, y, z * z)), FLT_MIN);
-    const float16 inv_d = rsqrt(d2);
-    term.lx = x * inv_d;
-    term.ly = y * inv_d;
-    term.lz = z * inv_d;
-    term.n_dot_l = fma(s->nx, term.lx, fma(s->ny, term.ly, s->nz * term.lz));
+    term.x = light->position.x - s->px;
+    term.y = light->position.y - s->py;
+    term.z = light->position.z - s->pz;
+    term.n_dot_x = fma(s->nx, term.x, fma(s->ny, term.y, s->nz * term.z));
+    /* The floor keeps a light exactly at the surface point finite: X = 0, no diffuse. The
+     * host keeps light positions within PHONGCL_POSITION_MAX, so d2 < 2^124 stays finite. */
+    const float16 d2 = fmax(fma(term.x, term.x, fma(term.y, term.y, term.z * term.z)), FLT_MIN);
+    const float16 inv_d = reciprocal_sqrt(d2);
+    term.inv_length = inv_d;
 #ifdef PHONGCL_ATTENUATION
 #ifdef PHONGCL_LINEAR_ATTENUATION
     const float16 denominator = fma(light->attenuation.z, d2, fma(light->attenuation.y, d2 * inv_d, light->attenuation.x));
 #else
     const float16 denominator = fma(light->attenuation.z, d2, light->attenuation.x);
 #endif
-    term.w = fmin(1.0f / denominator, PHONGCL_ATTENUATION_MAX);
+    /* 1/max(den, 2^-64) is min(1/den, 2^64), the cap; the ceiling is reciprocal's domain
+     * (kq d^2 may overflow, and the light's weight there is 0 either way). */
+    term.w = reciprocal(fmin(fmax(denominator, 1.0f / PHONGCL_ATTENUATION_MAX), FLT_MAX));
+    term.w_inv_length = term.w * inv_d;
 #else
     term.w = 1.0f;
+    term.w_inv_length = inv_d;
 #endif
     return term;
 }
 
 INLINE LightTerm spot_term(const Surface* s, LIGHT_SPACE const PhongclLight* light) {
     LightTerm term = point_term(s, light);
-    term.w *= spot_factor(term.lx, term.ly, term.lz, light);
+    const float16 spot = spot_factor(&term, light);
+    term.w *= spot;
+    term.w_inv_length *= spot;
     return term;
 }
 
@@ -414,15 +486,14 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
         sum->a_g = fma(term->w, light->ambient.y, sum->a_g);
         sum->a_b = fma(term->w, light->ambient.z, sum->a_b);
     }
-    const float16 w_diffuse = term->w * fmax(term->n_dot_l, 0.0f);
+    const float16 w_diffuse = fmax(term->n_dot_x, 0.0f) * term->w_inv_length;
     sum->d_r = fma(w_diffuse, light->diffuse.x, sum->d_r);
     sum->d_g = fma(w_diffuse, light->diffuse.y, sum->d_g);
     sum->d_b = fma(w_diffuse, light->diffuse.z, sum->d_b);
 #ifdef PHONGCL_SPECULAR
     /* f = 0 where N.L <= 0: no highlight from a light behind the surface */
     const float16 highlight =
-        select((float16)0.0f, specular_power(highlight_base(s, term->n_dot_l, term->lx, term->ly, term->lz), q),
-               term->n_dot_l > 0.0f);
+        select((float16)0.0f, specular_power(highlight_base(s, term), q), term->n_dot_x > 0.0f);
     const float16 w_specular = term->w * highlight;
     sum->s_r = fma(w_specular, light->specular.x, sum->s_r);
     sum->s_g = fma(w_specular, light->specular.y, sum->s_g);
@@ -552,6 +623,7 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
         s.vz = select(-pz * inv_p, (float16)1.0f, at_eye);
     }
     s.n_dot_v = fma(s.nx, s.vx, fma(s.ny, s.vy, s.nz * s.vz));
+    s.two_n_dot_v = 2.0f * s.n_dot_v;
     /* M = 2(N.V)N - V */
     s.mx = fma(2.0f * s.n_dot_v, s.nx, -s.vx);
     s.my = fma(2.0f * s.n_dot_v, s.ny, -s.vy);
@@ -563,6 +635,7 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
     s.vy = 0.0f;
     s.vz = 1.0f;
     s.n_dot_v = s.nz;
+    s.two_n_dot_v = 2.0f * s.nz;
     s.mx = 2.0f * s.nz * s.nx;
     s.my = 2.0f * s.nz * s.ny;
     s.mz = fma(2.0f * s.nz, s.nz, -1.0f);
