@@ -35,6 +35,7 @@
  *   PHONGCL_SPECULAR                                   some light and material have specular
  *   PHONGCL_SHININESS=q | PHONGCL_SHININESS_BITS=b | neither (pow)
  *   PHONGCL_SPECULAR_T                                 some shininess exceeds 32
+ *   PHONGCL_GRAY_SPECULAR                              every light's specular colour is gray
  *   PHONGCL_BLINN, PHONGCL_LOCAL_VIEWER, PHONGCL_DEPTH_CUE
  *   PHONGCL_LIGHTS_IN_CONSTANT, PHONGCL_MATERIALS_IN_CONSTANT
  *   PHONGCL_WRITE_COLOR, PHONGCL_WRITE_UNCLAMPED, PHONGCL_WRITE_RGBA8
@@ -496,8 +497,10 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
         select((float16)0.0f, specular_power(highlight_base(s, term), q), term->n_dot_x > 0.0f);
     const float16 w_specular = term->w * highlight;
     sum->s_r = fma(w_specular, light->specular.x, sum->s_r);
+#ifndef PHONGCL_GRAY_SPECULAR  /* else every light's Is has r = g = b: s_g and s_b are s_r */
     sum->s_g = fma(w_specular, light->specular.y, sum->s_g);
     sum->s_b = fma(w_specular, light->specular.z, sum->s_b);
+#endif
 #endif
 }
 
@@ -709,6 +712,10 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
 #ifdef PHONGCL_SPOT
     SUM_LIGHTS(spot_term, lights + directional_count + point_count, spot_count, 1)
 #endif
+#endif
+
+#ifdef PHONGCL_GRAY_SPECULAR
+    sum.s_g = sum.s_b = sum.s_r;  /* the same sums of the same products, bit for bit */
 #endif
 
     /* Unusable lanes keep emission and global ambient only. */

@@ -147,6 +147,50 @@ TEST_CASE("The kernel is compiled for what the scene uses and no more", "[kernel
     }
 }
 
+TEST_CASE("White or gray highlights are summed in one channel, and the image is still the reference's", "[kernel]") {
+    ShadingInputs inputs;
+    inputs.materials = {shiny(32.0f)};
+    Light white = point(1.0f, 0.1f, 0.02f), coloured = point();
+    white.specular = glm::vec3(0.7f);
+    coloured.specular = glm::vec3(0.7f, 0.7f, 0.6f);
+    Light cone = directional();  // folded on the host: its specular is scaled, still gray
+    cone.spot_cutoff = 30.0f;
+    cone.spot_exponent = 3.0f;
+    cone.spot_direction = glm::normalize(glm::vec3(0.2f, 0.1f, -1.0f));
+    inputs.lights = {white, cone};
+    CHECK(defines(options_for(inputs), "PHONGCL_GRAY_SPECULAR"));
+    inputs.lights = {white, coloured};
+    CHECK_FALSE(defines(options_for(inputs), "PHONGCL_GRAY_SPECULAR"));
+    inputs.lights = {white};
+    ClShaderOptions unspecialized;
+    unspecialized.specialize = false;
+    CHECK_FALSE(defines(plan_shading_kernel(inputs, {}, unspecialized, 64 * 1024).build_options,
+                        "PHONGCL_GRAY_SPECULAR"));
+
+    // Random scenes with every light's highlight gray: the one-channel sum against the
+    // double reference, both models and viewers, every light kind.
+    ClShader kernel(test_runtime());
+    const std::uint64_t seed = random_seed();
+    for (const SpecularModel model : {SpecularModel::phong, SpecularModel::blinn})
+        for (const bool local_viewer : {false, true}) {
+            RandomSceneSpec spec;
+            spec.specular_model = model;
+            spec.local_viewer = local_viewer;
+            INFO("seed " << seed << (model == SpecularModel::blinn ? ", Blinn" : ", Phong")
+                         << (local_viewer ? ", local viewer" : ", infinite viewer"));
+            Rng rng(seed);
+            const GBuffer gbuffer = random_gbuffer(61, 37, rng, std::uint32_t(spec.shininess.size()));
+            ShadingInputs gray_inputs = random_inputs(spec, rng);
+            for (Light& light : gray_inputs.lights) light.specular = glm::vec3(light.specular.g);
+            const ImageDifference diff = against_reference(kernel, gbuffer, gray_inputs, kTolerance);
+            CHECK(defines(kernel.last_build_options(), "PHONGCL_GRAY_SPECULAR"));
+            CHECK(diff.non_finite == 0);
+            CHECK(diff.max_color <= kTolerance);
+            CHECK(diff.max_unclamped_relative <= kTolerance);
+            CHECK(diff.rgba8_off_by_more == 0);
+        }
+}
+
 TEST_CASE("Lights go to constant memory when few and to global memory when many", "[kernel]") {
     ShadingInputs inputs;
     inputs.materials = {shiny(1.0f)};

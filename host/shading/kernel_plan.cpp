@@ -95,7 +95,12 @@ struct LightPlan {
     std::vector<PhongclLight> directional, point, spot;
     std::vector<float> spot_exponents;
     bool any_attenuation = false, any_linear = false, any_light_specular = false;
+    // Every light's specular colour, as packed, has r = g = b (white highlights, GL's
+    // default): the kernel then sums one channel of highlights instead of three.
+    bool all_specular_gray = true;
 };
+
+bool gray(const phongcl_float4& c) { return c.s[0] == c.s[1] && c.s[1] == c.s[2]; }
 
 LightPlan plan_lights(const ShadingInputs& inputs, bool specialize) {
     LightPlan plan;
@@ -117,6 +122,8 @@ LightPlan plan_lights(const ShadingInputs& inputs, bool specialize) {
             plan.point.push_back(pack_light(light, glm::vec3(1.0f), false));
         }
     }
+    for (const std::vector<PhongclLight>* kind : {&plan.directional, &plan.point, &plan.spot})
+        for (const PhongclLight& light : *kind) plan.all_specular_gray &= gray(light.specular);
     return plan;
 }
 
@@ -190,6 +197,7 @@ std::string plan_build_options(const ShadingInputs& inputs, const ShadeRequest& 
             if (!specialize || largest(materials.shininess) > kDirectPowerMaxExponent)
                 define(o, "PHONGCL_SPECULAR_T");
         }
+        if (specular && specialize && lights.all_specular_gray) define(o, "PHONGCL_GRAY_SPECULAR");
     }
     if (plan.half_gbuffer) define(o, "PHONGCL_HALF_GBUFFER");
     if (!options.extra_build_options.empty()) o += " " + options.extra_build_options;
