@@ -299,13 +299,13 @@ typedef struct {
 INLINE float16 clamp01(float16 x) { return fmin(fmax(x, 0.0f), 1.0f); }
 
 /* ---- Reciprocals without the divider -------------------------------------------------
- * A point light needs 1/|X| and 1/den. PoCL's rsqrt is a square root and a division, and
- * on AVX-512 cores each of those occupies the vector ports for several cycles besides its
- * own unit's long occupancy: the three per light cost more than the 40 other instructions
- * together (bench/NOTES.md, "The dense kernel, per light"). The 14-bit estimates that
- * AVX-512 has for both, refined by one Newton step on the FMA pipes, are correct to about
- * 2^-22, far inside the exact kernel's 2^-16, and the lights' loop no longer waits on the
- * divider. Without AVX-512 (another CPU, a GPU) the correctly rounded operations remain. */
+ * A point light needs 1/|X| and 1/den. PoCL's rsqrt is a square root and a division, so
+ * with the attenuation's division that made three divider operations per light, and on the
+ * Intel Xeon those three took as long as some 15-24 of the loop's other 40 instructions
+ * (bench/NOTES.md, "The dense kernel, per light": 1.25x without them). The 14-bit estimates
+ * that AVX-512 has for both, refined by one Newton step on the FMA pipes, are correct to
+ * about 2^-22, far inside the exact kernel's 2^-16. Without AVX-512 (another CPU, a GPU)
+ * the correctly rounded operations remain. */
 #if defined(__AVX512F__)
 typedef float Float16Bits __attribute__((vector_size(64)));  /* the builtins' vector type */
 
