@@ -153,7 +153,9 @@ int run_render(const CliOptions& options) {
     // Refuses an unwritable format before any work is done.
     const ShadeRequest request = request_for(options.frames ? FramePattern(options.output, "-o").name(0) : options.output,
                                              options.hdr);
-    const RenderOptions render = render_options(options);
+    RenderOptions render = render_options(options);
+    // Only a G-buffer that is saved needs the planes the scene's shading does not read.
+    render.complete_gbuffer = !options.gbuffer_output.empty();
     if (options.frames) return run_render_sequence(options, scene, render, request);
     ClRuntime runtime(options.device);
     const Frame frame = render_scene(runtime, scene, render, request);

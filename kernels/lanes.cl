@@ -60,6 +60,30 @@ INLINE uint16 load_uint16(__global const uint* plane, uint base, uint count, uin
     return vload16(0, lanes);
 }
 
+/* The material plane, or under PHONGCL_COVERAGE_MASK (a scene of one material, see
+ * host/gbuffer/gbuffer.h) a byte of coverage per pixel, 16 bytes a work-item instead of 64.
+ * Either is read as the index it stands for: the pixel's material, 0 for a covered pixel of
+ * the mask, PHONGCL_BACKGROUND for an uncovered one or a padded lane. */
+#ifdef PHONGCL_COVERAGE_MASK
+#define MATERIAL_PLANE __global const uchar*
+INLINE uint16 load_material16(MATERIAL_PLANE plane, uint base, uint count) {
+    uchar16 covered;
+    if (count == PIXELS_PER_ITEM) {
+        covered = vload16(0, plane + base);
+    } else {
+        uchar lanes[PIXELS_PER_ITEM];
+        for (uint k = 0; k < PIXELS_PER_ITEM; ++k) lanes[k] = k < count ? plane[base + k] : (uchar)0;
+        covered = vload16(0, lanes);
+    }
+    return select((uint16)PHONGCL_BACKGROUND, (uint16)0u, convert_uint16(covered) != 0u);
+}
+#else
+#define MATERIAL_PLANE __global const uint*
+INLINE uint16 load_material16(MATERIAL_PLANE plane, uint base, uint count) {
+    return load_uint16(plane, base, count, PHONGCL_BACKGROUND);
+}
+#endif
+
 /* A full work-item stores its 64 bytes with one aligned store: the planes are 64-byte
  * aligned (ClShader checks) and base is a multiple of 16, while PoCL's vstore16 writes the
  * same bytes as three partial stores. */
@@ -106,13 +130,14 @@ INLINE void store_rgba8(__global uint* plane, uint base, uint count, float16 r, 
 }
 
 /* The one argument list of every shading kernel (shade_phong.cl, shade_per_pixel.cl): the
- * G-buffer planes, the lights, materials and power tables, the scalars, the outputs (an
+ * G-buffer planes (a plane the G-buffer does not hold is NULL, and its program reads none:
+ * PHONGCL_NO_POSITIONS, PHONGCL_COVERAGE_MASK), the lights, materials and power tables, the scalars, the outputs (an
  * output the request leaves out is NULL and never written), and the tiles' light lists
  * (read only under PHONGCL_LIGHT_LISTS; placeholders otherwise). */
 #define SHADING_KERNEL_PARAMETERS                                                                         \
     GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,                                        \
     GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y, GBUFFER_PLANE normal_z,                               \
-    __global const uint* material_index,                                                                  \
+    MATERIAL_PLANE material_index,                                                                        \
     LIGHT_SPACE const PhongclLight* lights, MATERIAL_SPACE const PhongclMaterial* materials,              \
     __global const float2* power_tables,                                                                  \
     const PhongclShadingParameters parameters,                                                            \

@@ -38,6 +38,9 @@
  *                                                      an approximate highlight power instead
  *                                                      (see "Approximate powers" below)
  *   PHONGCL_HALF_GBUFFER                               positions and normals stored as half
+ *   PHONGCL_NO_POSITIONS                               no position plane: the scene reads none
+ *   PHONGCL_COVERAGE_MASK                              coverage bytes instead of the material
+ *                                                      plane (one material; kernels/lanes.cl)
  *   PHONGCL_LIGHT_LISTS                                each tile's lights only (light culling,
  *                                                      host/shading/light_culling.h), in the
  *                                                      dense order, so skipping a light that
@@ -495,31 +498,25 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
      * kernel this long (OpenCL's prefetch() is a no-op in PoCL; clang's builtin is not). */
     {
         const uint ahead = min(base + PREFETCH_ITEMS * PIXELS_PER_ITEM, pixel_count - 1u);
+#ifndef PHONGCL_NO_POSITIONS
         __builtin_prefetch(pos_x + ahead, 0, 0);
         __builtin_prefetch(pos_y + ahead, 0, 0);
         __builtin_prefetch(pos_z + ahead, 0, 0);
+#endif
         __builtin_prefetch(normal_x + ahead, 0, 0);
         __builtin_prefetch(normal_y + ahead, 0, 0);
         __builtin_prefetch(normal_z + ahead, 0, 0);
         __builtin_prefetch(material_index + ahead, 0, 0);
     }
 
-    /* Lanes past the end are padded as background pixels and never stored. */
-    float16 px = load_plane16(pos_x, base, count, 0.0f);
-    float16 py = load_plane16(pos_y, base, count, 0.0f);
-    float16 pz = load_plane16(pos_z, base, count, 0.0f);
-    float16 nx = load_plane16(normal_x, base, count, 0.0f);
-    float16 ny = load_plane16(normal_y, base, count, 0.0f);
-    float16 nz = load_plane16(normal_z, base, count, 1.0f);
-    const uint16 index = load_uint16(material_index, base, count, PHONGCL_BACKGROUND);
-
-    /* The usable-pixel rule of kernels/phongcl_shared.h, on the raw values. Unusable lanes
-     * compute whatever NaN or Inf their values give (at full speed: only denormals are slow,
-     * and those are flushed); the selects at the end discard it. */
+    /* The material (or coverage) first: lanes past the end are padded as background pixels
+     * and never stored. */
+    const uint16 index = load_material16(material_index, base, count);
     const int16 is_background = index == PHONGCL_BACKGROUND;
 
     /* A work-item that no surface covers (a sixth to a half of a mesh frame's) writes the
-     * background and skips the light loop: the branch is the same for all 16 lanes. */
+     * background and skips the light loop, and the other planes' loads: the branch is the
+     * same for all 16 lanes. */
     if (all(is_background)) {
         const float16 r = background.x, g = background.y, b = background.z;
 #ifdef PHONGCL_WRITE_UNCLAMPED
@@ -533,6 +530,24 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
 #endif
         return;
     }
+
+    float16 nx = load_plane16(normal_x, base, count, 0.0f);
+    float16 ny = load_plane16(normal_y, base, count, 0.0f);
+    float16 nz = load_plane16(normal_z, base, count, 1.0f);
+#ifdef PHONGCL_NO_POSITIONS
+    /* The scene reads no position (no positional light, local viewer or depth cue), and the
+     * rasterizer zeroed the normal wherever the position would be unusable: the origin
+     * passes the position test and feeds nothing else. */
+    const float16 px = 0.0f, py = 0.0f, pz = 0.0f;
+#else
+    float16 px = load_plane16(pos_x, base, count, 0.0f);
+    float16 py = load_plane16(pos_y, base, count, 0.0f);
+    float16 pz = load_plane16(pos_z, base, count, 0.0f);
+#endif
+
+    /* The usable-pixel rule of kernels/phongcl_shared.h, on the raw values. Unusable lanes
+     * compute whatever NaN or Inf their values give (at full speed: only denormals are slow,
+     * and those are flushed); the selects at the end discard it. */
     const int16 lit = lit_lanes(px, py, pz, nx, ny, nz, is_background);
 
     Surface s;
@@ -693,7 +708,7 @@ INLINE float max16(float16 v) { return -min16(-v); }
 
 __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,
                                GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y, GBUFFER_PLANE normal_z,
-                               __global const uint* material_index, MATERIAL_SPACE const PhongclMaterial* materials,
+                               MATERIAL_PLANE material_index, MATERIAL_SPACE const PhongclMaterial* materials,
                                const PhongclShadingParameters parameters, __global PhongclItemBounds* bounds) {
     const uint item = (uint)get_global_id(0);
     const uint pixel_count = parameters.sizes.x, material_count = parameters.sizes.y;
@@ -706,7 +721,7 @@ __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER
     const float16 nx = load_plane16(normal_x, base, count, 0.0f);
     const float16 ny = load_plane16(normal_y, base, count, 0.0f);
     const float16 nz = load_plane16(normal_z, base, count, 1.0f);
-    const uint16 index = load_uint16(material_index, base, count, PHONGCL_BACKGROUND);
+    const uint16 index = load_material16(material_index, base, count);
     const int16 lit = lit_lanes(px, py, pz, nx, ny, nz, index == PHONGCL_BACKGROUND);
 
     PhongclItemBounds out;

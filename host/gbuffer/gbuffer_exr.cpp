@@ -131,6 +131,8 @@ void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const
     const std::string file = path.string();
     if (g.width <= 0 || g.height <= 0 || g.material.size() != g.pixel_count())
         throw InternalError(file + ": cannot save an empty or unsized G-buffer");
+    // The file is for interchange: every plane, whatever a shading kernel would have needed.
+    if (!g.planes.complete()) throw InternalError(file + ": cannot save a G-buffer rasterized without every plane");
 
     oiio::ImageSpec spec(g.width, g.height, 8, oiio::TypeDesc::FLOAT);
     spec.channelnames.assign(std::begin(kChannels), std::end(kChannels));

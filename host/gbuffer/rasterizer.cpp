@@ -64,6 +64,11 @@ struct Triangle {
     std::uint32_t material;
     std::int32_t px0, py0, px1, py1;  // the pixels whose centers the bounding box holds, clipped to the frame
     bool front;
+    // G-buffers: every corner's position lies within half the usable-pixel bound
+    // (PHONGCL_POSITION_MAX), so every pixel's does: perspective-correct weights are in
+    // [0, 1] and sum to 1 up to rounding, which a factor of 2 covers with room to spare.
+    // Without a position plane only the other triangles need their positions interpolated.
+    bool positions_usable;
 };
 
 // Edge k runs from vertex k+1 to vertex k+2; E_k(P) = (Xb−Xa)(Py−Ya) − (Yb−Ya)(Px−Xa) is
@@ -228,6 +233,11 @@ void emit(Frame& f, std::size_t chunk, std::size_t o, std::size_t t, const Windo
     tri.material = object.face_material(t, front, f.in.view->two_side);
     tri.px0 = std::int32_t(px0), tri.py0 = std::int32_t(py0), tri.px1 = std::int32_t(px1), tri.py1 = std::int32_t(py1);
     tri.front = front;
+    tri.positions_usable = true;
+    if (f.in.mode == Mode::gbuffer)
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 3; ++j)
+                tri.positions_usable &= std::abs(tri.attributes[k][j]) <= PHONGCL_POSITION_MAX * 0.5f;
     finish_attributes(f.in, o, t, tri);
 }
 
@@ -396,7 +406,26 @@ void finish_stores() {
 struct GBufferRow {
     alignas(64) float planes[6][kTileSize];
     alignas(64) std::uint32_t material[kTileSize];
+    alignas(64) std::uint8_t coverage[kTileSize];
 };
+
+// One covered pixel into the row, in the planes `held` names. Without a position plane the
+// position is interpolated only where the triangle could hold an unusable one; there a zero
+// normal stands for it, which the shaders light as they light an unusable position
+// (emission and global ambient), since nothing else reads positions in such a scene.
+void resolve_pixel(const Triangle& t, const float b[3], GBufferPlanes held, int j, GBufferRow& row) {
+    for (int k = 3; k < 6; ++k) row.planes[k][j] = interpolate(t, b, k);
+    if (held.positions) {
+        for (int k = 0; k < 3; ++k) row.planes[k][j] = interpolate(t, b, k);
+    } else if (!t.positions_usable) {
+        bool usable = true;
+        for (int k = 0; k < 3; ++k) usable &= std::abs(interpolate(t, b, k)) <= PHONGCL_POSITION_MAX;
+        if (!usable)
+            for (int k = 3; k < 6; ++k) row.planes[k][j] = 0.0f;
+    }
+    row.material[j] = t.material;
+    row.coverage[j] = 1;
+}
 
 void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out) {
     alignas(64) static const float kZeroRow[kTileSize] = {};
@@ -406,8 +435,14 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
         return row;
     }();
     GBufferRow row;
+    const GBufferPlanes held = out.planes;
     float* const destinations[6] = {out.pos_x.data(), out.pos_y.data(), out.pos_z.data(),
                                     out.normal_x.data(), out.normal_y.data(), out.normal_z.data()};
+    const int first_plane = held.positions ? 0 : 3;
+    // Rows of bytes: one memcpy of at most 64 bytes, too short for streaming stores to matter.
+    const auto store_coverage = [&](std::size_t start, const std::uint8_t* source, int count) {
+        std::memcpy(out.coverage.data() + start, source, std::size_t(count));
+    };
     const int count = tile.x1 - tile.x0 + 1;
     for (int y = tile.y0; y <= tile.y1; ++y) {
         const std::size_t row_start = std::size_t((y - tile.y0) * kTileSize);
@@ -417,8 +452,11 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
         if (!buffers.empty)
             for (int j = 0; j < count; ++j) any |= depth[j] < 1.0f;
         if (!any) {  // most rows of most frames: background only, stored straight from constants
-            for (int k = 0; k < 6; ++k) store_row(destinations[k] + start, kZeroRow, count);
-            store_row(out.material.data() + start, kBackgroundRow.data(), count);
+            for (int k = first_plane; k < 6; ++k) store_row(destinations[k] + start, kZeroRow, count);
+            if (held.material)
+                store_row(out.material.data() + start, kBackgroundRow.data(), count);
+            else
+                store_coverage(start, reinterpret_cast<const std::uint8_t*>(kZeroRow), count);
             continue;
         }
         for (int j = 0; j < count; ++j) {
@@ -426,15 +464,18 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
             if (!t) {
                 for (auto& plane : row.planes) plane[j] = 0.0f;
                 row.material[j] = PHONGCL_BACKGROUND;
+                row.coverage[j] = 0;
                 continue;
             }
             float b[3];
             perspective_weights(*t, tile.x0 + j, y, b);
-            for (int k = 0; k < 6; ++k) row.planes[k][j] = interpolate(*t, b, k);
-            row.material[j] = t->material;
+            resolve_pixel(*t, b, held, j, row);
         }
-        for (int k = 0; k < 6; ++k) store_row(destinations[k] + start, row.planes[k], count);
-        store_row(out.material.data() + start, row.material, count);
+        for (int k = first_plane; k < 6; ++k) store_row(destinations[k] + start, row.planes[k], count);
+        if (held.material)
+            store_row(out.material.data() + start, row.material, count);
+        else
+            store_coverage(start, row.coverage, count);
     }
 }
 
@@ -618,8 +659,9 @@ Rasterizer::~Rasterizer() = default;
 
 void Rasterizer::draw_gbuffer(const ViewGeometry& view, GBuffer& out, const RasterOptions& options) {
     check_frame(view);
-    if (out.width != view.width || out.height != view.height || out.material.size() != out.pixel_count())
-        out.resize(view.width, view.height);
+    // Every pixel of every held plane is written below, so an unchanged layout needs no clearing.
+    if (out.width != view.width || out.height != view.height || out.planes != options.planes || !out.sized())
+        out.resize(view.width, view.height, options.planes);
     Inputs in;
     in.mode = Mode::gbuffer;
     in.view = &view;

@@ -51,6 +51,8 @@ struct RasterStats {
 
 struct RasterOptions {
     int threads = 0;                            // 0: std::thread::hardware_concurrency()
+    // draw_gbuffer: the planes to store (GBufferPlanes says what a G-buffer without some means).
+    GBufferPlanes planes = GBufferPlanes::all();
     FragmentCounts* fragment_counts = nullptr;  // filled when given
     RasterStats* stats = nullptr;               // filled when given
 };

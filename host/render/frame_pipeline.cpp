@@ -31,10 +31,13 @@ void FramePipeline::shade_gbuffer(const GBuffer& gbuffer, Shader& shader, const 
 void FramePipeline::render(const ViewGeometry& view, LightingRate rate, Shader& shader, const ShadingInputs& inputs,
                            const ShadeRequest& request, ShadedImage& out) {
     switch (rate) {
-    case LightingRate::per_pixel:
-        rasterizer_.draw_gbuffer(view, gbuffer_);
+    case LightingRate::per_pixel: {
+        RasterOptions raster;
+        raster.planes = complete_gbuffer_ ? GBufferPlanes::all() : shader.gbuffer_planes(inputs);
+        rasterizer_.draw_gbuffer(view, gbuffer_, raster);
         shade_timed(gbuffer_, shader, inputs, request, out);
         return;
+    }
     case LightingRate::per_vertex: {
         const VertexShadingPoints vertices = pack_vertex_points(view);
         shade_timed(vertices.points, shader, inputs, kPointColors, point_colors_);

@@ -35,6 +35,10 @@ public:
     void render(const ViewGeometry& view, LightingRate rate, Shader& shader, const ShadingInputs& inputs,
                 const ShadeRequest& request, ShadedImage& out);
 
+    // Per-pixel frames rasterize only the planes the shader reads (Shader::gbuffer_planes)
+    // unless told to keep every plane, for a G-buffer that will be saved. Off by default.
+    void set_complete_gbuffer(bool complete) { complete_gbuffer_ = complete; }
+
     // Lights a G-buffer the caller already has (a saved one, a synthetic one): a per-pixel frame
     // without its rasterization.
     void shade_gbuffer(const GBuffer& gbuffer, Shader& shader, const ShadingInputs& inputs,
@@ -57,6 +61,7 @@ private:
     ShadedImage point_colors_;  // per-vertex and per-face frames: the colors lit at the points
     ColorFrame colors_;         // per-vertex and per-face frames: the rasterized colors
     double last_shade_seconds_ = 0.0;
+    bool complete_gbuffer_ = false;
 };
 
 // Gouraud and flat frames end in a ColorFrame; the image takes its colors (the lighting was

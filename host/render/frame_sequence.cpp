@@ -85,8 +85,13 @@ FrameStageTimes FrameSequence::render(int frame, ShadedImage& image) {
 
     FrameStageTimes times;
     const LightingRate rate = lighting_rate_of(options_.method);
+    // In double, as render_scene composes it, so a frame is the single render's bit for bit.
+    const ShadingInputs inputs = make_shading_inputs(still, view_from_world_double(still.camera), table_);
+    // The last frame's G-buffer serves while the camera stays, if it holds what this frame's
+    // lights read (an animated light that turns positional needs positions).
     const bool keep_gbuffer = rate == LightingRate::per_pixel && rasterized_camera_ &&
-                              same_camera(*rasterized_camera_, still.camera);
+                              same_camera(*rasterized_camera_, still.camera) &&
+                              pipeline_.gbuffer().planes.holds(shader_->gbuffer_planes(inputs));
     const auto start = Clock::now();
     try {
         if (!keep_gbuffer) {
@@ -101,8 +106,6 @@ FrameStageTimes FrameSequence::render(int frame, ShadedImage& image) {
             }
             view_ = transform_to_view(still, meshes_, table_.object_materials, table_.object_back_materials);
         }
-        // In double, as render_scene composes it, so a frame is the single render's bit for bit.
-        const ShadingInputs inputs = make_shading_inputs(still, view_from_world_double(still.camera), table_);
         if (keep_gbuffer) {
             pipeline_.shade_gbuffer(pipeline_.gbuffer(), *shader_, inputs, request_, image);
         } else {

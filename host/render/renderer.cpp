@@ -49,6 +49,7 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
     frame.inputs = make_shading_inputs(scene, view_from_world_double(scene.camera), table);
 
     FramePipeline pipeline;
+    pipeline.set_complete_gbuffer(options.complete_gbuffer);
     pipeline.render(view, lighting_rate_of(options.method), *make_shader(runtime, options), frame.inputs, request,
                     frame.image);
     frame.gbuffer = std::move(pipeline.gbuffer());  // empty unless the frame was lit per pixel

@@ -34,6 +34,9 @@ struct RenderOptions {
     // Light culling's error budget for phong's pixels (see ClShaderOptions::error_budget);
     // Gouraud's and flat's points are lit densely.
     double error_budget = 0.0;
+    // Frame::gbuffer holds every plane, as a saved G-buffer must. False: the frame rasterizes
+    // only the planes its shader reads (Shader::gbuffer_planes), which is faster.
+    bool complete_gbuffer = true;
 };
 
 // The shader that lights every point of a frame: the reference for --method reference, else
@@ -46,7 +49,7 @@ LightingRate lighting_rate_of(ShadingMethod method);
 // What one render produced, kept together so callers can save or inspect any stage.
 struct Frame {
     CameraTransforms camera;
-    GBuffer gbuffer;  // filled for the per-pixel methods (phong, reference)
+    GBuffer gbuffer;  // filled for the per-pixel methods (phong, reference); see complete_gbuffer
     std::vector<std::string> material_names;  // what gbuffer's material indices name (MaterialTable::names)
     ShadingInputs inputs;
     ShadedImage image;

@@ -28,6 +28,12 @@ cl::Buffer wrap_plane(cl::Context& context, cl_mem_flags access, const AlignedVe
                       const_cast<T*>(plane.data()));
 }
 
+// A plane the G-buffer does not hold: the kernel, built without it, receives NULL.
+template <class T>
+cl::Buffer wrap_held_plane(cl::Context& context, bool held, const AlignedVector<T>& plane) {
+    return held ? wrap_plane(context, CL_MEM_READ_ONLY, plane) : cl::Buffer();
+}
+
 template <class T>
 cl::Buffer wrap_output(cl::Context& context, AlignedVector<T>& plane) {
     if (plane.empty()) return cl::Buffer();  // not requested: the kernel receives NULL and never writes
@@ -99,6 +105,10 @@ double ClShader::power_error_of(PowerApproximation power, float shininess) {
     return power_errors_[key] = largest_power_error(power, shininess);
 }
 
+GBufferPlanes ClShader::gbuffer_planes(const ShadingInputs& inputs) const {
+    return gbuffer_planes_for(inputs, options_);
+}
+
 void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const ShadeRequest& request,
                      ShadedImage& out) {
     out.allocate(gbuffer.width, gbuffer.height, request);
@@ -110,8 +120,19 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         throw InternalError("ClShader: a G-buffer of more than 2^32 - 64 pixels is not supported");
 
     const std::size_t max_constant = runtime_.device().getInfo<CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE>();
-    const KernelPlan plan = plan_shading_kernel(inputs, request, options_, max_constant);
+    KernelPlan plan = plan_shading_kernel(inputs, request, options_, max_constant);
+    if (!gbuffer.planes.holds(plan.planes))
+        throw InternalError("ClShader: the G-buffer lacks planes this scene's kernel reads (" +
+                            std::string(gbuffer.planes.positions ? "" : "positions ") +
+                            (gbuffer.planes.material ? "" : "material") + ")");
+    if (!gbuffer.sized()) throw InternalError("ClShader: a G-buffer plane does not have one value per pixel");
+    // The kernel reads what the G-buffer holds: a held plane keeps its meaning (a held
+    // position still decides whether a pixel is usable), so only planes the rasterizer left
+    // out are skipped. A complete G-buffer for such a scene costs only the bytes.
+    plan.build_options += gbuffer_plane_build_options(gbuffer.planes);
     const bool try_culling = should_cull(plan, options_);
+    if (try_culling && !gbuffer.planes.positions)
+        throw InternalError("ClShader: light culling's bounds read positions the G-buffer does not hold");
     const std::string list_options = plan.build_options + " -DPHONGCL_LIGHT_LISTS";
     last_build_options_ = try_culling ? list_options : plan.build_options;
     runtime_.program(plan.file, last_build_options_);
@@ -128,11 +149,14 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
                          const_cast<PhongclMaterial*>(plan.materials.data()));
     cl::Buffer power_tables(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, plan.power_tables.size() * sizeof(float),
                             const_cast<float*>(plan.power_tables.data()));
+    const bool positions = gbuffer.planes.positions;
     std::vector<cl::Buffer> inputs_wrapped = {
-        wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.pos_x),    wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.pos_y),
-        wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.pos_z),    wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.normal_x),
+        wrap_held_plane(context, positions, gbuffer.pos_x),      wrap_held_plane(context, positions, gbuffer.pos_y),
+        wrap_held_plane(context, positions, gbuffer.pos_z),      wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.normal_x),
         wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.normal_y), wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.normal_z),
-        wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.material)};
+        // Without a material plane the kernel (PHONGCL_COVERAGE_MASK) reads coverage bytes here.
+        gbuffer.planes.material ? wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.material)
+                                : wrap_plane(context, CL_MEM_READ_ONLY, gbuffer.coverage)};
     std::vector<cl::Buffer> outputs = {wrap_output(context, out.red),           wrap_output(context, out.green),
                                        wrap_output(context, out.blue),          wrap_output(context, out.unclamped_red),
                                        wrap_output(context, out.unclamped_green), wrap_output(context, out.unclamped_blue),

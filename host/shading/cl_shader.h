@@ -41,6 +41,8 @@ public:
     std::string name() const override { return "opencl-" + kernel_variant_name(options_.variant); }
     void shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const ShadeRequest& request,
                ShadedImage& out) override;
+    // What the planned kernel reads (gbuffer_planes_for); shade() refuses a G-buffer holding less.
+    GBufferPlanes gbuffer_planes(const ShadingInputs& inputs) const override;
 
     const ClShaderOptions& options() const { return options_; }
     // The build options of the program the last shade() ran.

@@ -231,6 +231,26 @@ glm::dvec4 depth_cue_as_affine(const std::optional<DepthCue>& cue, double near, 
     return {a, b, std::min(cue->sb, cue->sf), std::max(cue->sb, cue->sf)};
 }
 
+GBufferPlanes gbuffer_planes_for(const ShadingInputs& inputs, const ClShaderOptions& options) {
+    const KernelVariantRow& row = kernel_variant_row(options.variant);
+    if (!options.specialize || !row.specializable || row.precision != GBufferPrecision::float32)
+        return GBufferPlanes::all();
+    GBufferPlanes planes;
+    const bool positional_light = std::any_of(inputs.lights.begin(), inputs.lights.end(),
+                                              [](const Light& light) { return !light.is_directional(); });
+    planes.positions = positional_light || inputs.light_model.local_viewer || inputs.depth_cue.has_value() ||
+                       options.culling == LightCulling::always;
+    planes.material = inputs.materials.size() > 1;
+    return planes;
+}
+
+std::string gbuffer_plane_build_options(const GBufferPlanes& held) {
+    std::string o;
+    if (!held.positions) define(o, "PHONGCL_NO_POSITIONS");
+    if (!held.material) define(o, "PHONGCL_COVERAGE_MASK");
+    return o;
+}
+
 KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& request,
                                const ClShaderOptions& options, std::size_t max_constant_bytes) {
     const KernelVariantRow& row = kernel_variant_row(options.variant);
@@ -239,6 +259,7 @@ KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& 
     plan.file = row.kernel_file;
     plan.kernel_name = row.kernel_name;
     plan.pixels_per_item = row.pixels_per_item;
+    plan.planes = gbuffer_planes_for(inputs, options);
     const bool specialize = options.specialize && row.specializable;
 
     const LightPlan lights = plan_lights(inputs, specialize);

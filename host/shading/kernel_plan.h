@@ -6,6 +6,7 @@
 // tested on its own against the form it replaces (tests/test_kernel_rewrites.cpp).
 #pragma once
 
+#include "gbuffer/gbuffer.h"
 #include "kernels/phongcl_shared.h"
 #include "shading/kernel_variants.h"
 #include "shading/power_approximation.h"
@@ -84,7 +85,25 @@ struct KernelPlan {
     // folded it into parameters.folded_ambient.
     bool point_ambient_in_loop = true;
     bool specializable = true;  // the kernel file honours the PHONGCL_* options, light lists among them
+    // The G-buffer planes the program reads (gbuffer_planes_for); a G-buffer may hold more.
+    GBufferPlanes planes;
 };
+
+// The G-buffer planes the kernel ClShader runs for `inputs` reads, so the rasterizer can
+// leave the rest out (docs/gbuffer-planes.md):
+// - positions when some light is positional (L and attenuation vary over the surface), the
+//   viewer is local (V = -P), a depth cue is on (it reads pos_z), or culling is forced on
+//   (its tile bounds box the positions: automatic culling needs positional lights anyway);
+// - material when the table has more than one entry (back materials are entries of their
+//   own); with one, a byte of coverage says which pixels have it;
+// - normals always.
+// Every plane for the programs that are not specialized: the unspecialized one, the
+// one-pixel baseline, and the half variant, whose packer converts all six float planes.
+GBufferPlanes gbuffer_planes_for(const ShadingInputs& inputs, const ClShaderOptions& options);
+
+// The -D options that make the kernel read a G-buffer holding `held`: PHONGCL_NO_POSITIONS,
+// PHONGCL_COVERAGE_MASK, or nothing for a complete one.
+std::string gbuffer_plane_build_options(const GBufferPlanes& held);
 
 // max_constant_bytes is the device's CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE.
 KernelPlan plan_shading_kernel(const ShadingInputs& inputs, const ShadeRequest& request,

@@ -42,11 +42,15 @@ ReferencePixel shade_reference_pixel(const GBuffer& gbuffer, std::size_t i, cons
         out.unclamped = out.color = dvec3(inputs.background);
         return out;
     }
-    const Material& material = inputs.materials.at(gbuffer.material[i]);
+    const Material& material = inputs.materials.at(gbuffer.material_at(i));
     const dvec3 e(material.emission), k_a(material.ambient), k_d(material.diffuse), k_s(material.specular);
     const double q = material.shininess;
     const glm::vec3 normal_raw(gbuffer.normal_x[i], gbuffer.normal_y[i], gbuffer.normal_z[i]);
-    const glm::vec3 pos_raw(gbuffer.pos_x[i], gbuffer.pos_y[i], gbuffer.pos_z[i]);
+    // The reference reads every plane it is given; without positions (a G-buffer planned for
+    // a scene that needs none) the rasterizer zeroed the normal of any pixel whose position
+    // would be unusable, so an origin stands in for the rest.
+    const glm::vec3 pos_raw = gbuffer.planes.positions ? glm::vec3(gbuffer.pos_x[i], gbuffer.pos_y[i], gbuffer.pos_z[i])
+                                                       : glm::vec3(0.0f);
     const bool usable = normal_usable(normal_raw) && position_usable(pos_raw);
 
     // I = e + A·ka + Σ_m att_m·spot_m·[Ia·ka + Id·kd·max(N·L,0) + f·Is·ks·max(R·V,0)^q]

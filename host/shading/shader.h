@@ -19,6 +19,12 @@ public:
     // Fills the outputs `request` asks for; `out` is resized to the G-buffer.
     virtual void shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const ShadeRequest& request,
                        ShadedImage& out) = 0;
+    // The planes shade() needs for `inputs`: a caller rasterizing for this shader alone may
+    // store only these (gbuffer/gbuffer.h says what a G-buffer without some means).
+    virtual GBufferPlanes gbuffer_planes(const ShadingInputs& inputs) const {
+        (void)inputs;
+        return GBufferPlanes::all();
+    }
 };
 
 }  // namespace phongcl
