@@ -170,6 +170,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_gbuffer_exr.cpp
         tests/test_gbuffer_robustness.cpp
         tests/test_gbuffer_materials.cpp
+        tests/test_gbuffer_planes.cpp
         tests/test_back_materials.cpp
         tests/test_image_formats.cpp
         tests/shading_test_support.cpp
