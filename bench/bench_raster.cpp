@@ -33,7 +33,9 @@ double milliseconds_since(std::chrono::steady_clock::time_point start) {
 struct Variant {
     std::string name;
     int threads;
-    std::vector<double> transform, vertex, setup, tiles, total, ratio;
+    GBufferPlanes planes;
+    std::vector<double> transform, vertex, setup, tiles, total, ratio, ratio_every_plane;
+    GBuffer gbuffer;  // its own, so no variant resizes another's planes between runs
 };
 
 // A camera that frames the mesh's bounding box from the front, its height filling the frame.
@@ -75,10 +77,15 @@ int main(int argc, char** argv) {
     std::vector<Variant> variants;
     for (int threads : all_threads > 1 ? std::vector<int>{1, all_threads} : std::vector<int>{1})
         variants.push_back({std::to_string(threads) + (threads == 1 ? " thread" : " threads"), threads,
-                            {}, {}, {}, {}, {}, {}});
+                            GBufferPlanes::all(), {}, {}, {}, {}, {}, {}, {}, {}});
+    // Every thread, storing only the planes a scene needs (gbuffer/gbuffer.h): positional
+    // lights and one material (positions, normals, coverage), directional lights and one
+    // material (normals, coverage). "vs all planes" pairs each with the variant before them.
+    const std::size_t every_plane = variants.size() - 1;
+    variants.push_back({"pos+n+cov", all_threads, GBufferPlanes{true, false}, {}, {}, {}, {}, {}, {}, {}, {}});
+    variants.push_back({"n+cov", all_threads, GBufferPlanes{false, false}, {}, {}, {}, {}, {}, {}, {}, {}});
 
     Rasterizer rasterizer;
-    GBuffer gbuffer;
     RasterStats stats;
     const int warm_up = 5;
     for (int run = 0; run < warm_up + runs; ++run)
@@ -89,7 +96,8 @@ int main(int argc, char** argv) {
             RasterOptions options;
             options.threads = v.threads;
             options.stats = &stats;
-            rasterizer.draw_gbuffer(view, gbuffer, options);
+            options.planes = v.planes;
+            rasterizer.draw_gbuffer(view, v.gbuffer, options);
             const double total_ms = milliseconds_since(start);
             if (run < warm_up) continue;
             v.transform.push_back(transform_ms);
@@ -98,7 +106,9 @@ int main(int argc, char** argv) {
             v.tiles.push_back(stats.tile_seconds * 1e3);
             v.total.push_back(total_ms);
             v.ratio.push_back(total_ms / variants.front().total.back());
+            v.ratio_every_plane.push_back(total_ms / variants[every_plane].total.back());
         }
+    const GBuffer& gbuffer = variants.front().gbuffer;
 
     std::size_t covered = 0;
     for (std::size_t i = 0; i < gbuffer.pixel_count(); ++i) covered += gbuffer.covered(i);
@@ -107,10 +117,10 @@ int main(int argc, char** argv) {
                 height, covered, 100.0 * double(covered) / double(gbuffer.pixel_count()), stats.triangles,
                 stats.bin_entries);
     std::printf("medians of %d interleaved runs after %d warm-up runs, milliseconds:\n", runs, warm_up);
-    std::printf("%-10s %9s %7s %7s %7s %7s %9s %9s\n", "variant", "transform", "vertex", "setup", "tiles", "total",
-                "min total", "vs first");
+    std::printf("%-10s %9s %7s %7s %7s %7s %9s %9s %13s\n", "variant", "transform", "vertex", "setup", "tiles",
+                "total", "min total", "vs first", "vs all planes");
     for (const Variant& v : variants)
-        std::printf("%-10s %9.3f %7.3f %7.3f %7.3f %7.3f %9.3f %9.2f\n", v.name.c_str(), median(v.transform),
+        std::printf("%-10s %9.3f %7.3f %7.3f %7.3f %7.3f %9.3f %9.2f %13.3f\n", v.name.c_str(), median(v.transform),
                     median(v.vertex), median(v.setup), median(v.tiles), median(v.total), bench::summarize(v.total).min,
-                    median(v.ratio));
+                    median(v.ratio), median(v.ratio_every_plane));
 }

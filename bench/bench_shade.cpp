@@ -189,11 +189,38 @@ int main(int argc, char** argv) {
         streaming_case.run = [&]() { return timed_launch(streaming, copy_items, cl::NullRange); };
         streaming_case.baseline = copy_index;
         cases.push_back(std::move(streaming_case));
+        // A scene that needs only normals (one directional light, infinite viewer, one
+        // material) reads the normal planes and a coverage byte: its own floor, the copy
+        // kernel over those 13 bytes in and the same 16 out.
+        GBuffer normals_only(settings.width, settings.height, GBufferPlanes{false, false});
+        normals_only.normal_x = gbuffer.normal_x;
+        normals_only.normal_y = gbuffer.normal_y;
+        normals_only.normal_z = gbuffer.normal_z;
+        normals_only.coverage.assign(normals_only.pixel_count(), std::uint8_t(1));
+        cl::Kernel copy_normals(ceilings, "copy_normals_coverage");
+        {
+            const std::vector<cl::Buffer> reduced_planes = {
+                wrap(runtime, normals_only.normal_x, CL_MEM_READ_ONLY), wrap(runtime, normals_only.normal_y, CL_MEM_READ_ONLY),
+                wrap(runtime, normals_only.normal_z, CL_MEM_READ_ONLY), wrap(runtime, normals_only.coverage, CL_MEM_READ_ONLY),
+                planes[7], planes[8], planes[9], planes[10]};
+            for (cl_uint k = 0; k < reduced_planes.size(); ++k) copy_normals.setArg(k, reduced_planes[k]);
+        }
+        const int copy_normals_index = int(cases.size());
+        Case copy_normals_case;
+        copy_normals_case.name = "copy kernel, normals + coverage";
+        copy_normals_case.run = [&]() { return timed_launch(copy_normals, copy_items, cl::NullRange); };
+        copy_normals_case.baseline = copy_index;
+        cases.push_back(std::move(copy_normals_case));
         const int first_shader_case = int(cases.size());
 
         const std::vector<int> light_counts = settings.quick ? std::vector<int>{1, 16} : std::vector<int>{1, 64, 256};
         for (int l : light_counts) add_shader_case("exact, point", l, scene(l, Kind::point), ClShaderOptions{});
         add_shader_case("exact, point (vs the streaming copy)", 1, scene(1, Kind::point), ClShaderOptions{});
+        // One directional light from every plane (against the whole copy) and from the planes
+        // it needs (against their copy): what leaving planes out buys at one light.
+        add_shader_case("exact, directional, every plane", 1, scene(1, Kind::directional), ClShaderOptions{});
+        add_shader_case("exact, directional, normals + coverage", 1, scene(1, Kind::directional), ClShaderOptions{},
+                        &normals_only);
         const int study = settings.quick ? 16 : 64;  // the light count of the optimization study
         add_shader_case("exact, directional", study, scene(study, Kind::directional), ClShaderOptions{});
         add_shader_case("exact, spot", study, scene(study, Kind::spot), ClShaderOptions{});
@@ -264,6 +291,7 @@ int main(int argc, char** argv) {
             if (c.lights == study && int(k) != exact_study) c.baseline = exact_study;
             else if (c.name == "per-pixel baseline, point") c.baseline = exact_baseline;
             else if (c.name == "exact, point (vs the streaming copy)") c.baseline = streaming_index;
+            else if (c.name == "exact, directional, normals + coverage") c.baseline = copy_normals_index;
             else c.baseline = copy_index;
         }
         cases[index_of("  ... s^32 denormal, denormals kept", study)].baseline =

@@ -76,13 +76,19 @@ double time_process(const fs::path& cli, const fs::path& scene, const fs::path& 
     return seconds;
 }
 
+// "positions+normals+coverage" and the like: the planes a G-buffer holds.
+std::string planes_name(const GBufferPlanes& p) {
+    return std::string(p.positions ? "positions+" : "") + "normals" + (p.material ? "+material" : "+coverage");
+}
+
 }  // namespace
 
 const std::vector<std::string>& frames_columns() {
     static const std::vector<std::string> columns = {
         "scene", "lights", "width", "height", "frames", "raster_ms", "shade_ms", "raster_shade_ms",
         "raster_shade_fps", "encode_ms", "png_smallest_ms", "png_fastest_ms", "png_sequence_ms", "writer_threads", "png_core_writers_ms", "png_sequence_fps", "png_over_raster_shade",
-        "process_ms", "process_over_png_sequence"};
+        "process_ms", "process_over_png_sequence", "planes", "raster_every_plane_ms", "shade_every_plane_ms",
+        "raster_over_every_plane", "shade_over_every_plane"};
     return columns;
 }
 
@@ -93,7 +99,9 @@ std::vector<std::string> frames_row(const FramesRow& r) {
             format_number(r.png_smallest_ms), format_number(r.png_fastest_ms), 
             format_number(r.png_sequence_ms), std::to_string(r.writer_threads), format_number(r.png_core_writers_ms), format_number(r.png_sequence_fps),
             format_number(r.png_over_raster_shade), format_number(r.process_ms),
-            format_number(r.process_over_png_sequence)};
+            format_number(r.process_over_png_sequence), r.planes, format_number(r.raster_every_plane_ms),
+            format_number(r.shade_every_plane_ms), format_number(r.raster_over_every_plane),
+            format_number(r.shade_over_every_plane)};
 }
 
 std::vector<std::pair<std::string, std::string>> run_frames(ClRuntime& runtime, const FramesSettings& settings,
@@ -118,21 +126,38 @@ std::vector<std::pair<std::string, std::string>> run_frames(ClRuntime& runtime, 
         row.height = settings.size.height;
         row.frames = settings.frames;
 
-        FrameSequence sequence(runtime, scene, RenderOptions{}, png_request, sequence_settings);
+        // What `phongcl render --frames` does: only the planes the scene's shading reads.
+        RenderOptions reduced_options;
+        reduced_options.complete_gbuffer = false;
+        FrameSequence sequence(runtime, scene, reduced_options, png_request, sequence_settings);
+        FrameSequence every_plane(runtime, scene, RenderOptions{}, png_request, sequence_settings);
         ShadedImage image;
-        for (int k = 0; k < std::min(2, settings.frames); ++k) sequence.render(k, image);  // builds the kernel
-        std::vector<double> raster, shade, both;
+        for (int k = 0; k < std::min(2, settings.frames); ++k) {  // builds the kernels
+            sequence.render(k, image);
+            every_plane.render(k, image);
+        }
+        row.planes = planes_name(sequence.gbuffer_planes());
+        std::vector<double> raster, shade, both, raster_all, shade_all, raster_ratio, shade_ratio;
         for (int pass = 0; pass < settings.repetitions; ++pass)
             for (int k = 0; k < settings.frames; ++k) {
                 const FrameStageTimes t = sequence.render(k, image);
+                const FrameStageTimes all = every_plane.render(k, image);
                 raster.push_back(t.raster_seconds);
                 shade.push_back(t.shade_seconds);
                 both.push_back(t.raster_seconds + t.shade_seconds);
+                raster_all.push_back(all.raster_seconds);
+                shade_all.push_back(all.shade_seconds);
+                raster_ratio.push_back(t.raster_seconds / all.raster_seconds);
+                shade_ratio.push_back(t.shade_seconds / all.shade_seconds);
             }
         row.raster_ms = 1e3 * summarize(raster).median;
         row.shade_ms = 1e3 * summarize(shade).median;
         row.raster_shade_ms = 1e3 * summarize(both).median;
         row.raster_shade_fps = 1e3 / row.raster_shade_ms;
+        row.raster_every_plane_ms = 1e3 * summarize(raster_all).median;
+        row.shade_every_plane_ms = 1e3 * summarize(shade_all).median;
+        row.raster_over_every_plane = summarize(raster_ratio).median;
+        row.shade_over_every_plane = summarize(shade_ratio).median;
 
         const FramePattern pattern((settings.scratch / "frame_%04d.png").string(), "--scratch");
         std::vector<double> png_wall, core_writers_wall, encode;

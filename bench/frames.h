@@ -53,6 +53,11 @@ struct FramesRow {
     double png_over_raster_shade = 0; // png_sequence_ms / raster_shade_ms
     double process_ms = 0;            // one `phongcl render` process, start to exit, per frame
     double process_over_png_sequence = 0;
+    // The G-buffer planes the sequence rasterized (GBufferPlanes), and the same frames with
+    // every plane, pass for pass alternating with the above: what leaving planes out saves.
+    std::string planes;
+    double raster_every_plane_ms = 0, shade_every_plane_ms = 0;
+    double raster_over_every_plane = 0, shade_over_every_plane = 0;  // medians of the paired ratios
 };
 
 const std::vector<std::string>& frames_columns();

@@ -87,3 +87,17 @@ __kernel void copy_gbuffer_streaming(__global const float* pos_x, __global const
     __builtin_nontemporal_store(vload16(item, material_index) | 0xFF000000u, (__global uint16*)out_rgba8 + item);
 }
 
+
+/* The floor of a scene that needs only normals (directional lights, an infinite viewer, no
+ * depth cue, one material; host/shading/kernel_plan.h gbuffer_planes_for): the three normal
+ * planes and a coverage byte in, 13 bytes a pixel, the same 16 bytes out as copy_gbuffer. */
+__kernel void copy_normals_coverage(__global const float* normal_x, __global const float* normal_y,
+                                    __global const float* normal_z, __global const uchar* coverage,
+                                    __global float* out_r, __global float* out_g, __global float* out_b,
+                                    __global uint* out_rgba8) {
+    const size_t item = get_global_id(0);
+    ((__global float16*)out_r)[item] = vload16(item, normal_x);
+    ((__global float16*)out_g)[item] = vload16(item, normal_y);
+    ((__global float16*)out_b)[item] = vload16(item, normal_z);
+    ((__global uint16*)out_rgba8)[item] = convert_uint16(vload16(item, coverage)) | 0xFF000000u;
+}

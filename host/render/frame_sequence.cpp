@@ -64,6 +64,7 @@ void check_frame_lights(const Scene& animated, const Scene& still, int frame, in
 FrameSequence::FrameSequence(ClRuntime& runtime, const Scene& scene, const RenderOptions& options,
                              const ShadeRequest& request, const SequenceSettings& settings)
     : scene_(scene), options_(options), request_(request), settings_(settings), shader_(make_shader(runtime, options)) {
+    pipeline_.set_complete_gbuffer(options_.complete_gbuffer);
     if (settings_.frames < 1) throw UsageError("--frames wants at least 1 frame");
     meshes_ = build_scene_meshes(scene_);
     table_ = build_material_table(scene_, meshes_);

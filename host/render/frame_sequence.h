@@ -54,6 +54,10 @@ public:
     // frame when its camera or a light's direction between keys is degenerate.
     FrameStageTimes render(int frame, ShadedImage& image);
 
+    // The planes the last rendered frame's G-buffer holds: every plane under
+    // options.complete_gbuffer, else those its shader reads.
+    GBufferPlanes gbuffer_planes() { return pipeline_.gbuffer().planes; }
+
 private:
     Scene scene_;
     RenderOptions options_;
