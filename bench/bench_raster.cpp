@@ -89,7 +89,8 @@ int main(int argc, char** argv) {
     RasterStats stats;
     const int warm_up = 5;
     for (int run = 0; run < warm_up + runs; ++run)
-        for (Variant& v : variants) {
+        for (std::size_t index = 0; index < variants.size(); ++index) {
+            Variant& v = variants[index];
             const auto start = std::chrono::steady_clock::now();
             const ViewGeometry view = transform_to_view(scene, meshes, materials);
             const double transform_ms = milliseconds_since(start);
@@ -106,7 +107,7 @@ int main(int argc, char** argv) {
             v.tiles.push_back(stats.tile_seconds * 1e3);
             v.total.push_back(total_ms);
             v.ratio.push_back(total_ms / variants.front().total.back());
-            v.ratio_every_plane.push_back(total_ms / variants[every_plane].total.back());
+            if (index >= every_plane) v.ratio_every_plane.push_back(total_ms / variants[every_plane].total.back());
         }
     const GBuffer& gbuffer = variants.front().gbuffer;
 
@@ -122,5 +123,5 @@ int main(int argc, char** argv) {
     for (const Variant& v : variants)
         std::printf("%-10s %9.3f %7.3f %7.3f %7.3f %7.3f %9.3f %9.2f %13.3f\n", v.name.c_str(), median(v.transform),
                     median(v.vertex), median(v.setup), median(v.tiles), median(v.total), bench::summarize(v.total).min,
-                    median(v.ratio), median(v.ratio_every_plane));
+                    median(v.ratio), v.ratio_every_plane.empty() ? 0.0 : median(v.ratio_every_plane));
 }

@@ -198,13 +198,12 @@ int main(int argc, char** argv) {
         normals_only.normal_z = gbuffer.normal_z;
         normals_only.coverage.assign(normals_only.pixel_count(), std::uint8_t(1));
         cl::Kernel copy_normals(ceilings, "copy_normals_coverage");
-        {
-            const std::vector<cl::Buffer> reduced_planes = {
-                wrap(runtime, normals_only.normal_x, CL_MEM_READ_ONLY), wrap(runtime, normals_only.normal_y, CL_MEM_READ_ONLY),
-                wrap(runtime, normals_only.normal_z, CL_MEM_READ_ONLY), wrap(runtime, normals_only.coverage, CL_MEM_READ_ONLY),
-                planes[7], planes[8], planes[9], planes[10]};
-            for (cl_uint k = 0; k < reduced_planes.size(); ++k) copy_normals.setArg(k, reduced_planes[k]);
-        }
+        // Kept for the run: a kernel argument does not keep its buffer alive.
+        const std::vector<cl::Buffer> reduced_planes = {
+            wrap(runtime, normals_only.normal_x, CL_MEM_READ_ONLY), wrap(runtime, normals_only.normal_y, CL_MEM_READ_ONLY),
+            wrap(runtime, normals_only.normal_z, CL_MEM_READ_ONLY), wrap(runtime, normals_only.coverage, CL_MEM_READ_ONLY),
+            planes[7], planes[8], planes[9], planes[10]};
+        for (cl_uint k = 0; k < reduced_planes.size(); ++k) copy_normals.setArg(k, reduced_planes[k]);
         const int copy_normals_index = int(cases.size());
         Case copy_normals_case;
         copy_normals_case.name = "copy kernel, normals + coverage";

@@ -696,7 +696,7 @@ def is_frames_file(path):
 
 
 def plot_frames(path, out_dir):
-    header, rows = read_table(path, FRAMES_REQUIRED, {"scene"}, set(), "row")
+    header, rows = read_table(path, FRAMES_REQUIRED, {"scene", "planes"}, set(), "row")
     rows = sorted((r for r in rows if r.get("raster_shade_ms")), key=lambda r: r["lights"])
     if not rows:
         raise ResultsError(f"{path}: a column row but no measured rows")
