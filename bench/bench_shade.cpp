@@ -8,7 +8,9 @@
 // the lights, the FMA ceiling and the statistics come from the benchmark support library
 // (bench/synthetic.h, bench/ceilings.h, bench/statistics.h), as phongcl_bench's do.
 //
-// Usage: phongcl_bench_shade [--runs N] [--size WxH] [--quick]
+// Usage: phongcl_bench_shade [--runs N] [--size WxH] [--quick] [--cases TEXT|TEXT...]
+// --cases runs only the cases whose names contain one of the texts (and the floor kernels),
+// so a few ratios can be measured with many more runs in the same time.
 #include "bench/ceilings.h"
 #include "bench/statistics.h"
 #include "bench/synthetic.h"
@@ -37,7 +39,17 @@ struct Settings {
     int height = 1080;
     int runs = 7;
     bool quick = false;
+    std::vector<std::string> cases;  // empty: every case
 };
+
+std::vector<std::string> split_bars(const std::string& text) {
+    std::vector<std::string> parts;
+    std::size_t start = 0;
+    for (std::size_t bar; (bar = text.find('|', start)) != std::string::npos; start = bar + 1)
+        parts.push_back(text.substr(start, bar - start));
+    parts.push_back(text.substr(start));
+    return parts;
+}
 
 Settings parse(int argc, char** argv) {
     Settings s;
@@ -48,6 +60,8 @@ Settings parse(int argc, char** argv) {
             s.width = 480;
             s.height = 272;
             s.runs = 3;
+        } else if (arg == "--cases" && i + 1 < argc) {
+            s.cases = split_bars(argv[++i]);
         } else if (arg == "--runs" && i + 1 < argc) {
             s.runs = std::max(1, std::atoi(argv[++i]));
         } else if (arg == "--size" && i + 1 < argc) {
@@ -57,7 +71,7 @@ Settings parse(int argc, char** argv) {
                 std::exit(2);
             }
         } else {
-            std::fprintf(stderr, "usage: phongcl_bench_shade [--runs N] [--size WxH] [--quick]\n");
+            std::fprintf(stderr, "usage: phongcl_bench_shade [--runs N] [--size WxH] [--quick] [--cases TEXT|TEXT...]\n");
             std::exit(2);
         }
     }
@@ -220,6 +234,8 @@ int main(int argc, char** argv) {
         add_shader_case("exact, directional, every plane", 1, scene(1, Kind::directional), ClShaderOptions{});
         add_shader_case("exact, directional, normals + coverage", 1, scene(1, Kind::directional), ClShaderOptions{},
                         &normals_only);
+        add_shader_case("  ... normals + coverage vs every plane", 1, scene(1, Kind::directional), ClShaderOptions{},
+                        &normals_only);
         const int study = settings.quick ? 16 : 64;  // the light count of the optimization study
         add_shader_case("exact, directional", study, scene(study, Kind::directional), ClShaderOptions{});
         add_shader_case("exact, spot", study, scene(study, Kind::spot), ClShaderOptions{});
@@ -291,6 +307,8 @@ int main(int argc, char** argv) {
             else if (c.name == "per-pixel baseline, point") c.baseline = exact_baseline;
             else if (c.name == "exact, point (vs the streaming copy)") c.baseline = streaming_index;
             else if (c.name == "exact, directional, normals + coverage") c.baseline = copy_normals_index;
+            else if (c.name == "  ... normals + coverage vs every plane")
+                c.baseline = index_of("exact, directional, every plane", 1);
             else c.baseline = copy_index;
         }
         cases[index_of("  ... s^32 denormal, denormals kept", study)].baseline =
@@ -306,6 +324,10 @@ int main(int argc, char** argv) {
         const double fma_before = fma_gflops_now(runtime);
         for (int r = 0; r < settings.runs + 2; ++r) {
             for (Case& c : cases) {
+                const auto named = [&c](const std::string& text) { return c.name.find(text) != std::string::npos; };
+                if (c.lights > 0 && !settings.cases.empty() &&
+                    std::none_of(settings.cases.begin(), settings.cases.end(), named))
+                    continue;
                 const double before = c.baseline >= 0 ? cases[std::size_t(c.baseline)].run() : 0.0;
                 const double seconds = c.run();
                 if (r < 2) continue;
