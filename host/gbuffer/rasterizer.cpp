@@ -395,6 +395,21 @@ void store_row(T* destination, const T* source, int count) {
     std::memcpy(destination, source, std::size_t(count) * sizeof(T));
 }
 
+// The same for a row of bytes (the coverage plane): 16 at a time where aligned.
+void store_byte_row(std::uint8_t* destination, const std::uint8_t* source, int count) {
+#if defined(__SSE2__)
+    if ((reinterpret_cast<std::uintptr_t>(destination) & 15) == 0) {
+        int i = 0;
+        for (; i + 16 <= count; i += 16)
+            _mm_stream_si128(reinterpret_cast<__m128i*>(destination + i),
+                             _mm_loadu_si128(reinterpret_cast<const __m128i*>(source + i)));
+        for (; i < count; ++i) destination[i] = source[i];
+        return;
+    }
+#endif
+    std::memcpy(destination, source, std::size_t(count));
+}
+
 // Makes this thread's non-temporal stores visible before the frame is handed back.
 void finish_stores() {
 #if defined(__SSE2__)
@@ -413,7 +428,7 @@ struct GBufferRow {
 // position is interpolated only where the triangle could hold an unusable one; there a zero
 // normal stands for it, which the shaders light as they light an unusable position
 // (emission and global ambient), since nothing else reads positions in such a scene.
-void resolve_pixel(const Triangle& t, const float b[3], GBufferPlanes held, int j, GBufferRow& row) {
+inline void resolve_pixel(const Triangle& t, const float b[3], GBufferPlanes held, int j, GBufferRow& row) {
     for (int k = 3; k < 6; ++k) row.planes[k][j] = interpolate(t, b, k);
     if (held.positions) {
         for (int k = 0; k < 3; ++k) row.planes[k][j] = interpolate(t, b, k);
@@ -439,9 +454,8 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
     float* const destinations[6] = {out.pos_x.data(), out.pos_y.data(), out.pos_z.data(),
                                     out.normal_x.data(), out.normal_y.data(), out.normal_z.data()};
     const int first_plane = held.positions ? 0 : 3;
-    // Rows of bytes: one memcpy of at most 64 bytes, too short for streaming stores to matter.
     const auto store_coverage = [&](std::size_t start, const std::uint8_t* source, int count) {
-        std::memcpy(out.coverage.data() + start, source, std::size_t(count));
+        store_byte_row(out.coverage.data() + start, source, count);
     };
     const int count = tile.x1 - tile.x0 + 1;
     for (int y = tile.y0; y <= tile.y1; ++y) {
