@@ -64,6 +64,7 @@ void check_frame_lights(const Scene& animated, const Scene& still, int frame, in
 FrameSequence::FrameSequence(ClRuntime& runtime, const Scene& scene, const RenderOptions& options,
                              const ShadeRequest& request, const SequenceSettings& settings)
     : scene_(scene), options_(options), request_(request), settings_(settings), shader_(make_shader(runtime, options)) {
+    pipeline_.set_complete_gbuffer(options_.complete_gbuffer);
     if (settings_.frames < 1) throw UsageError("--frames wants at least 1 frame");
     meshes_ = build_scene_meshes(scene_);
     table_ = build_material_table(scene_, meshes_);
@@ -85,8 +86,13 @@ FrameStageTimes FrameSequence::render(int frame, ShadedImage& image) {
 
     FrameStageTimes times;
     const LightingRate rate = lighting_rate_of(options_.method);
+    // In double, as render_scene composes it, so a frame is the single render's bit for bit.
+    const ShadingInputs inputs = make_shading_inputs(still, view_from_world_double(still.camera), table_);
+    // The last frame's G-buffer serves while the camera stays, if it holds what this frame's
+    // lights read (an animated light that turns positional needs positions).
     const bool keep_gbuffer = rate == LightingRate::per_pixel && rasterized_camera_ &&
-                              same_camera(*rasterized_camera_, still.camera);
+                              same_camera(*rasterized_camera_, still.camera) &&
+                              pipeline_.gbuffer().planes.holds(shader_->gbuffer_planes(inputs));
     const auto start = Clock::now();
     try {
         if (!keep_gbuffer) {
@@ -101,8 +107,6 @@ FrameStageTimes FrameSequence::render(int frame, ShadedImage& image) {
             }
             view_ = transform_to_view(still, meshes_, table_.object_materials, table_.object_back_materials);
         }
-        // In double, as render_scene composes it, so a frame is the single render's bit for bit.
-        const ShadingInputs inputs = make_shading_inputs(still, view_from_world_double(still.camera), table_);
         if (keep_gbuffer) {
             pipeline_.shade_gbuffer(pipeline_.gbuffer(), *shader_, inputs, request_, image);
         } else {

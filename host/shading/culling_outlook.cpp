@@ -20,7 +20,7 @@ bool usable(float v, float limit) { return std::fabs(v) <= limit; }
 
 // The usable-pixel rule of kernels/phongcl_shared.h: the pixels the kernel lights.
 bool lit(const GBuffer& g, std::size_t i, std::size_t material_count) {
-    if (!g.covered(i) || g.material[i] >= material_count) return false;
+    if (!g.covered(i) || g.material_at(i) >= material_count) return false;
     const float nx = g.normal_x[i], ny = g.normal_y[i], nz = g.normal_z[i];
     if (!usable(nx, PHONGCL_NORMAL_MAX) || !usable(ny, PHONGCL_NORMAL_MAX) || !usable(nz, PHONGCL_NORMAL_MAX))
         return false;
@@ -111,7 +111,7 @@ CullingOutlook look_ahead(const GBuffer& g, const LightArray& lights, const std:
             const std::size_t i = y * std::size_t(g.width) + x;
             if (!lit(g, i, materials.size())) continue;
             const glm::dvec3 p(g.pos_x[i], g.pos_y[i], g.pos_z[i]), n(g.normal_x[i], g.normal_y[i], g.normal_z[i]);
-            const PhongclMaterial& m = materials[g.material[i]];
+            const PhongclMaterial& m = materials[g.material_at(i)];
             for (std::size_t k = 0; k < light_count; ++k) {
                 const glm::dvec3 t = kMargin * least_light_term((*lights.lights)[k], lights.kind_of(k), p, n, m, model);
                 for (int c = 0; c < 3; ++c) terms[std::size_t(c)][k] = t[c];
