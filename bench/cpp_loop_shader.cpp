@@ -7,12 +7,18 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <thread>
 #include <type_traits>
 #include <vector>
+
+#if defined(__SSE__)
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+#endif
 
 namespace phongcl::bench {
 
@@ -200,11 +206,12 @@ void light_geometry(const LightTerms& light, int n, Scratch& s) {
             lx = light.x - s.px[i];
             ly = light.y - s.py[i];
             lz = light.z - s.pz[i];
-            const float d2 = lx * lx + ly * ly + lz * lz;
+            // The floor, as the kernel's: with denormals flushed a light 1e-20 from the
+            // surface has d2 = 0, and 1/sqrt(0) would be Inf. A light exactly at the surface
+            // (X = 0) still gets L = 0, no diffuse or specular, as the reference does.
+            const float d2 = std::max(lx * lx + ly * ly + lz * lz, FLT_MIN);
             const float d = std::sqrt(d2);
-            // A light exactly at the surface has no direction: L = 0 gives no diffuse or
-            // specular, as the reference does.
-            const float inv_d = d2 > 0.0f ? 1.0f / d : 0.0f;
+            const float inv_d = 1.0f / d;
             lx *= inv_d;
             ly *= inv_d;
             lz *= inv_d;
@@ -361,7 +368,23 @@ void finish_chunk(const Frame& frame, std::size_t first, int n, const Scratch& s
     }
 }
 
+// Denormals flushed to zero for the thread's lifetime in this scope, as the kernels build with
+// -cl-denorms-are-zero: s^q of a grazing highlight is a denormal, and each operation on one
+// takes a microcode assist on Intel cores (9.5x the loop's time there, bench/NOTES.md). The
+// caller's own mode comes back on exit, since worker 0 is the calling thread.
+class FlushDenormals {
+public:
+#if defined(__SSE__)
+    FlushDenormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | _MM_FLUSH_ZERO_ON | _MM_DENORMALS_ZERO_ON); }
+    ~FlushDenormals() { _mm_setcsr(saved_); }
+
+private:
+    unsigned saved_;
+#endif
+};
+
 void shade_rows(const Frame& frame, std::atomic<int>& next_row) {
+    const FlushDenormals flush;
     auto scratch = std::make_unique<Scratch>();
     const int width = frame.gbuffer->width;
     for (int y = next_row++; y < frame.gbuffer->height; y = next_row++) {

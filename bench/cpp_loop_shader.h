@@ -3,8 +3,9 @@
 // The benchmark's question is what the OpenCL kernels buy over a competent C++ loop, so this
 // is that loop: structure of arrays, float, std::thread over rows, compiled -O3 -march=native
 // (plus -fno-math-errno, without which a std::sqrt keeps GCC from vectorizing the loop it is
-// in; no -ffast-math) and shaped so GCC vectorizes it, with no intrinsics and nothing a reader
-// could not write in an afternoon. It evaluates the same equation as the kernels and the reference (emission,
+// in; no -ffast-math), denormals flushed to zero as the kernels flush them, and shaped so GCC
+// vectorizes it, with no intrinsics in the arithmetic and nothing a reader could not write in
+// an afternoon. It evaluates the same equation as the kernels and the reference (emission,
 // global and per-light ambient, point/directional/spot lights, Phong or Blinn, local or
 // infinite viewer, per-channel clamp, depth cue, background), so its accuracy is charted too.
 #pragma once
