@@ -40,6 +40,16 @@ endforeach()
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
 find_package(nlohmann_json 3 REQUIRED)        # nlohmann-json3-dev
 find_package(Threads REQUIRED)
+# MPI (libopenmpi-dev, openmpi-bin): `mpirun -n R phongcl render ...` splits a frame's rows or a
+# sequence's frames across ranks (docs/distributed.md). On when CMake finds it; without it the
+# program builds and runs as one process, exactly as before.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API only: Open MPI's C++ bindings are deprecated
+find_package(MPI COMPONENTS CXX)
+option(PHONGCL_MPI "Split frames and sequences across the ranks of an MPI job (needs MPI)" ${MPI_CXX_FOUND})
+if(PHONGCL_MPI AND NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "PHONGCL_MPI is ON but CMake found no MPI: install libopenmpi-dev openmpi-bin "
+                        "(scripts/install-deps.sh) or configure with -DPHONGCL_MPI=OFF")
+endif()
 
 ######## Warnings, for every target of ours
 add_library(phongcl_warnings INTERFACE)
@@ -119,6 +129,7 @@ add_library(phongcl_core STATIC
     host/render/frame_pipeline.cpp
     host/render/renderer.cpp
     host/render/frame_sequence.cpp
+    host/render/band_split.cpp
     # command line
     host/cli/cli.cpp
 )
@@ -133,9 +144,19 @@ target_link_libraries(phongcl_core
     PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp glm::glm OpenImageIO::OpenImageIO
     PRIVATE nlohmann_json::nlohmann_json Threads::Threads phongcl_warnings)
 
+######## Distributed rendering: the ranks of an MPI job (only with MPI)
+if(PHONGCL_MPI)
+    add_library(phongcl_distributed STATIC host/distributed/mpi_job.cpp)
+    target_link_libraries(phongcl_distributed PUBLIC phongcl_core MPI::MPI_CXX PRIVATE phongcl_warnings)
+endif()
+
 ######## The command-line program
 add_executable(phongcl host/main.cpp)
 target_link_libraries(phongcl PRIVATE phongcl_core phongcl_warnings)
+if(PHONGCL_MPI)
+    target_link_libraries(phongcl PRIVATE phongcl_distributed)
+    target_compile_definitions(phongcl PRIVATE PHONGCL_MPI=1)
+endif()
 install(TARGETS phongcl)
 
 ######## Tests
@@ -152,6 +173,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_render.cpp
         tests/test_frame_sequence.cpp
         tests/test_frame_sequence_cli.cpp
+        tests/test_band_split.cpp
         tests/test_scene.cpp
         tests/test_scene_robustness.cpp
         tests/test_obj_loader.cpp

@@ -12,9 +12,20 @@
 #include "scene/scene.h"
 #include "temp_files.h"
 
+#if PHONGCL_MPI
+#include "distributed/mpi_job.h"
+#include "image/background_image_writer.h"
+#include "render/band_split.h"
+#endif
+
+#include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <functional>
+#include <optional>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -34,13 +45,38 @@ constexpr int kExitUserError = 2;
 constexpr int kExitDevice = 3;
 constexpr int kExitInternal = 4;
 
-int internal_error(const char* what) {
-    std::fprintf(stderr,
-                 "phongcl: internal error: %s\n"
-                 "phongcl: this is a bug in phongcl, not in your input; please report it with the command line "
-                 "and the files it read\n",
-                 what);
-    return kExitInternal;
+std::string internal_error_text(const char* what) {
+    return std::string("phongcl: internal error: ") + what +
+           "\nphongcl: this is a bug in phongcl, not in your input; please report it with the command line "
+           "and the files it read\n";
+}
+
+// An exception as the user hears of it: the message and the exit code of the ladder above.
+struct ErrorReport {
+    int exit_code = 0;
+    std::string text;  // whole lines, each starting "phongcl: "
+};
+
+ErrorReport describe(const std::exception_ptr& error) {
+    auto line = [](const char* what) { return std::string("phongcl: ") + what + "\n"; };
+    try {
+        std::rethrow_exception(error);
+    } catch (const UsageError& e) {
+        return {kExitUserError, line(e.what())};
+    } catch (const InputError& e) {
+        return {kExitUserError, line(e.what())};
+    } catch (const DeviceError& e) {
+        return {kExitDevice, line(e.what())};
+    } catch (const cl::Error& e) {
+        return {kExitDevice, "phongcl: OpenCL error " + std::to_string(e.err()) + " in " + e.what() + "\n"};
+    } catch (const std::bad_alloc&) {
+        return {kExitUserError, line("out of memory: the input needs more memory than this machine has "
+                                     "(README.md, \"Robustness\", lists the limits)")};
+    } catch (const InternalError& e) {
+        return {kExitInternal, internal_error_text(e.what())};
+    } catch (const std::exception& e) {
+        return {kExitInternal, internal_error_text(e.what())};
+    }
 }
 
 // What an image file could not hold (write_image's note), said on stderr: the image was written.
@@ -207,11 +243,285 @@ int run_compare(const CliOptions& options) {
     return d.failing_pixels == 0 ? 0 : kExitDifferent;
 }
 
+
+#if PHONGCL_MPI
+// ---- Under mpirun: the ranks of one job (docs/distributed.md) ----
+// Every rank parses the same command line and reads the same inputs, so each finds the same
+// mistakes; after every step the ranks agree on how it went (MpiJob::agree), rank 0 reports,
+// and every rank exits with the worst code. Only rank 0 writes the image of a split frame,
+// and only once every band has arrived.
+
+// Runs `step` on every rank; returns the worst exit code any rank had (0: every rank did it).
+// A failure rank 0 shares (a bad input every rank read) is told once, by rank 0; one that
+// only some ranks had (their OpenCL device) is told by those ranks, naming themselves, and
+// rank 0 says that nothing was written.
+int agreed_step(const MpiJob& job, const std::function<void()>& step) {
+    ErrorReport report;
+    try {
+        step();
+    } catch (...) {
+        report = describe(std::current_exception());
+    }
+    const std::vector<int> codes = job.agree(report.exit_code);
+    if (report.exit_code != 0 && (job.rank() == 0 || codes[0] == 0)) {
+        std::string text = report.text;
+        if (job.rank() != 0)  // "phongcl: rank R: ..." on each of its lines
+            for (std::size_t at = 0; (at = text.find("phongcl: ", at)) != std::string::npos; at += 9)
+                text.insert(at + 9, "rank " + std::to_string(job.rank()) + ": ");
+        std::fputs(text.c_str(), stderr);
+    }
+    if (job.rank() == 0 && codes[0] == 0)
+        for (std::size_t r = 1; r < codes.size(); ++r)
+            if (codes[r] != 0)
+                std::fprintf(stderr, "phongcl: rank %zu of %zu failed (exit %d): nothing was written\n", r,
+                             codes.size(), codes[r]);
+    return *std::max_element(codes.begin(), codes.end());
+}
+
+// A test hook, not an option: PHONGCL_TEST_ABORT_RANK=R makes rank R die by SIGKILL once its
+// band is rendered, as a crashed node's process would, without a word to the other ranks
+// (tests/test_mpi.cpp).
+void leave_if_test_says(const MpiJob& job, const char* when) {
+    const char* value = std::getenv("PHONGCL_TEST_ABORT_RANK");
+    if (!value || std::to_string(job.rank()) != value) return;
+    std::fprintf(stderr, "phongcl: rank %d: PHONGCL_TEST_ABORT_RANK: leaving the job %s\n", job.rank(), when);
+    std::fflush(stderr);
+    std::raise(SIGKILL);
+}
+
+// What the bands of a frame hold: Gouraud's and flat's colors have no unclamped sums.
+ShadeRequest filled_planes(const ShadeRequest& request, ShadingMethod method) {
+    ShadeRequest filled = request;
+    if (lighting_rate_of(method) != LightingRate::per_pixel) filled.unclamped = false;
+    return filled;
+}
+
+// Splits each rasterized frame by its predicted cost; every rank computes the same split.
+struct BandSplit {
+    const MpiJob& job;
+    std::size_t lights;
+    int raster_threads;
+    std::vector<RowRange> bands;  // the last frame's, every rank's
+
+    RowRange operator()(const ViewGeometry& view) {
+        bands = split_rows(predict_row_costs(view, lights, raster_threads), job.size(), int(PHONGCL_TILE_SIZE));
+        return bands[std::size_t(job.rank())];
+    }
+};
+
+struct PreparedRender {
+    Scene scene;
+    RenderOptions render;
+    ShadeRequest request;
+};
+
+PreparedRender prepare_render(const CliOptions& options, const MpiJob& job) {
+    PreparedRender p;
+    p.scene = load_scene(options.input);
+    if (options.width) p.scene.image.width = *options.width;
+    if (options.height) p.scene.image.height = *options.height;
+    refuse_overwriting(options.output, "-o", options.input, "the scene file");
+    refuse_overwriting(options.gbuffer_output, "--gbuffer", options.input, "the scene file");
+    refuse_overwriting(options.gbuffer_output, "--gbuffer", options.output, "the -o image as well");
+    if (options.frames)
+        for (int k = 0; k < *options.frames; ++k)
+            refuse_overwriting(FramePattern(options.output, "-o").name(k), "-o", options.input, "the scene file");
+    // Rank 0 also holds the whole image it writes.
+    require_memory(options.input, "image",
+                   "a " + std::to_string(p.scene.image.width) + "x" + std::to_string(p.scene.image.height) + " render",
+                   double(p.scene.image.width) * double(p.scene.image.height) *
+                       (kRenderBytesPerPixel / (job.rank() == 0 ? 1.0 : double(job.size())) +
+                        (options.frames ? kWrittenFrameBytesPerPixel : 0.0)));
+    p.request = request_for(options.frames ? FramePattern(options.output, "-o").name(0) : options.output, options.hdr);
+    p.render = render_options(options);
+    p.render.raster_threads = threads_per_rank(job.local_size());
+    if (!options.gbuffer_output.empty() && lighting_rate_of(p.render.method) != LightingRate::per_pixel)
+        throw UsageError("--gbuffer needs a per-pixel method (phong or reference)");
+    return p;
+}
+
+// render --frames N with ranks: frames dealt round-robin, each rank writing its own, when
+// there are at least as many frames as ranks; else each frame split into bands.
+int run_render_sequence_mpi(const CliOptions& options, const MpiJob& job, const PreparedRender& p) {
+    const FramePattern pattern(options.output, "-o");
+    const int frames = *options.frames;
+    std::optional<ClRuntime> runtime;
+    std::optional<FrameSequence> sequence;
+    SequenceSettings settings;
+    settings.frames = frames;
+    settings.orbit_degrees = options.orbit_degrees;
+    const bool deal_frames = frames >= job.size();
+    BandSplit split{job, p.scene.lights.size(), p.render.raster_threads, {}};
+    if (deal_frames) {
+        settings.first_frame = job.rank();
+        settings.frame_step = job.size();
+    } else {
+        settings.band_of = std::ref(split);
+    }
+    if (const int code = agreed_step(job, [&] {
+            runtime.emplace(options.device);
+            sequence.emplace(*runtime, p.scene, p.render, p.request, settings);
+        }))
+        return code;
+    const auto start = std::chrono::steady_clock::now();
+    if (deal_frames) {
+        SequenceSummary summary;
+        const int code = agreed_step(job, [&] {
+            const DeferredInterrupt interrupt;
+            SequenceProgressLine progress;
+            std::function<void(const SequenceProgress&)> on_frame;
+            if (job.rank() == 0) on_frame = std::ref(progress);
+            summary = render_sequence(*sequence, pattern, options.hdr, on_frame, [&interrupt] { return interrupt.signal(); });
+            if (job.rank() == 0) progress.end();
+        });
+        if (code) return code;
+        // mpirun hands Ctrl-C to every rank: each stops after its frame in flight, as one process does.
+        if (summary.interrupted_by) return 128 + summary.interrupted_by;
+    } else {
+        // Rank 0 encodes each gathered frame on its writer thread, as a sequence in one process does.
+        std::optional<BackgroundImageWriter> writer;
+        if (job.rank() == 0) writer.emplace(options.hdr, 1, PngCompression::fastest);
+        const ShadeRequest filled = filled_planes(p.request, p.render.method);
+        ShadedImage band;
+        for (int k = 0; k < frames; ++k) {
+            if (const int code = agreed_step(job, [&] {
+                    sequence->render(k, band);
+                    leave_if_test_says(job, "before its band was gathered");
+                }))
+                return code;
+            if (const int code = agreed_step(job, [&] {
+                    ShadedImage whole = gather_image(job, band, split.bands, p.scene.image.width,
+                                                     p.scene.image.height, filled);
+                    if (writer) writer->submit(pattern.name(k), whole);
+                }))
+                return code;
+        }
+        if (const int code = agreed_step(job, [&] { if (writer) writer->finish(); })) return code;
+    }
+    if (job.rank() == 0) {
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::printf("wrote %s to %s (%d frames, %dx%d, %s, kernel %s; %d ranks, %s, %.2f s)\n",
+                    pattern.name(0).c_str(), pattern.name(frames - 1).c_str(), frames, p.scene.image.width,
+                    p.scene.image.height, options.method.c_str(), options.kernel.c_str(), job.size(),
+                    deal_frames ? "frames dealt to ranks" : "each frame split into bands", seconds);
+    }
+    return 0;
+}
+
+int run_render_mpi(const CliOptions& options, const MpiJob& job) {
+    PreparedRender p;
+    if (const int code = agreed_step(job, [&] { p = prepare_render(options, job); })) return code;
+    if (options.frames) return run_render_sequence_mpi(options, job, p);
+    BandSplit split{job, p.scene.lights.size(), p.render.raster_threads, {}};
+    Frame frame;
+    if (const int code = agreed_step(job, [&] {
+            ClRuntime runtime(options.device);
+            frame = render_scene(runtime, p.scene, p.render, p.request, std::ref(split));
+            leave_if_test_says(job, "before its band was gathered");
+        }))
+        return code;
+    const int width = p.scene.image.width, height = p.scene.image.height;
+    if (const int code = agreed_step(job, [&] {
+            const ShadedImage image =
+                gather_image(job, frame.image, split.bands, width, height, filled_planes(p.request, p.render.method));
+            GBuffer gbuffer;
+            if (!options.gbuffer_output.empty()) gbuffer = gather_gbuffer(job, frame.gbuffer, split.bands, height);
+            if (job.rank() != 0) return;
+            if (!options.gbuffer_output.empty())
+                save_gbuffer_exr(options.gbuffer_output, gbuffer, frame.camera, frame.material_names);
+            write_image(options.output, image, options.hdr);
+        }))
+        return code;
+    if (job.rank() == 0)
+        std::printf("wrote %s (%dx%d, %s, kernel %s; %d ranks)\n", options.output.c_str(), width, height,
+                    options.method.c_str(), options.kernel.c_str(), job.size());
+    return 0;
+}
+
+int run_shade_mpi(const CliOptions& options, const MpiJob& job) {
+    std::optional<Scene> scene;
+    std::optional<GBufferFile> file;
+    ShadeRequest request;
+    RenderOptions render;
+    std::vector<RowRange> bands;
+    if (const int code = agreed_step(job, [&] {
+            refuse_overwriting(options.output, "-o", options.input, "the G-buffer file");
+            refuse_overwriting(options.output, "-o", options.scene, "the scene file");
+            scene = load_scene(options.scene);
+            file = load_gbuffer_exr(options.input);
+            request = request_for(options.output, options.hdr);
+            render = render_options(options);
+            bands = split_rows(row_costs_of_gbuffer(file->gbuffer, scene->lights.size()), job.size(),
+                               int(PHONGCL_TILE_SIZE));
+        }))
+        return code;
+    ShadedImage band;
+    if (const int code = agreed_step(job, [&] {
+            ClRuntime runtime(options.device);
+            band = shade_saved_gbuffer(runtime, file->gbuffer, file->camera, file->material_names, *scene, render,
+                                       request, options.input, bands[std::size_t(job.rank())]);
+            leave_if_test_says(job, "before its band was gathered");
+        }))
+        return code;
+    const int width = file->gbuffer.width, height = file->gbuffer.height;
+    if (const int code = agreed_step(job, [&] {
+            const ShadedImage image = gather_image(job, band, bands, width, height, request);
+            if (job.rank() == 0) write_image(options.output, image, options.hdr);
+        }))
+        return code;
+    if (job.rank() == 0)
+        std::printf("wrote %s (%dx%d; %d ranks)\n", options.output.c_str(), width, height, job.size());
+    return 0;
+}
+
+// The whole program as one rank of a job: render and shade are split across the ranks; the
+// other subcommands (help, info, compare) run on rank 0 alone.
+int run_rank(const std::vector<std::string>& args, const MpiJob& job) {
+    // PoCL's threads, unless the user chose: each rank takes its share of this machine's cores
+    // (set before the first OpenCL call, when PoCL reads it).
+    if (!std::getenv("POCL_MAX_PTHREAD_COUNT"))
+        ::setenv("POCL_MAX_PTHREAD_COUNT", std::to_string(threads_per_rank(job.local_size())).c_str(), 1);
+    CliOptions options;
+    if (const int code = agreed_step(job, [&] { options = parse_command_line(args); })) return code;
+    const bool split = !options.help && (options.subcommand == Subcommand::render || options.subcommand == Subcommand::shade);
+    if (!split) {
+        int code = 0;
+        if (job.rank() == 0) {
+            try {
+                if (options.subcommand == Subcommand::help || options.help)
+                    std::fputs(usage(options.subcommand == Subcommand::help
+                                         ? std::nullopt
+                                         : std::optional<Subcommand>(options.subcommand))
+                                   .c_str(),
+                               stdout);
+                else if (options.subcommand == Subcommand::info)
+                    code = run_info(options);
+                else if (options.subcommand == Subcommand::compare)
+                    code = run_compare(options);
+            } catch (...) {
+                const ErrorReport report = describe(std::current_exception());
+                std::fputs(report.text.c_str(), stderr);
+                code = report.exit_code;
+            }
+        }
+        const std::vector<int> codes = job.agree(code);
+        return *std::max_element(codes.begin(), codes.end());
+    }
+    return options.subcommand == Subcommand::render ? run_render_mpi(options, job) : run_shade_mpi(options, job);
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 1, argv + argc);
     install_interrupt_cleanup();
+#if PHONGCL_MPI
+    if (launched_by_mpirun()) {
+        const MpiJob job(argc, argv);
+        return run_rank(args, job);
+    }
+#endif
     try {
         const CliOptions options = parse_command_line(args);
         if (options.subcommand == Subcommand::help || options.help) {
@@ -228,26 +538,10 @@ int main(int argc, char** argv) {
         case Subcommand::shade: return run_shade(options);
         case Subcommand::help: break;
         }
-    } catch (const UsageError& e) {
-        std::fprintf(stderr, "phongcl: %s\n", e.what());
-        return kExitUserError;
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "phongcl: %s\n", e.what());
-        return kExitUserError;
-    } catch (const DeviceError& e) {
-        std::fprintf(stderr, "phongcl: %s\n", e.what());
-        return kExitDevice;
-    } catch (const cl::Error& e) {
-        std::fprintf(stderr, "phongcl: OpenCL error %d in %s\n", e.err(), e.what());
-        return kExitDevice;
-    } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "phongcl: out of memory: the input needs more memory than this machine has "
-                             "(README.md, \"Robustness\", lists the limits)\n");
-        return kExitUserError;
-    } catch (const InternalError& e) {
-        return internal_error(e.what());
-    } catch (const std::exception& e) {
-        return internal_error(e.what());
+    } catch (...) {
+        const ErrorReport report = describe(std::current_exception());
+        std::fputs(report.text.c_str(), stderr);
+        return report.exit_code;
     }
     return 0;
 }

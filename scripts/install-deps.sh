@@ -14,6 +14,7 @@ packages=(
     clang                                         # fuzz targets (libFuzzer): scripts/run-fuzzers.sh
     python3-matplotlib                            # benchmark charts
     python3-openimageio python3-numpy             # the README's G-buffer example in Python (tested)
+    libopenmpi-dev openmpi-bin                    # MPI: frames and sequences across ranks (docs/distributed.md)
 )
 
 missing=()

@@ -18,9 +18,10 @@ namespace {
 namespace fs = std::filesystem;
 
 // The stages in pipeline order. support/ holds what any stage may use; cl/ (the OpenCL runtime)
-// is used by shading and later; cli/ parses the command line for main.cpp.
-const std::vector<std::string> kStageOrder = {"support", "scene", "geometry", "gbuffer", "cl",
-                                              "shading", "image",  "render",   "cli"};
+// is used by shading and later; distributed/ (MPI, the ranks of a job) runs render's frames
+// across processes; cli/ parses the command line for main.cpp.
+const std::vector<std::string> kStageOrder = {"support", "scene",  "geometry",    "gbuffer", "cl",
+                                              "shading", "image",  "render",      "distributed", "cli"};
 
 // Includes of other host/ folders: `#include "folder/file.h"`. Root headers (errors.h) and
 // kernels/ are shared by every stage and are not folders of host/.

@@ -10,6 +10,8 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 
 namespace phongcl {
@@ -54,5 +56,22 @@ struct GBuffer {
         material[i] = material_index;
     }
 };
+
+// Rows [begin, end) of `gbuffer` as a G-buffer of their own (a band of a frame split across
+// processes). The caller keeps the rows inside the G-buffer.
+inline GBuffer gbuffer_rows(const GBuffer& gbuffer, int begin, int end) {
+    GBuffer band(gbuffer.width, end - begin);
+    const std::size_t first = std::size_t(begin) * std::size_t(gbuffer.width);
+    const std::size_t count = band.pixel_count();
+    auto copy = [&](const auto& from, auto& to) { std::copy_n(from.begin() + std::ptrdiff_t(first), count, to.begin()); };
+    copy(gbuffer.pos_x, band.pos_x);
+    copy(gbuffer.pos_y, band.pos_y);
+    copy(gbuffer.pos_z, band.pos_z);
+    copy(gbuffer.normal_x, band.normal_x);
+    copy(gbuffer.normal_y, band.normal_y);
+    copy(gbuffer.normal_z, band.normal_z);
+    copy(gbuffer.material, band.material);
+    return band;
+}
 
 }  // namespace phongcl

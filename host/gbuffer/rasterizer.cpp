@@ -140,8 +140,10 @@ struct Frame {
     const Inputs& in;
     Rasterizer::Scratch& scratch;
     int width, height;
-    int tiles_x, tiles_y;
+    int tiles_x, tiles_y;  // tiles_y: the tile rows the band touches, from first_tile_row
     FragmentCounts* counts;
+    RowRange rows;         // resolved: the band drawn
+    int first_tile_row;
 };
 
 void load_attributes(const Inputs& in, std::size_t o, std::size_t t, int corner, float* out) {
@@ -210,9 +212,9 @@ void emit(Frame& f, std::size_t chunk, std::size_t o, std::size_t t, const Windo
     }
     // The pixels whose centers x·one + ½ lie in [min, max].
     const std::int64_t px0 = std::max<std::int64_t>(0, floor_div(min_x - kHalf + kOne - 1, kOne));
-    const std::int64_t py0 = std::max<std::int64_t>(0, floor_div(min_y - kHalf + kOne - 1, kOne));
+    const std::int64_t py0 = std::max<std::int64_t>(f.rows.begin, floor_div(min_y - kHalf + kOne - 1, kOne));
     const std::int64_t px1 = std::min<std::int64_t>(f.width - 1, floor_div(max_x - kHalf, kOne));
-    const std::int64_t py1 = std::min<std::int64_t>(f.height - 1, floor_div(max_y - kHalf, kOne));
+    const std::int64_t py1 = std::min<std::int64_t>(f.rows.end - 1, floor_div(max_y - kHalf, kOne));
     if (px0 > px1 || py0 > py1) return;
 
     Triangle& tri = f.scratch.chunks[chunk].triangles.emplace_back();
@@ -398,7 +400,8 @@ struct GBufferRow {
     alignas(64) std::uint32_t material[kTileSize];
 };
 
-void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out) {
+// `first_row`: the frame row that is row 0 of `out` (a band's first row).
+void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, int first_row, GBuffer& out) {
     alignas(64) static const float kZeroRow[kTileSize] = {};
     alignas(64) static const std::array<std::uint32_t, kTileSize> kBackgroundRow = [] {
         std::array<std::uint32_t, kTileSize> row;
@@ -412,7 +415,7 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
     for (int y = tile.y0; y <= tile.y1; ++y) {
         const std::size_t row_start = std::size_t((y - tile.y0) * kTileSize);
         const float* depth = buffers.depth.data() + row_start;
-        const std::size_t start = std::size_t(y) * std::size_t(out.width) + std::size_t(tile.x0);
+        const std::size_t start = std::size_t(y - first_row) * std::size_t(out.width) + std::size_t(tile.x0);
         bool any = false;
         if (!buffers.empty)
             for (int j = 0; j < count; ++j) any |= depth[j] < 1.0f;
@@ -439,12 +442,12 @@ void resolve_gbuffer(const Tile& tile, const TileBuffers& buffers, GBuffer& out)
 }
 
 void resolve_colors(const Tile& tile, const TileBuffers& buffers, bool per_face, const glm::vec3& background,
-                    ColorFrame& out) {
+                    int first_row, ColorFrame& out) {
     for (int y = tile.y0; y <= tile.y1; ++y)
         for (int x = tile.x0; x <= tile.x1; ++x) {
             const Triangle* t =
                 buffers.empty ? nullptr : buffers.owner_at(std::size_t((y - tile.y0) * kTileSize + (x - tile.x0)));
-            const std::size_t i = std::size_t(y) * std::size_t(out.width) + std::size_t(x);
+            const std::size_t i = std::size_t(y - first_row) * std::size_t(out.width) + std::size_t(x);
             glm::vec3 color = background;
             if (t && per_face) {
                 color = glm::vec3(t->attributes[0][0], t->attributes[0][1], t->attributes[0][2]);
@@ -489,8 +492,11 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
     const ViewGeometry& view = *in.view;
     check_frame(view);
     const int threads = thread_count(options);
+    const RowRange rows = resolve_rows(options.rows, view.height);
+    if (rows.begin == rows.end) return;  // an empty band: a part of a split frame with no rows
+    const int first_tile_row = rows.begin / kTileSize;
     Frame f{in, scratch, view.width, view.height, (view.width + kTileSize - 1) / kTileSize,
-            (view.height + kTileSize - 1) / kTileSize, options.fragment_counts};
+            (rows.end - 1) / kTileSize - first_tile_row + 1, options.fragment_counts, rows, first_tile_row};
     if (f.counts) {
         f.counts->width = view.width;
         f.counts->height = view.height;
@@ -556,7 +562,7 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
             for (const Triangle& t : scratch.chunks[c].triangles)
                 for (int ty = t.py0 / kTileSize; ty <= t.py1 / kTileSize; ++ty)
                     for (int tx = t.px0 / kTileSize; tx <= t.px1 / kTileSize; ++tx)
-                        add(std::size_t(ty) * std::size_t(f.tiles_x) + std::size_t(tx), t);
+                        add(std::size_t(ty - f.first_tile_row) * std::size_t(f.tiles_x) + std::size_t(tx), t);
     };
     scratch.bin_start.assign(tile_count + 1, 0);
     for_each_binning([&](std::size_t tile, const Triangle&) { ++scratch.bin_start[tile + 1]; });
@@ -579,9 +585,9 @@ void draw(const Inputs& in, Rasterizer::Scratch& scratch, const RasterOptions& o
     for_each_chunk(scratch, threads, tile_count, [&](std::size_t i, int worker) {
         TileBuffers& buffers = worker_buffers[std::size_t(worker)];
         {
-            const int tx = int(i % std::size_t(f.tiles_x)), ty = int(i / std::size_t(f.tiles_x));
-            const Tile tile{tx * kTileSize, ty * kTileSize, std::min(f.width, (tx + 1) * kTileSize) - 1,
-                            std::min(f.height, (ty + 1) * kTileSize) - 1};
+            const int tx = int(i % std::size_t(f.tiles_x)), ty = f.first_tile_row + int(i / std::size_t(f.tiles_x));
+            const Tile tile{tx * kTileSize, std::max(f.rows.begin, ty * kTileSize),
+                            std::min(f.width, (tx + 1) * kTileSize) - 1, std::min(f.rows.end, (ty + 1) * kTileSize) - 1};
             const std::size_t begin = scratch.bin_start[i], end = scratch.bin_start[i + 1];
             buffers.empty = begin == end;
             if (!buffers.empty) std::fill(buffers.depth.begin(), buffers.depth.end(), 1.0f);
@@ -613,17 +619,28 @@ void check_colors(const PointColors& colors, std::size_t points, const char* wha
 
 }  // namespace
 
+RowRange resolve_rows(const RowRange& rows, int height) {
+    const RowRange resolved{rows.begin, rows.end < 0 ? height : rows.end};
+    if (resolved.begin < 0 || resolved.begin > resolved.end || resolved.end > height)
+        throw InternalError("rasterizer: rows [" + std::to_string(rows.begin) + ", " + std::to_string(rows.end) +
+                            ") are not a band of a frame " + std::to_string(height) + " rows high");
+    return resolved;
+}
+
 Rasterizer::Rasterizer() : scratch_(std::make_unique<Scratch>()) {}
 Rasterizer::~Rasterizer() = default;
 
 void Rasterizer::draw_gbuffer(const ViewGeometry& view, GBuffer& out, const RasterOptions& options) {
     check_frame(view);
-    if (out.width != view.width || out.height != view.height || out.material.size() != out.pixel_count())
-        out.resize(view.width, view.height);
+    const RowRange rows = resolve_rows(options.rows, view.height);
+    const int band_height = rows.end - rows.begin;
+    if (out.width != view.width || out.height != band_height || out.material.size() != out.pixel_count())
+        out.resize(view.width, band_height);
     Inputs in;
     in.mode = Mode::gbuffer;
     in.view = &view;
-    draw(in, *scratch_, options, [&](const Tile& tile, const TileBuffers& buffers) { resolve_gbuffer(tile, buffers, out); });
+    draw(in, *scratch_, options,
+         [&](const Tile& tile, const TileBuffers& buffers) { resolve_gbuffer(tile, buffers, rows.begin, out); });
 }
 
 void Rasterizer::draw_vertex_colors(const ViewGeometry& view, const VertexShadingPoints& vertices,
@@ -633,15 +650,16 @@ void Rasterizer::draw_vertex_colors(const ViewGeometry& view, const VertexShadin
     check_colors(colors, vertices.points.pixel_count(), "vertex");
     if (vertices.front_corners.size() != view.objects.size() || vertices.back_corners.size() != view.objects.size())
         throw InternalError("rasterizer: vertex points were packed for another view");
-    if (out.width != view.width || out.height != view.height || out.covered.size() != out.pixel_count())
-        out.resize(view.width, view.height);
+    const RowRange rows = resolve_rows(options.rows, view.height);
+    if (out.width != view.width || out.height != rows.end - rows.begin || out.covered.size() != out.pixel_count())
+        out.resize(view.width, rows.end - rows.begin);
     Inputs in;
     in.mode = Mode::vertex_colors;
     in.view = &view;
     in.vertices = &vertices;
     in.colors = &colors;
     draw(in, *scratch_, options,
-         [&](const Tile& tile, const TileBuffers& buffers) { resolve_colors(tile, buffers, false, background, out); });
+         [&](const Tile& tile, const TileBuffers& buffers) { resolve_colors(tile, buffers, false, background, rows.begin, out); });
 }
 
 void Rasterizer::draw_face_colors(const ViewGeometry& view, const FaceShadingPoints& faces, const PointColors& colors,
@@ -650,15 +668,16 @@ void Rasterizer::draw_face_colors(const ViewGeometry& view, const FaceShadingPoi
     check_colors(colors, faces.points.pixel_count(), "face");
     if (faces.first_face.size() != view.objects.size())
         throw InternalError("rasterizer: face points were packed for another view");
-    if (out.width != view.width || out.height != view.height || out.covered.size() != out.pixel_count())
-        out.resize(view.width, view.height);
+    const RowRange rows = resolve_rows(options.rows, view.height);
+    if (out.width != view.width || out.height != rows.end - rows.begin || out.covered.size() != out.pixel_count())
+        out.resize(view.width, rows.end - rows.begin);
     Inputs in;
     in.mode = Mode::face_colors;
     in.view = &view;
     in.faces = &faces;
     in.colors = &colors;
     draw(in, *scratch_, options,
-         [&](const Tile& tile, const TileBuffers& buffers) { resolve_colors(tile, buffers, true, background, out); });
+         [&](const Tile& tile, const TileBuffers& buffers) { resolve_colors(tile, buffers, true, background, rows.begin, out); });
 }
 
 GBuffer rasterize_gbuffer(const ViewGeometry& view, const RasterOptions& options) {

@@ -49,8 +49,24 @@ struct RasterStats {
     std::size_t bin_entries = 0;  // triangle-tile pairs
 };
 
+// A horizontal band of the frame, rows [begin, end) (row 0 at the top): what one part of a frame
+// split across processes rasterizes. The default, end < 0, is every row.
+struct RowRange {
+    int begin = 0;
+    int end = -1;
+};
+
+// `rows` with end < 0 resolved to `height`. Throws InternalError for a band outside [0, height).
+// An empty band (begin == end) is drawn as nothing: an output of no rows.
+RowRange resolve_rows(const RowRange& rows, int height);
+
 struct RasterOptions {
     int threads = 0;                            // 0: std::thread::hardware_concurrency()
+    // Only these rows are rasterized, and the output holds only them (its row 0 is rows.begin).
+    // Each pixel of a band is the pixel of the whole frame bit for bit: window coordinates are
+    // those of the whole frame, the edge functions are exact integers evaluated at each pixel,
+    // and every tile still takes its triangles in submission order.
+    RowRange rows;
     FragmentCounts* fragment_counts = nullptr;  // filled when given
     RasterStats* stats = nullptr;               // filled when given
 };
@@ -63,7 +79,8 @@ public:
     Rasterizer(const Rasterizer&) = delete;
     Rasterizer& operator=(const Rasterizer&) = delete;
 
-    // Per-pixel shading: writes every pixel of `out` (resized to the view when it differs):
+    // Per-pixel shading: writes every pixel of `out` (resized to the view, or to its band of
+    // options.rows, when it differs):
     // eye-space position, the interpolated (not unit) normal, flipped on a kept back face when
     // view.two_side, and the material of the face it sees (ViewObject::face_material: a kept
     // back face's back material when view.two_side); background pixels get PHONGCL_BACKGROUND

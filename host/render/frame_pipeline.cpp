@@ -29,22 +29,23 @@ void FramePipeline::shade_gbuffer(const GBuffer& gbuffer, Shader& shader, const 
 }
 
 void FramePipeline::render(const ViewGeometry& view, LightingRate rate, Shader& shader, const ShadingInputs& inputs,
-                           const ShadeRequest& request, ShadedImage& out) {
+                           const ShadeRequest& request, ShadedImage& out, const RasterOptions& raster) {
     switch (rate) {
     case LightingRate::per_pixel:
-        rasterizer_.draw_gbuffer(view, gbuffer_);
+        rasterizer_.draw_gbuffer(view, gbuffer_, raster);
         shade_timed(gbuffer_, shader, inputs, request, out);
         return;
     case LightingRate::per_vertex: {
         const VertexShadingPoints vertices = pack_vertex_points(view);
         shade_timed(vertices.points, shader, inputs, kPointColors, point_colors_);
-        rasterizer_.draw_vertex_colors(view, vertices, point_colors_of(point_colors_), inputs.background, colors_);
+        rasterizer_.draw_vertex_colors(view, vertices, point_colors_of(point_colors_), inputs.background, colors_,
+                                        raster);
         break;
     }
     case LightingRate::per_face: {
         const FaceShadingPoints faces = pack_face_points(view);
         shade_timed(faces.points, shader, inputs, kPointColors, point_colors_);
-        rasterizer_.draw_face_colors(view, faces, point_colors_of(point_colors_), inputs.background, colors_);
+        rasterizer_.draw_face_colors(view, faces, point_colors_of(point_colors_), inputs.background, colors_, raster);
         break;
     }
     }

@@ -31,9 +31,12 @@ class FramePipeline {
 public:
     // Rasterizes `view` and lights it with `shader` at `rate`, filling what `request` asks for
     // in `out`. Per-vertex and per-face frames have no sum before the clamp, so they leave the
-    // unclamped planes empty. Uncovered pixels get inputs.background.
+    // unclamped planes empty. Uncovered pixels get inputs.background. `raster.rows` names a band:
+    // then only its rows are rasterized and lit, and `out` (and gbuffer()) hold only them, each
+    // pixel the whole frame's bit for bit (a per-vertex or per-face frame still lights every
+    // point: its points are not split by rows).
     void render(const ViewGeometry& view, LightingRate rate, Shader& shader, const ShadingInputs& inputs,
-                const ShadeRequest& request, ShadedImage& out);
+                const ShadeRequest& request, ShadedImage& out, const RasterOptions& raster = {});
 
     // Lights a G-buffer the caller already has (a saved one, a synthetic one): a per-pixel frame
     // without its rasterization.

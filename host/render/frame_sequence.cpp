@@ -65,6 +65,9 @@ FrameSequence::FrameSequence(ClRuntime& runtime, const Scene& scene, const Rende
                              const ShadeRequest& request, const SequenceSettings& settings)
     : scene_(scene), options_(options), request_(request), settings_(settings), shader_(make_shader(runtime, options)) {
     if (settings_.frames < 1) throw UsageError("--frames wants at least 1 frame");
+    if (settings_.first_frame < 0 || settings_.frame_step < 1)
+        throw InternalError("FrameSequence: frames from " + std::to_string(settings_.first_frame) + " in steps of " +
+                            std::to_string(settings_.frame_step));
     meshes_ = build_scene_meshes(scene_);
     table_ = build_material_table(scene_, meshes_);
     sphere_segments_.assign(scene_.objects.size(), 0);
@@ -106,10 +109,15 @@ FrameStageTimes FrameSequence::render(int frame, ShadedImage& image) {
         if (keep_gbuffer) {
             pipeline_.shade_gbuffer(pipeline_.gbuffer(), *shader_, inputs, request_, image);
         } else {
-            pipeline_.render(view_, rate, *shader_, inputs, request_, image);
+            RasterOptions raster;
+            raster.threads = options_.raster_threads;
+            raster.rows = settings_.band_of ? settings_.band_of(view_) : RowRange{};
+            pipeline_.render(view_, rate, *shader_, inputs, request_, image, raster);
             rasterized_camera_ = still.camera;
+            rasterized_rows_ = raster.rows;
             times.rasterized = true;
         }
+        times.rows = rasterized_rows_;
     } catch (const DeviceError& e) {
         throw DeviceError(frame_label(frame, settings_.frames) + ": " + e.what());
     }
@@ -126,7 +134,8 @@ SequenceSummary render_sequence(FrameSequence& sequence, const FramePattern& pat
     // A sequence is bound by its encode (bench/NOTES.md, "Frames"): zlib's fastest level.
     BackgroundImageWriter writer(hdr, writer_threads, PngCompression::fastest);
     ShadedImage image;
-    for (int k = 0; k < sequence.frames(); ++k) {
+    const SequenceSettings& settings = sequence.settings();
+    for (int k = settings.first_frame; k < sequence.frames(); k += settings.frame_step) {
         const FrameStageTimes times = sequence.render(k, image);
         summary.raster_seconds += times.raster_seconds;
         summary.shade_seconds += times.shade_seconds;

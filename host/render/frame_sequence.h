@@ -31,6 +31,13 @@ namespace phongcl {
 struct SequenceSettings {
     int frames = 1;
     std::optional<double> orbit_degrees;  // --orbit: the turn about the target over the sequence
+    // The frames this process renders and writes, first_frame, first_frame + frame_step, ...:
+    // a sequence's frames dealt to the ranks of a job (the others render the rest).
+    int first_frame = 0;
+    int frame_step = 1;
+    // Picks the rows of each rasterized frame to render (a frame split across ranks); empty:
+    // every row. A frame that keeps the last G-buffer keeps its rows too.
+    BandChooser band_of;
 };
 
 // The time one frame spent in each stage on the rendering thread.
@@ -38,6 +45,7 @@ struct FrameStageTimes {
     double raster_seconds = 0.0;  // eye space + rasterization (+ Gouraud's and flat's color fill)
     double shade_seconds = 0.0;   // the shader's call
     bool rasterized = false;      // false: the previous frame's G-buffer was shaded again
+    RowRange rows;                // the rows the image holds (SequenceSettings::band_of)
 };
 
 class FrameSequence {
@@ -48,6 +56,7 @@ public:
     ~FrameSequence();
 
     int frames() const { return settings_.frames; }
+    const SequenceSettings& settings() const { return settings_; }
 
     // Renders frame `frame` (0 to frames() − 1) into `image`: the image render_scene gives for
     // scene_at_frame(scene, frame, frames, orbit), bit for bit. Throws InputError naming the
@@ -66,6 +75,7 @@ private:
     FramePipeline pipeline_;
     ViewGeometry view_;
     std::optional<Camera> rasterized_camera_;  // the camera of the G-buffer the pipeline holds
+    RowRange rasterized_rows_;                 // and its rows
 };
 
 struct SequenceProgress {
@@ -85,7 +95,7 @@ struct SequenceSummary {
     int interrupted_by = 0;         // the signal that stopped the sequence early, or 0
 };
 
-// Renders every frame of `sequence` and writes frame k to pattern.name(k) (format by its
+// Renders every frame of `sequence` (those its settings deal to this process) and writes frame k to pattern.name(k) (format by its
 // extension, hdr as write_image, PNG at PngCompression::fastest), encoding on `writer_threads`
 // background threads while the next frame renders. One by default: on the 2-core machine a
 // second writer gained nothing (bench/NOTES.md, "Frames"), as the cores were never idle. After each frame `on_frame` hears of it,

@@ -38,7 +38,8 @@ LightingRate lighting_rate_of(ShadingMethod method) {
     return LightingRate::per_pixel;
 }
 
-Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& options, const ShadeRequest& request) {
+Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& options, const ShadeRequest& request,
+                   const BandChooser& band_of) {
     Frame frame;
     // Geometry: every object's mesh, the material table its triangles index, eye space.
     const std::vector<Mesh> meshes = build_scene_meshes(scene);
@@ -48,9 +49,12 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
     frame.material_names = table.names;
     frame.inputs = make_shading_inputs(scene, view_from_world_double(scene.camera), table);
 
+    RasterOptions raster;
+    raster.threads = options.raster_threads;
+    if (band_of) raster.rows = frame.rows = band_of(view);
     FramePipeline pipeline;
     pipeline.render(view, lighting_rate_of(options.method), *make_shader(runtime, options), frame.inputs, request,
-                    frame.image);
+                    frame.image, raster);
     frame.gbuffer = std::move(pipeline.gbuffer());  // empty unless the frame was lit per pixel
     return frame;
 }
@@ -58,7 +62,7 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
 ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, const CameraTransforms& camera,
                                 const std::vector<std::string>& material_names, const Scene& scene,
                                 const RenderOptions& options, const ShadeRequest& request,
-                                const std::string& gbuffer_file) {
+                                const std::string& gbuffer_file, const RowRange& rows) {
     if (lighting_rate_of(options.method) != LightingRate::per_pixel)
         throw InputError(gbuffer_file, "--method", "a saved G-buffer is shaded per pixel: phong or reference");
     const MaterialTable table =
@@ -72,7 +76,12 @@ ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, cons
     inputs.near = camera.near;
     inputs.far = camera.far;
     ShadedImage image;
-    FramePipeline().shade_gbuffer(gbuffer, *make_shader(runtime, options), inputs, request, image);
+    const RowRange band = resolve_rows(rows, gbuffer.height);
+    if (band.begin == 0 && band.end == gbuffer.height)
+        FramePipeline().shade_gbuffer(gbuffer, *make_shader(runtime, options), inputs, request, image);
+    else
+        FramePipeline().shade_gbuffer(gbuffer_rows(gbuffer, band.begin, band.end), *make_shader(runtime, options), inputs,
+                                      request, image);
     return image;
 }
 

@@ -10,6 +10,7 @@
 #include "shading/shaded_image.h"
 #include "shading/shading_inputs.h"
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,6 +35,9 @@ struct RenderOptions {
     // Light culling's error budget for phong's pixels (see ClShaderOptions::error_budget);
     // Gouraud's and flat's points are lit densely.
     double error_budget = 0.0;
+    // The rasterizer's threads; 0: every core. A process that shares the machine's cores with
+    // other ranks of a job takes its share.
+    int raster_threads = 0;
 };
 
 // The shader that lights every point of a frame: the reference for --method reference, else
@@ -50,20 +54,28 @@ struct Frame {
     std::vector<std::string> material_names;  // what gbuffer's material indices name (MaterialTable::names)
     ShadingInputs inputs;
     ShadedImage image;
+    RowRange rows;  // the frame's rows that image and gbuffer hold (end < 0: all of them)
 };
 
 // Renders `scene` at its image size, running kernels on `runtime`. Throws InputError for a bad
-// mesh or camera and DeviceError when the OpenCL device fails.
-Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& options, const ShadeRequest& request);
+// mesh or camera and DeviceError when the OpenCL device fails. `band_of` (optional) picks the
+// rows to render from the frame's eye-space geometry (a part of a frame split across
+// processes, render/band_split.h): then frame.image and frame.gbuffer hold only those rows,
+// each pixel the whole frame's bit for bit, and frame.rows says which they are.
+using BandChooser = std::function<RowRange(const ViewGeometry& view)>;
+Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& options, const ShadeRequest& request,
+                   const BandChooser& band_of = {});
 
 // Shades a G-buffer (as saved by render --gbuffer, or written by another tool) with the
 // scene's lights and materials; the camera comes from the G-buffer's file, and so do the names of
 // its materials (empty: the indices follow the scene's material table; see
 // gbuffer/gbuffer_materials.h). Only the per-pixel methods apply. Throws InputError when a
-// pixel's material is not one the scene has.
+// pixel's material is not one the scene has. `rows` (default: all) shades only a band of the
+// G-buffer's rows; the image then holds those rows, each pixel the whole image's bit for bit
+// when the band starts and ends on a multiple of PHONGCL_TILE_SIZE rows (render/band_split.h).
 ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, const CameraTransforms& camera,
                                 const std::vector<std::string>& material_names, const Scene& scene,
                                 const RenderOptions& options, const ShadeRequest& request,
-                                const std::string& gbuffer_file);
+                                const std::string& gbuffer_file, const RowRange& rows = {});
 
 }  // namespace phongcl

@@ -1,0 +1,63 @@
+// Distributed rendering: this process as one rank of an MPI job (Open MPI), and what the ranks
+// exchange. Compiled only when CMake finds MPI (PHONGCL_MPI); see docs/distributed.md.
+//
+// A job is started by mpirun, which puts every rank's number in its environment; the program
+// initializes MPI only then (launched_by_mpirun), so a plain `phongcl render` never loads MPI's
+// runtime and costs what it always did.
+#pragma once
+
+#include "gbuffer/gbuffer.h"
+#include "gbuffer/rasterizer.h"
+#include "shading/shaded_image.h"
+
+#include <string>
+#include <vector>
+
+namespace phongcl {
+
+// True when mpirun (or another PMIx launcher) started this process as a rank of a job.
+bool launched_by_mpirun();
+
+// MPI initialized for the life of the object (MPI_Init, MPI_Finalize). One per process.
+class MpiJob {
+public:
+    MpiJob(int& argc, char**& argv);
+    ~MpiJob();
+    MpiJob(const MpiJob&) = delete;
+    MpiJob& operator=(const MpiJob&) = delete;
+
+    int rank() const { return rank_; }
+    int size() const { return size_; }
+    // The ranks of the job on this machine (they share its cores).
+    int local_size() const { return local_size_; }
+
+    // Every rank's exit code for the step just done, by rank, known to every rank: a collective
+    // each rank reaches whether its step failed or not, so a rank that failed never leaves the
+    // others waiting in a later exchange.
+    std::vector<int> agree(int exit_code) const;
+
+    // Gathers the rows `band` of a frame `row_bytes` wide from every rank into `whole` on rank 0
+    // (`bands`: every rank's rows, as split_rows gave them; `whole` holds all the frame's rows
+    // on rank 0 and is ignored elsewhere). One MPI_Gatherv, counted in rows.
+    void gather_rows(const void* band, const RowRange& own, std::size_t row_bytes, const std::vector<RowRange>& bands,
+                     void* whole) const;
+
+private:
+    int rank_ = 0, size_ = 1, local_size_ = 1;
+};
+
+// Rank 0 gets the whole image of a frame every rank rendered a band of (the planes `request`
+// names, which every band must hold: Gouraud's and flat's frames have no unclamped planes, so
+// their request says unclamped = false); the other ranks get an empty image. `width` and
+// `height` are the frame's.
+ShadedImage gather_image(const MpiJob& job, const ShadedImage& band, const std::vector<RowRange>& bands, int width,
+                         int height, const ShadeRequest& request);
+
+// The same for a band's G-buffer (render --gbuffer).
+GBuffer gather_gbuffer(const MpiJob& job, const GBuffer& band, const std::vector<RowRange>& bands, int height);
+
+// The threads each rank on this machine should take: its share of the cores, at least one
+// (ranks × threads = cores).
+int threads_per_rank(int local_ranks);
+
+}  // namespace phongcl
