@@ -220,6 +220,11 @@ if(PHONGCL_BUILD_TESTS)
         PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
         PHONGCL_CLI="$<TARGET_FILE:phongcl>")
     add_dependencies(phongcl_tests phongcl)
+    # The MPI jobs' tests: mpirun with 1, 2 and 3 ranks on this machine (tests/test_mpi.cpp).
+    if(PHONGCL_MPI)
+        target_sources(phongcl_tests PRIVATE tests/test_mpi.cpp)
+        target_compile_definitions(phongcl_tests PRIVATE PHONGCL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    endif()
     # The soak: a short run among the tests (tests/test_soak.cpp), the long one as its own
     # program, phongcl_soak (scripts/soak.sh), on the same code.
     add_library(phongcl_soak_support STATIC tests/soak.cpp)
@@ -377,6 +382,11 @@ if(PHONGCL_BUILD_TESTS)
     endif()
     catch_discover_tests(phongcl_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow COST 200
                          ${_phongcl_test_environment})
+    # Open MPI refuses to start as root (CI's containers) without both of these.
+    if(PHONGCL_MPI)
+        set_property(TEST "tests/test_mpi.cpp" APPEND PROPERTY ENVIRONMENT
+                     OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
+    endif()
 endif()
 
 ######## Fuzz targets (libFuzzer, clang only): scripts/run-fuzzers.sh builds and runs them

@@ -1,0 +1,198 @@
+// `mpirun -n R phongcl ...`: a frame's bands and a sequence's frames across the ranks of an MPI
+// job on this one machine, against the single process's files byte for byte; and the faults
+// (a bad input, a rank that dies, a rank whose OpenCL device fails). Built only with MPI.
+// CTest gives this entry Open MPI's allow-root variables (running it as root elsewhere needs
+// OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1).
+#include "cli_runner.h"
+#include "temp_folder.h"
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+using phongcl::test::CliResult;
+using phongcl::test::run_cli;
+using phongcl::testing::TempFolder;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+
+std::string scene(const std::string& name) { return quoted(fs::path(PHONGCL_SCENE_DIR) / name); }
+
+// `ranks` processes of phongcl under mpirun (two cores: --oversubscribe lets three share them).
+CliResult run_mpi(int ranks, const std::string& arguments, const std::string& environment = "") {
+    const std::string command = "env " + environment + " '" + PHONGCL_MPIEXEC + "' -n " + std::to_string(ranks) +
+                                " --oversubscribe '" + PHONGCL_CLI + "' " + arguments + " 2>&1";
+    CliResult result;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (!pipe) return result;
+    char chunk[4096];
+    while (std::fgets(chunk, sizeof chunk, pipe)) result.output += chunk;
+    const int status = ::pclose(pipe);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+}
+
+std::string file_bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Whether two files hold the same bytes (a plain bool: Catch would print binary files whole).
+// An OpenEXR file's header holds the time it was written, so two of them are compared by
+// OpenImageIO's idiff instead, every channel of every pixel exactly (-fail 0).
+bool same_bytes(const fs::path& a, const fs::path& b) {
+    if (a.extension() == ".exr")
+        return std::system(("idiff -q -fail 0 -warn 0 " + quoted(a) + " " + quoted(b) + " >/dev/null 2>&1").c_str()) == 0;
+    const std::string x = file_bytes(a), y = file_bytes(b);
+    return !x.empty() && x == y;
+}
+
+int count_of(const std::string& text, const std::string& part) {
+    int n = 0;
+    for (std::size_t at = 0; (at = text.find(part, at)) != std::string::npos; at += part.size()) ++n;
+    return n;
+}
+
+std::size_t files_in(const fs::path& folder) {
+    return std::size_t(std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
+}
+
+// Renders `arguments` (with -o OUT appended) in one process, then under mpirun with 1, 2 and
+// 3 ranks; every job's file must be the single process's byte for byte.
+void check_ranks_match_single(const std::string& arguments, const std::string& extension) {
+    const TempFolder folder;
+    const fs::path single = folder.path / ("single" + extension);
+    const CliResult one = run_cli(arguments + " -o " + quoted(single));
+    INFO(one.output);
+    REQUIRE(one.exit_code == 0);
+    REQUIRE(fs::file_size(single) > 100);
+    for (int ranks = 1; ranks <= 3; ++ranks) {
+        const fs::path out = folder.path / ("ranks" + std::to_string(ranks) + extension);
+        const CliResult job = run_mpi(ranks, arguments + " -o " + quoted(out));
+        INFO(ranks << " ranks: " << job.output);
+        REQUIRE(job.exit_code == 0);
+        CHECK(job.output.find(std::to_string(ranks) + " ranks") != std::string::npos);
+        CHECK(same_bytes(out, single));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("mpirun with 1, 2 and 3 ranks writes the single process's image byte for byte", "[mpi]") {
+    SECTION("the default scene") { check_ranks_match_single("render " + scene("default.json") + " --width 160 --height 120", ".png"); }
+    SECTION("a mesh scene, the bunny") { check_ranks_match_single("render " + scene("bunny.json") + " --width 200 --height 150", ".png"); }
+    SECTION("the many-light scene, with its float sum before the clamp") {
+        check_ranks_match_single("render " + scene("many_lights.json") + " --width 320 --height 200", ".png");
+        check_ranks_match_single("render " + scene("many_lights.json") + " --width 160 --height 100 --hdr", ".exr");
+    }
+    SECTION("Gouraud's colors") {
+        check_ranks_match_single("render " + scene("teapot.json") + " --width 120 --height 90 --method gouraud", ".png");
+    }
+}
+
+TEST_CASE("mpirun shade of a saved G-buffer and render --gbuffer match the single process", "[mpi]") {
+    const TempFolder folder;
+    const fs::path gbuffer = folder.path / "g.exr", gbuffer_job = folder.path / "g3.exr";
+    const std::string render = "render " + scene("many_lights.json") + " --width 240 --height 150 -o ";
+    REQUIRE(run_cli(render + quoted(folder.path / "a.png") + " --gbuffer " + quoted(gbuffer)).exit_code == 0);
+    const CliResult job = run_mpi(3, render + quoted(folder.path / "b.png") + " --gbuffer " + quoted(gbuffer_job));
+    INFO(job.output);
+    REQUIRE(job.exit_code == 0);
+    CHECK(same_bytes(gbuffer_job, gbuffer));
+
+    const std::string shade = "shade " + quoted(gbuffer) + " --scene " + scene("many_lights.json") + " -o ";
+    REQUIRE(run_cli(shade + quoted(folder.path / "shaded.png")).exit_code == 0);
+    for (int ranks : {2, 3}) {
+        const fs::path out = folder.path / ("shaded" + std::to_string(ranks) + ".png");
+        const CliResult shaded = run_mpi(ranks, shade + quoted(out));
+        INFO(ranks << " ranks: " << shaded.output);
+        REQUIRE(shaded.exit_code == 0);
+        CHECK(same_bytes(out, folder.path / "shaded.png"));
+    }
+}
+
+TEST_CASE("mpirun --frames deals frames to ranks, or splits each frame when ranks outnumber them", "[mpi]") {
+    const std::string sequence = "render " + scene("bunny.json") + " --width 120 --height 90 --orbit 90 ";
+    for (const auto& [frames, ranks] : {std::pair{4, 2}, std::pair{2, 3}}) {
+        const TempFolder folder;
+        const std::string frames_option = "--frames " + std::to_string(frames);
+        REQUIRE(run_cli(sequence + frames_option + " -o " + quoted(folder.path / "one_%d.png")).exit_code == 0);
+        const CliResult job = run_mpi(ranks, sequence + frames_option + " -o " + quoted(folder.path / "job_%d.png"));
+        INFO(frames << " frames on " << ranks << " ranks: " << job.output);
+        REQUIRE(job.exit_code == 0);
+        CHECK(job.output.find(frames >= ranks ? "frames dealt to ranks" : "each frame split into bands") !=
+              std::string::npos);
+        for (int k = 0; k < frames; ++k) {
+            INFO("frame " << k);
+            CHECK(same_bytes(folder.path / ("job_" + std::to_string(k) + ".png"),
+                             folder.path / ("one_" + std::to_string(k) + ".png")));
+        }
+        CHECK(files_in(folder.path) == std::size_t(2 * frames));
+    }
+}
+
+TEST_CASE("Under mpirun a bad input is reported once, by rank 0, and every rank exits 2", "[mpi]") {
+    const TempFolder folder;
+    const fs::path bad = folder.write("bad.json", R"({"image": {"width": -3}})");
+    const CliResult job = run_mpi(3, "render " + quoted(bad) + " -o " + quoted(folder.path / "out.png"));
+    INFO(job.output);
+    CHECK(job.exit_code == 2);
+    CHECK(count_of(job.output, "image.width: must be in [1, 16384], got -3") == 1);
+    CHECK(count_of(job.output, "phongcl: ") == 1);
+    // mpirun names the first rank to exit non-zero; every rank's code was 2.
+    CHECK(job.output.find("Exit code:    2") != std::string::npos);
+    CHECK(files_in(folder.path) == 1);  // the scene alone
+
+    const CliResult usage = run_mpi(2, "render " + quoted(bad) + " --no-such-option");
+    CHECK(usage.exit_code == 2);
+    CHECK(count_of(usage.output, "--no-such-option") == 1);
+}
+
+TEST_CASE("Under mpirun a rank that dies fails the job, named, with no file written", "[mpi]") {
+    const TempFolder folder;
+    const fs::path out = folder.path / "out.png";
+    const CliResult job = run_mpi(3, "render " + scene("default.json") + " --width 64 --height 48 -o " + quoted(out),
+                                  "PHONGCL_TEST_ABORT_RANK=1");
+    INFO(job.output);
+    CHECK(job.exit_code != 0);
+    CHECK(job.output.find("process rank 1 with PID") != std::string::npos);  // mpirun's report
+    CHECK(job.output.find("exited on signal 9") != std::string::npos);
+    CHECK(files_in(folder.path) == 0);  // neither the image nor a temporary
+
+    const CliResult sequence = run_mpi(3, "render " + scene("default.json") + " --width 64 --height 48 --frames 2 -o " +
+                                              quoted(folder.path / "f_%d.png"),
+                                       "PHONGCL_TEST_ABORT_RANK=2");
+    INFO(sequence.output);
+    CHECK(sequence.exit_code != 0);
+    CHECK(sequence.output.find("process rank 2 with PID") != std::string::npos);
+    CHECK(files_in(folder.path) == 0);
+}
+
+TEST_CASE("Under mpirun a rank whose OpenCL device fails makes the job exit 3, naming it", "[mpi]") {
+    const TempFolder folder;
+    const fs::path out = folder.path / "out.png";
+    const std::string render = " '" + std::string(PHONGCL_CLI) + "' render " + scene("default.json") +
+                               " --width 64 --height 48 -o " + quoted(out);
+    // Two application contexts: rank 0 as usual, rank 1 with no OpenCL device (PoCL lists none).
+    const std::string command = std::string("'") + PHONGCL_MPIEXEC + "' --oversubscribe -n 1" + render +
+                                " : -n 1 env POCL_DEVICES=nonexistent" + render + " 2>&1";
+    FILE* pipe = ::popen(command.c_str(), "r");
+    REQUIRE(pipe);
+    std::string output;
+    char chunk[4096];
+    while (std::fgets(chunk, sizeof chunk, pipe)) output += chunk;
+    const int status = ::pclose(pipe);
+    INFO(output);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 3);
+    CHECK(output.find("phongcl: rank 1: no OpenCL platform found") != std::string::npos);
+    CHECK(output.find("phongcl: rank 1 of 2 failed (exit 3): nothing was written") != std::string::npos);
+    CHECK(files_in(folder.path) == 0);
+}
