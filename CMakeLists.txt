@@ -340,6 +340,7 @@ set(_phongcl_test_cost_test_bench_program 23)
 set(_phongcl_test_cost_test_stability 20)
 set(_phongcl_test_cost_test_lecture_scenes 20)
 set(_phongcl_test_cost_test_gallery_scenes 19)
+set(_phongcl_test_cost_test_mpi 60)
 set(_phongcl_test_cost_test_cli_robustness 14)
 set(_phongcl_test_cost_test_cli 12)
 set(_phongcl_test_cost_test_soak 10)
@@ -382,11 +383,6 @@ if(PHONGCL_BUILD_TESTS)
     endif()
     catch_discover_tests(phongcl_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow COST 200
                          ${_phongcl_test_environment})
-    # Open MPI refuses to start as root (CI's containers) without both of these.
-    if(PHONGCL_MPI)
-        set_property(TEST "tests/test_mpi.cpp" APPEND PROPERTY ENVIRONMENT
-                     OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
-    endif()
 endif()
 
 ######## Fuzz targets (libFuzzer, clang only): scripts/run-fuzzers.sh builds and runs them

@@ -289,6 +289,22 @@ void leave_if_test_says(const MpiJob& job, const char* when) {
     std::raise(SIGKILL);
 }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// "; bands rendered in 0.41 s at the slowest rank, 0.38 s on average": how evenly the cost
+// prediction split the work (the slowest rank sets the job's time).
+std::string band_times(const MpiJob& job, double seconds) {
+    const std::vector<double> times = job.share(seconds);
+    double slowest = 0.0, sum = 0.0;
+    for (double t : times) slowest = std::max(slowest, t), sum += t;
+    char text[160];
+    std::snprintf(text, sizeof text, "; bands rendered in %.3f s at the slowest rank, %.3f s on average", slowest,
+                  sum / double(times.size()));
+    return text;
+}
+
 // What the bands of a frame hold: Gouraud's and flat's colors have no unclamped sums.
 ShadeRequest filled_planes(const ShadeRequest& request, ShadingMethod method) {
     ShadeRequest filled = request;
@@ -414,12 +430,18 @@ int run_render_mpi(const CliOptions& options, const MpiJob& job) {
     if (options.frames) return run_render_sequence_mpi(options, job, p);
     BandSplit split{job, p.scene.lights.size(), p.render.raster_threads, {}};
     Frame frame;
+    // This rank's band, from the meshes to its colours (with the kernel programs' load from
+    // PoCL's cache, the same on every rank).
+    double render_seconds = 0.0;
     if (const int code = agreed_step(job, [&] {
             ClRuntime runtime(options.device);
+            const auto start = std::chrono::steady_clock::now();
             frame = render_scene(runtime, p.scene, p.render, p.request, std::ref(split));
+            render_seconds = seconds_since(start);
             leave_if_test_says(job, "before its band was gathered");
         }))
         return code;
+    const std::string times = band_times(job, render_seconds);
     const int width = p.scene.image.width, height = p.scene.image.height;
     if (const int code = agreed_step(job, [&] {
             const ShadedImage image =
@@ -433,8 +455,8 @@ int run_render_mpi(const CliOptions& options, const MpiJob& job) {
         }))
         return code;
     if (job.rank() == 0)
-        std::printf("wrote %s (%dx%d, %s, kernel %s; %d ranks)\n", options.output.c_str(), width, height,
-                    options.method.c_str(), options.kernel.c_str(), job.size());
+        std::printf("wrote %s (%dx%d, %s, kernel %s; %d ranks%s)\n", options.output.c_str(), width, height,
+                    options.method.c_str(), options.kernel.c_str(), job.size(), times.c_str());
     return 0;
 }
 
@@ -456,13 +478,17 @@ int run_shade_mpi(const CliOptions& options, const MpiJob& job) {
         }))
         return code;
     ShadedImage band;
+    double shade_seconds = 0.0;
     if (const int code = agreed_step(job, [&] {
             ClRuntime runtime(options.device);
+            const auto start = std::chrono::steady_clock::now();
             band = shade_saved_gbuffer(runtime, file->gbuffer, file->camera, file->material_names, *scene, render,
                                        request, options.input, bands[std::size_t(job.rank())]);
+            shade_seconds = seconds_since(start);
             leave_if_test_says(job, "before its band was gathered");
         }))
         return code;
+    const std::string times = band_times(job, shade_seconds);
     const int width = file->gbuffer.width, height = file->gbuffer.height;
     if (const int code = agreed_step(job, [&] {
             const ShadedImage image = gather_image(job, band, bands, width, height, request);
@@ -470,7 +496,7 @@ int run_shade_mpi(const CliOptions& options, const MpiJob& job) {
         }))
         return code;
     if (job.rank() == 0)
-        std::printf("wrote %s (%dx%d; %d ranks)\n", options.output.c_str(), width, height, job.size());
+        std::printf("wrote %s (%dx%d; %d ranks%s)\n", options.output.c_str(), width, height, job.size(), times.c_str());
     return 0;
 }
 

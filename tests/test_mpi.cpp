@@ -1,8 +1,8 @@
 // `mpirun -n R phongcl ...`: a frame's bands and a sequence's frames across the ranks of an MPI
 // job on this one machine, against the single process's files byte for byte; and the faults
 // (a bad input, a rank that dies, a rank whose OpenCL device fails). Built only with MPI.
-// CTest gives this entry Open MPI's allow-root variables (running it as root elsewhere needs
-// OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1).
+// Every mpirun here is given Open MPI's two allow-root variables (CI runs as root in a container,
+// where mpirun refuses to start without both).
 #include "cli_runner.h"
 #include "temp_folder.h"
 
@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <string>
 
@@ -25,9 +26,11 @@ std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
 
 std::string scene(const std::string& name) { return quoted(fs::path(PHONGCL_SCENE_DIR) / name); }
 
+const std::string kAllowRoot = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1";
+
 // `ranks` processes of phongcl under mpirun (two cores: --oversubscribe lets three share them).
 CliResult run_mpi(int ranks, const std::string& arguments, const std::string& environment = "") {
-    const std::string command = "env " + environment + " '" + PHONGCL_MPIEXEC + "' -n " + std::to_string(ranks) +
+    const std::string command = "env " + kAllowRoot + " " + environment + " '" + PHONGCL_MPIEXEC + "' -n " + std::to_string(ranks) +
                                 " --oversubscribe '" + PHONGCL_CLI + "' " + arguments + " 2>&1";
     CliResult result;
     FILE* pipe = ::popen(command.c_str(), "r");
@@ -64,16 +67,17 @@ std::size_t files_in(const fs::path& folder) {
     return std::size_t(std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
 }
 
-// Renders `arguments` (with -o OUT appended) in one process, then under mpirun with 1, 2 and
-// 3 ranks; every job's file must be the single process's byte for byte.
-void check_ranks_match_single(const std::string& arguments, const std::string& extension) {
+// Renders `arguments` (with -o OUT appended) in one process, then under mpirun with each of
+// `rank_counts`; every job's file must be the single process's byte for byte.
+void check_ranks_match_single(const std::string& arguments, const std::string& extension,
+                              std::initializer_list<int> rank_counts = {1, 2, 3}) {
     const TempFolder folder;
     const fs::path single = folder.path / ("single" + extension);
     const CliResult one = run_cli(arguments + " -o " + quoted(single));
     INFO(one.output);
     REQUIRE(one.exit_code == 0);
     REQUIRE(fs::file_size(single) > 100);
-    for (int ranks = 1; ranks <= 3; ++ranks) {
+    for (int ranks : rank_counts) {
         const fs::path out = folder.path / ("ranks" + std::to_string(ranks) + extension);
         const CliResult job = run_mpi(ranks, arguments + " -o " + quoted(out));
         INFO(ranks << " ranks: " << job.output);
@@ -86,15 +90,27 @@ void check_ranks_match_single(const std::string& arguments, const std::string& e
 }  // namespace
 
 TEST_CASE("mpirun with 1, 2 and 3 ranks writes the single process's image byte for byte", "[mpi]") {
-    SECTION("the default scene") { check_ranks_match_single("render " + scene("default.json") + " --width 160 --height 120", ".png"); }
-    SECTION("a mesh scene, the bunny") { check_ranks_match_single("render " + scene("bunny.json") + " --width 200 --height 150", ".png"); }
-    SECTION("the many-light scene, with its float sum before the clamp") {
-        check_ranks_match_single("render " + scene("many_lights.json") + " --width 320 --height 200", ".png");
-        check_ranks_match_single("render " + scene("many_lights.json") + " --width 160 --height 100 --hdr", ".exr");
+    SECTION("the default scene, 1, 2 and 3 ranks") {
+        check_ranks_match_single("render " + scene("default.json") + " --width 160 --height 120", ".png");
     }
-    SECTION("Gouraud's colors") {
-        check_ranks_match_single("render " + scene("teapot.json") + " --width 120 --height 90 --method gouraud", ".png");
+    SECTION("a mesh scene, the bunny, 3 ranks") {
+        check_ranks_match_single("render " + scene("bunny.json") + " --width 200 --height 150", ".png", {3});
     }
+    SECTION("the many-light scene, 2 ranks") {
+        check_ranks_match_single("render " + scene("many_lights.json") + " --width 320 --height 200", ".png", {2});
+    }
+}
+
+// The rest of the combinations: a few seconds of mpirun each, so among the slow sweeps.
+TEST_CASE("mpirun writes the single process's image for every rank count, scene and plane", "[mpi][slow]") {
+    for (const char* name : {"bunny.json", "many_lights.json"}) {
+        INFO(name);
+        check_ranks_match_single("render " + scene(name) + " --width 200 --height 150", ".png");
+    }
+    check_ranks_match_single("render " + scene("many_lights.json") + " --width 160 --height 100 --hdr", ".exr", {2, 3});
+    check_ranks_match_single("render " + scene("teapot.json") + " --width 120 --height 90 --method gouraud", ".png",
+                             {2, 3});
+    check_ranks_match_single("render " + scene("default.json") + " --width 120 --height 90 --method flat", ".png", {3});
 }
 
 TEST_CASE("mpirun shade of a saved G-buffer and render --gbuffer match the single process", "[mpi]") {
@@ -138,6 +154,13 @@ TEST_CASE("mpirun --frames deals frames to ranks, or splits each frame when rank
     }
 }
 
+TEST_CASE("The help names what mpirun does", "[mpi]") {
+    const CliResult help = run_mpi(2, "render --help");
+    CHECK(help.exit_code == 0);
+    CHECK(count_of(help.output, "usage: phongcl render") == 1);  // rank 0 alone prints it
+    CHECK(help.output.find("docs/distributed.md") != std::string::npos);
+}
+
 TEST_CASE("Under mpirun a bad input is reported once, by rank 0, and every rank exits 2", "[mpi]") {
     const TempFolder folder;
     const fs::path bad = folder.write("bad.json", R"({"image": {"width": -3}})");
@@ -149,10 +172,6 @@ TEST_CASE("Under mpirun a bad input is reported once, by rank 0, and every rank 
     // mpirun names the first rank to exit non-zero; every rank's code was 2.
     CHECK(job.output.find("Exit code:    2") != std::string::npos);
     CHECK(files_in(folder.path) == 1);  // the scene alone
-
-    const CliResult usage = run_mpi(2, "render " + quoted(bad) + " --no-such-option");
-    CHECK(usage.exit_code == 2);
-    CHECK(count_of(usage.output, "--no-such-option") == 1);
 }
 
 TEST_CASE("Under mpirun a rank that dies fails the job, named, with no file written", "[mpi]") {
@@ -165,7 +184,10 @@ TEST_CASE("Under mpirun a rank that dies fails the job, named, with no file writ
     CHECK(job.output.find("process rank 1 with PID") != std::string::npos);  // mpirun's report
     CHECK(job.output.find("exited on signal 9") != std::string::npos);
     CHECK(files_in(folder.path) == 0);  // neither the image nor a temporary
+}
 
+TEST_CASE("Under mpirun a rank that dies in a split sequence fails the job, with no frame written", "[mpi][slow]") {
+    const TempFolder folder;
     const CliResult sequence = run_mpi(3, "render " + scene("default.json") + " --width 64 --height 48 --frames 2 -o " +
                                               quoted(folder.path / "f_%d.png"),
                                        "PHONGCL_TEST_ABORT_RANK=2");
@@ -173,6 +195,9 @@ TEST_CASE("Under mpirun a rank that dies fails the job, named, with no file writ
     CHECK(sequence.exit_code != 0);
     CHECK(sequence.output.find("process rank 2 with PID") != std::string::npos);
     CHECK(files_in(folder.path) == 0);
+    const CliResult usage = run_mpi(2, "render " + scene("default.json") + " --no-such-option");
+    CHECK(usage.exit_code == 2);
+    CHECK(count_of(usage.output, "--no-such-option") == 1);
 }
 
 TEST_CASE("Under mpirun a rank whose OpenCL device fails makes the job exit 3, naming it", "[mpi]") {
@@ -181,7 +206,7 @@ TEST_CASE("Under mpirun a rank whose OpenCL device fails makes the job exit 3, n
     const std::string render = " '" + std::string(PHONGCL_CLI) + "' render " + scene("default.json") +
                                " --width 64 --height 48 -o " + quoted(out);
     // Two application contexts: rank 0 as usual, rank 1 with no OpenCL device (PoCL lists none).
-    const std::string command = std::string("'") + PHONGCL_MPIEXEC + "' --oversubscribe -n 1" + render +
+    const std::string command = "env " + kAllowRoot + " '" + PHONGCL_MPIEXEC + "' --oversubscribe -n 1" + render +
                                 " : -n 1 env POCL_DEVICES=nonexistent" + render + " 2>&1";
     FILE* pipe = ::popen(command.c_str(), "r");
     REQUIRE(pipe);

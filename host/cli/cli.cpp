@@ -21,7 +21,9 @@ const char* kOverview =
     "  compare A B              report how two images differ\n"
     "  info                     list OpenCL platforms and devices, marking the one used\n"
     "\n"
-    "`phongcl <command> --help` describes a command's options.\n";
+    "`phongcl <command> --help` describes a command's options.\n"
+    "Under mpirun (`mpirun -n R phongcl render ...`) render and shade split each frame into bands\n"
+    "across the ranks, and render --frames deals the frames to them (docs/distributed.md).\n";
 
 const char* kMethods = "phong (per pixel, default), gouraud (per vertex), flat (per face), reference (scalar double)";
 // The variants' lines come from their table, so a new variant appears here by itself.
@@ -35,6 +37,12 @@ const std::string kErrorBudget =
     "  --error-budget E    light culling: the largest error per pixel and RGB channel, in [0,1] units,\n"
     "                      that dropping far lights may add (0.00196 = 1/510, half an 8-bit step);\n"
     "                      default 0: only lights that add exactly nothing are skipped (phong only)\n";
+
+const std::string kUnderMpirun =
+    "under `mpirun -n R`: each rank renders a band of rows of the frame (balanced by predicted cost),\n"
+    "  rank 0 gathers and writes the image, the same file one process writes; with --frames the\n"
+    "  frames are dealt to the ranks (or each split, with more ranks than frames); each rank runs\n"
+    "  PoCL on its share of the machine's cores unless POCL_MAX_PTHREAD_COUNT says (docs/distributed.md)\n";
 
 int parse_int(const std::string& option, const std::string& text) {
     char* end = nullptr;
@@ -87,14 +95,15 @@ std::string usage(std::optional<Subcommand> subcommand) {
                "                      number field, e.g. out_%04d.png (frame 7: out_0007.png); the scene's\n"
                "                      animation keys (docs/scene-format.md) move the camera and lights\n"
                "  --orbit D           with --frames: turn the camera D degrees about its target over the\n"
-               "                      sequence, D*k/N at frame k (360: a loop)\n";
+               "                      sequence, D*k/N at frame k (360: a loop)\n" + kUnderMpirun;
     case Subcommand::shade:
         return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
                "  --scene SCENE       the scene whose lights and materials (matched by the file's names) shade the G-buffer\n"
                "  -o OUT              the image; its extension picks the format\n"
                "  --method M          phong (default) or reference\n" + kernel_help() +
                "  --device D          OpenCL device (see `phongcl info`)\n"
-               "  --hdr               store the sum before the clamp (.exr .hdr .tif .dpx .fits .rla: formats that store float)\n" + kErrorBudget;
+               "  --hdr               store the sum before the clamp (.exr .hdr .tif .dpx .fits .rla: formats that store float)\n" + kErrorBudget +
+               kUnderMpirun;
     case Subcommand::compare:
         return "usage: phongcl compare A B [--fail T]\n"
                "  prints the largest and mean absolute difference, RMS, PSNR and the pixels that\n"

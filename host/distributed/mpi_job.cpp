@@ -34,6 +34,12 @@ std::vector<int> MpiJob::agree(int exit_code) const {
     return codes;
 }
 
+std::vector<double> MpiJob::share(double value) const {
+    std::vector<double> values(static_cast<std::size_t>(size_), 0.0);
+    MPI_Allgather(&value, 1, MPI_DOUBLE, values.data(), 1, MPI_DOUBLE, MPI_COMM_WORLD);
+    return values;
+}
+
 void MpiJob::gather_rows(const void* band, const RowRange& own, std::size_t row_bytes,
                          const std::vector<RowRange>& bands, void* whole) const {
     if (int(bands.size()) != size_) throw InternalError("gather_rows: one band per rank is needed");

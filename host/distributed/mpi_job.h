@@ -36,6 +36,9 @@ public:
     // others waiting in a later exchange.
     std::vector<int> agree(int exit_code) const;
 
+    // Every rank's value (a time, say), by rank, known to every rank.
+    std::vector<double> share(double value) const;
+
     // Gathers the rows `band` of a frame `row_bytes` wide from every rank into `whole` on rank 0
     // (`bands`: every rank's rows, as split_rows gave them; `whole` holds all the frame's rows
     // on rank 0 and is ignored elsewhere). One MPI_Gatherv, counted in rows.
