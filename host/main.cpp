@@ -317,10 +317,11 @@ struct BandSplit {
     const MpiJob& job;
     std::size_t lights;
     int raster_threads;
+    double error_budget;
     std::vector<RowRange> bands;  // the last frame's, every rank's
 
     RowRange operator()(const ViewGeometry& view) {
-        bands = split_rows(predict_row_costs(view, lights, raster_threads), job.size(), int(PHONGCL_TILE_SIZE));
+        bands = split_rows(predict_row_costs(view, lights, raster_threads), job.size(), band_alignment(error_budget));
         return bands[std::size_t(job.rank())];
     }
 };
@@ -367,7 +368,7 @@ int run_render_sequence_mpi(const CliOptions& options, const MpiJob& job, const 
     settings.frames = frames;
     settings.orbit_degrees = options.orbit_degrees;
     const bool deal_frames = frames >= job.size();
-    BandSplit split{job, p.scene.lights.size(), p.render.raster_threads, {}};
+    BandSplit split{job, p.scene.lights.size(), p.render.raster_threads, p.render.error_budget, {}};
     if (deal_frames) {
         settings.first_frame = job.rank();
         settings.frame_step = job.size();
@@ -428,7 +429,7 @@ int run_render_mpi(const CliOptions& options, const MpiJob& job) {
     PreparedRender p;
     if (const int code = agreed_step(job, [&] { p = prepare_render(options, job); })) return code;
     if (options.frames) return run_render_sequence_mpi(options, job, p);
-    BandSplit split{job, p.scene.lights.size(), p.render.raster_threads, {}};
+    BandSplit split{job, p.scene.lights.size(), p.render.raster_threads, p.render.error_budget, {}};
     Frame frame;
     // This rank's band, from the meshes to its colours (with the kernel programs' load from
     // PoCL's cache, the same on every rank).
@@ -474,7 +475,7 @@ int run_shade_mpi(const CliOptions& options, const MpiJob& job) {
             request = request_for(options.output, options.hdr);
             render = render_options(options);
             bands = split_rows(row_costs_of_gbuffer(file->gbuffer, scene->lights.size()), job.size(),
-                               int(PHONGCL_TILE_SIZE));
+                               band_alignment(render.error_budget));
         }))
         return code;
     ShadedImage band;

@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <numeric>
 #include <random>
@@ -220,4 +222,33 @@ TEST_CASE("An empty band renders no rows", "[band_split]") {
     CHECK(band.image.width == 64);
     CHECK(band.image.height == 0);
     CHECK(band.image.rgba8.empty());
+}
+
+TEST_CASE("With an error budget, bands on coarse culling tiles stay within the budget of the whole frame",
+          "[band_split]") {
+    // Each band culls its own tiles, certified within E of the dense sum; the whole frame may
+    // make another choice (here it shades densely), so a band is within E of it, not equal.
+    const Scene scene = scene_at("many_lights.json", 320, 200);
+    RenderOptions options;
+    options.error_budget = 0.05;
+    const ShadeRequest request{true, false, false};
+    RenderOptions dense;
+    const Frame whole = render_scene(test_runtime(), scene, dense, request);
+    CHECK(band_alignment(0.05) == int(PHONGCL_TILE_SIZE * kCoarseFactor));
+    CHECK(band_alignment(0.0) == int(PHONGCL_TILE_SIZE));
+    for (int part = 0; part < 2; ++part) {
+        const Frame band = render_scene(test_runtime(), scene, options, request, [&](const ViewGeometry& view) {
+            return split_rows(predict_row_costs(view, scene.lights.size()), 2, band_alignment(0.05))[std::size_t(part)];
+        });
+        INFO("rows [" << band.rows.begin << ", " << band.rows.end << ")");
+        CHECK(band.rows.begin % 128 == 0);
+        double largest = 0.0;
+        for (std::size_t i = 0; i < band.image.red.size(); ++i) {
+            const std::size_t j = std::size_t(band.rows.begin) * 320 + i;
+            largest = std::max({largest, double(std::abs(band.image.red[i] - whole.image.red[j])),
+                                double(std::abs(band.image.green[i] - whole.image.green[j])),
+                                double(std::abs(band.image.blue[i] - whole.image.blue[j]))});
+        }
+        CHECK(largest <= 0.05 + 1e-6);
+    }
 }

@@ -28,9 +28,17 @@ std::string scene(const std::string& name) { return quoted(fs::path(PHONGCL_SCEN
 
 const std::string kAllowRoot = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1";
 
+// Under the sanitizer build (LSAN_OPTIONS set by CTest), LeakSanitizer unwinds every
+// allocation fully: Open MPI's leaks at exit come from plugins already unloaded, which the
+// fast unwinder cannot get past, so they would escape tests/sanitizers/lsan.supp.
+std::string leak_options() {
+    const char* options = std::getenv("LSAN_OPTIONS");
+    return options ? " LSAN_OPTIONS='" + std::string(options) + ":fast_unwind_on_malloc=0'" : "";
+}
+
 // `ranks` processes of phongcl under mpirun (two cores: --oversubscribe lets three share them).
 CliResult run_mpi(int ranks, const std::string& arguments, const std::string& environment = "") {
-    const std::string command = "env " + kAllowRoot + " " + environment + " '" + PHONGCL_MPIEXEC + "' -n " + std::to_string(ranks) +
+    const std::string command = "env " + kAllowRoot + leak_options() + " " + environment + " '" + PHONGCL_MPIEXEC + "' -n " + std::to_string(ranks) +
                                 " --oversubscribe '" + PHONGCL_CLI + "' " + arguments + " 2>&1";
     CliResult result;
     FILE* pipe = ::popen(command.c_str(), "r");
@@ -206,7 +214,7 @@ TEST_CASE("Under mpirun a rank whose OpenCL device fails makes the job exit 3, n
     const std::string render = " '" + std::string(PHONGCL_CLI) + "' render " + scene("default.json") +
                                " --width 64 --height 48 -o " + quoted(out);
     // Two application contexts: rank 0 as usual, rank 1 with no OpenCL device (PoCL lists none).
-    const std::string command = "env " + kAllowRoot + " '" + PHONGCL_MPIEXEC + "' --oversubscribe -n 1" + render +
+    const std::string command = "env " + kAllowRoot + leak_options() + " '" + PHONGCL_MPIEXEC + "' --oversubscribe -n 1" + render +
                                 " : -n 1 env POCL_DEVICES=nonexistent" + render + " 2>&1";
     FILE* pipe = ::popen(command.c_str(), "r");
     REQUIRE(pipe);

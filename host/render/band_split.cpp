@@ -9,6 +9,10 @@
 
 namespace phongcl {
 
+int band_alignment(double error_budget) {
+    return int(PHONGCL_TILE_SIZE) * (error_budget > 0.0 ? int(kCoarseFactor) : 1);
+}
+
 std::vector<double> predict_row_costs(const ViewGeometry& view, std::size_t light_count, int raster_threads) {
     // The same camera and meshes at a coarser window: the projection maps the view volume to
     // [-1, 1] whatever the size, so the coarse frame is the whole frame sampled every

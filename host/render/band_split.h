@@ -13,12 +13,18 @@
 // Bands start and end on multiples of PHONGCL_TILE_SIZE rows. Then a band's work-items of 16
 // pixels are the whole frame's (16 · rows · width is a multiple of 16) and so are its culling
 // tiles, so each pixel of a band is lit with the same inputs in the same order as in the whole
-// frame: the gathered image is the single process's bit for bit.
+// frame: the gathered image is the single process's bit for bit. With an error budget E > 0
+// the coarse culling tiles (kCoarseFactor fine ones a side) decide what the fine ones may
+// drop, so bands are aligned to them instead (band_alignment); even then each band decides on
+// its own whether culling pays (ClShader's dense fallback), so a band may be shaded densely
+// where the whole frame was culled: its pixels then stay within E of the single process's
+// (docs/distributed.md).
 #pragma once
 
 #include "gbuffer/gbuffer.h"
 #include "gbuffer/rasterizer.h"
 #include "geometry/view_geometry.h"
+#include "shading/light_culling.h"
 
 #include <cstddef>
 #include <vector>
@@ -30,6 +36,10 @@ inline constexpr int kCostSampling = 8;
 // pixel's cost besides its lights (its loads, normalization, clamp and stores).
 inline constexpr double kBackgroundPixelCost = 1.0;
 inline constexpr double kCoveredPixelCost = 2.0;
+
+// The rows a band's boundaries fall on a multiple of: a culling tile's, or with a budget
+// E > 0 a coarse culling tile's.
+int band_alignment(double error_budget);
 
 // The predicted shading cost of each row of `view`'s frame (view.height entries): covered
 // pixels × (lights + kCoveredPixelCost) + background pixels × kBackgroundPixelCost, from the

@@ -17,8 +17,6 @@ namespace phongcl {
 
 namespace {
 
-// Fine tiles per coarse tile along each axis.
-constexpr unsigned kCoarseFactor = 8;
 // Lights per block of a bounding pass: one per lane of the float kernel.
 constexpr std::size_t kBlock = 16;
 

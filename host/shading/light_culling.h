@@ -34,6 +34,9 @@ namespace phongcl {
 
 class WorkerPool;
 
+// Fine tiles per coarse tile along each axis.
+inline constexpr unsigned kCoarseFactor = 8;
+
 // The frame cut into square tiles; a work-item of 16 pixels belongs to the tile of its first
 // pixel, so when the width is not a multiple of 16 a tile's bounds also cover the few pixels
 // its last work-items take from the next row.
