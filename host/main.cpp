@@ -295,14 +295,19 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 // "; bands rendered in 0.41 s at the slowest rank, 0.38 s on average": how evenly the cost
 // prediction split the work (the slowest rank sets the job's time).
-std::string band_times(const MpiJob& job, double seconds) {
-    const std::vector<double> times = job.share(seconds);
+std::string band_times(const std::vector<double>& times) {
     double slowest = 0.0, sum = 0.0;
     for (double t : times) slowest = std::max(slowest, t), sum += t;
     char text[160];
     std::snprintf(text, sizeof text, "; bands rendered in %.3f s at the slowest rank, %.3f s on average", slowest,
                   sum / double(times.size()));
     return text;
+}
+
+double mean_of(const std::vector<double>& values) {
+    double sum = 0.0;
+    for (double v : values) sum += v;
+    return sum / double(values.size());
 }
 
 // What the bands of a frame hold: Gouraud's and flat's colors have no unclamped sums.
@@ -343,12 +348,15 @@ PreparedRender prepare_render(const CliOptions& options, const MpiJob& job) {
     if (options.frames)
         for (int k = 0; k < *options.frames; ++k)
             refuse_overwriting(FramePattern(options.output, "-o").name(k), "-o", options.input, "the scene file");
-    // Rank 0 also holds the whole image it writes.
+    // A rank of a split frame holds its band's share of a render, rank 0 also the whole image it
+    // gathers and writes; a rank dealt whole frames holds what one process does.
+    const bool split = !options.frames || *options.frames < job.size();
     require_memory(options.input, "image",
-                   "a " + std::to_string(p.scene.image.width) + "x" + std::to_string(p.scene.image.height) + " render",
+                   "a " + std::to_string(p.scene.image.width) + "x" + std::to_string(p.scene.image.height) +
+                       " render's part on rank " + std::to_string(job.rank()),
                    double(p.scene.image.width) * double(p.scene.image.height) *
-                       (kRenderBytesPerPixel / (job.rank() == 0 ? 1.0 : double(job.size())) +
-                        (options.frames ? kWrittenFrameBytesPerPixel : 0.0)));
+                       (kRenderBytesPerPixel / (split ? double(job.size()) : 1.0) +
+                        (job.rank() == 0 || options.frames ? kWrittenFrameBytesPerPixel : 0.0)));
     p.request = request_for(options.frames ? FramePattern(options.output, "-o").name(0) : options.output, options.hdr);
     p.render = render_options(options);
     p.render.raster_threads = threads_per_rank(job.local_size());
@@ -442,22 +450,34 @@ int run_render_mpi(const CliOptions& options, const MpiJob& job) {
             leave_if_test_says(job, "before its band was gathered");
         }))
         return code;
-    const std::string times = band_times(job, render_seconds);
+    const std::string times = band_times(job.share(render_seconds));
+    const double geometry = mean_of(job.share(frame.seconds.geometry)), band = mean_of(job.share(frame.seconds.band)),
+                 raster = mean_of(job.share(frame.seconds.raster)), shade = mean_of(job.share(frame.seconds.shade));
     const int width = p.scene.image.width, height = p.scene.image.height;
+    double gather_seconds = 0.0, write_seconds = 0.0;
     if (const int code = agreed_step(job, [&] {
+            const auto start = std::chrono::steady_clock::now();
             const ShadedImage image =
                 gather_image(job, frame.image, split.bands, width, height, filled_planes(p.request, p.render.method));
             GBuffer gbuffer;
             if (!options.gbuffer_output.empty()) gbuffer = gather_gbuffer(job, frame.gbuffer, split.bands, height);
+            gather_seconds = seconds_since(start);
             if (job.rank() != 0) return;
+            const auto written = std::chrono::steady_clock::now();
             if (!options.gbuffer_output.empty())
                 save_gbuffer_exr(options.gbuffer_output, gbuffer, frame.camera, frame.material_names);
             write_image(options.output, image, options.hdr);
+            write_seconds = seconds_since(written);
         }))
         return code;
-    if (job.rank() == 0)
+    if (job.rank() == 0) {
         std::printf("wrote %s (%dx%d, %s, kernel %s; %d ranks%s)\n", options.output.c_str(), width, height,
                     options.method.c_str(), options.kernel.c_str(), job.size(), times.c_str());
+        std::fprintf(stderr,
+                     "phongcl: per rank, on average: meshes and eye space %.3f s, band choice %.3f s, raster %.3f s, "
+                     "shade %.3f s; on rank 0: gather %.3f s, write %.3f s\n",
+                     geometry, band, raster, shade, gather_seconds, write_seconds);
+    }
     return 0;
 }
 
@@ -489,7 +509,7 @@ int run_shade_mpi(const CliOptions& options, const MpiJob& job) {
             leave_if_test_says(job, "before its band was gathered");
         }))
         return code;
-    const std::string times = band_times(job, shade_seconds);
+    const std::string times = band_times(job.share(shade_seconds));
     const int width = file->gbuffer.width, height = file->gbuffer.height;
     if (const int code = agreed_step(job, [&] {
             const ShadedImage image = gather_image(job, band, bands, width, height, request);

@@ -9,6 +9,8 @@
 #include "shading/cl_shader.h"
 #include "shading/reference_shader.h"
 
+#include <algorithm>
+#include <chrono>
 #include <memory>
 
 namespace phongcl {
@@ -41,6 +43,11 @@ LightingRate lighting_rate_of(ShadingMethod method) {
 Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& options, const ShadeRequest& request,
                    const BandChooser& band_of) {
     Frame frame;
+    using Clock = std::chrono::steady_clock;
+    const auto seconds_since = [](Clock::time_point start) {
+        return std::chrono::duration<double>(Clock::now() - start).count();
+    };
+    auto start = Clock::now();
     // Geometry: every object's mesh, the material table its triangles index, eye space.
     const std::vector<Mesh> meshes = build_scene_meshes(scene);
     const MaterialTable table = build_material_table(scene, meshes);
@@ -49,12 +56,18 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
     frame.material_names = table.names;
     frame.inputs = make_shading_inputs(scene, view_from_world_double(scene.camera), table);
 
+    frame.seconds.geometry = seconds_since(start);
+    start = Clock::now();
     RasterOptions raster;
     raster.threads = options.raster_threads;
     if (band_of) raster.rows = frame.rows = band_of(view);
+    frame.seconds.band = seconds_since(start);
+    start = Clock::now();
     FramePipeline pipeline;
     pipeline.render(view, lighting_rate_of(options.method), *make_shader(runtime, options), frame.inputs, request,
                     frame.image, raster);
+    frame.seconds.shade = pipeline.last_shade_seconds();
+    frame.seconds.raster = std::max(0.0, seconds_since(start) - frame.seconds.shade);
     frame.gbuffer = std::move(pipeline.gbuffer());  // empty unless the frame was lit per pixel
     return frame;
 }

@@ -55,6 +55,11 @@ struct Frame {
     ShadingInputs inputs;
     ShadedImage image;
     RowRange rows;  // the frame's rows that image and gbuffer hold (end < 0: all of them)
+    // Where the frame's time went, in seconds: meshes, materials and eye space; the band's
+    // choice (band_of); rasterizing (and Gouraud's and flat's colour fill); the shader's call.
+    struct StageSeconds {
+        double geometry = 0.0, band = 0.0, raster = 0.0, shade = 0.0;
+    } seconds;
 };
 
 // Renders `scene` at its image size, running kernels on `runtime`. Throws InputError for a bad
