@@ -121,7 +121,7 @@ TEST_CASE("mpirun writes the single process's image for every rank count, scene 
     check_ranks_match_single("render " + scene("default.json") + " --width 120 --height 90 --method flat", ".png", {3});
 }
 
-TEST_CASE("mpirun shade of a saved G-buffer and render --gbuffer match the single process", "[mpi]") {
+TEST_CASE("mpirun shade of a saved G-buffer and render --gbuffer match the single process", "[mpi][slow]") {
     const TempFolder folder;
     const fs::path gbuffer = folder.path / "g.exr", gbuffer_job = folder.path / "g3.exr";
     const std::string render = "render " + scene("many_lights.json") + " --width 240 --height 150 -o ";
