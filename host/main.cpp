@@ -254,8 +254,8 @@ int run_compare(const CliOptions& options) {
 // Runs `step` on every rank; returns the worst exit code any rank had (0: every rank did it).
 // A failure rank 0 shares (a bad input every rank read) is told once, by rank 0; one that
 // only some ranks had (their OpenCL device) is told by those ranks, naming themselves, and
-// rank 0 says that nothing was written.
-int agreed_step(const MpiJob& job, const std::function<void()>& step) {
+// rank 0 says so, with what it means for the output (`outcome`).
+int agreed_step(const MpiJob& job, const std::function<void()>& step, const char* outcome = "nothing was written") {
     ErrorReport report;
     try {
         step();
@@ -273,8 +273,8 @@ int agreed_step(const MpiJob& job, const std::function<void()>& step) {
     if (job.rank() == 0 && codes[0] == 0)
         for (std::size_t r = 1; r < codes.size(); ++r)
             if (codes[r] != 0)
-                std::fprintf(stderr, "phongcl: rank %zu of %zu failed (exit %d): nothing was written\n", r,
-                             codes.size(), codes[r]);
+                std::fprintf(stderr, "phongcl: rank %zu of %zu failed (exit %d): %s\n", r, codes.size(), codes[r],
+                             outcome);
     return *std::max_element(codes.begin(), codes.end());
 }
 
@@ -398,7 +398,7 @@ int run_render_sequence_mpi(const CliOptions& options, const MpiJob& job, const 
             if (job.rank() == 0) on_frame = std::ref(progress);
             summary = render_sequence(*sequence, pattern, options.hdr, on_frame, [&interrupt] { return interrupt.signal(); });
             if (job.rank() == 0) progress.end();
-        });
+        }, "some of the frames dealt to it are missing");
         if (code) return code;
         // mpirun hands Ctrl-C to every rank: each stops after its frame in flight, as one process does.
         if (summary.interrupted_by) return 128 + summary.interrupted_by;
