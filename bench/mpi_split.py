@@ -79,6 +79,23 @@ def startup_ratio(with_mpi, without_mpi, rounds):
     return a, b, a / b
 
 
+def launch_costs(phongcl, rounds):
+    """Medians of `mpirun -n 1 true` (the launch alone), `mpirun -n 1 phongcl --help` (launch,
+    MPI_Init, MPI_Finalize) and a plain `phongcl --help`: what a job's start costs."""
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    commands = {"mpirun true": ["mpirun", "-n", "1", "true"],
+                "mpirun phongcl --help": ["mpirun", "-n", "1", phongcl, "--help"],
+                "phongcl --help": [phongcl, "--help"]}
+    times = {name: [] for name in commands}
+    for r in range(rounds + 2):
+        for name, command in commands.items():
+            start = time.perf_counter()
+            subprocess.run(["nice"] + command, env=env, check=True, capture_output=True)
+            if r >= 2:
+                times[name].append(time.perf_counter() - start)
+    return {name: statistics.median(t) for name, t in times.items()}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--rounds", type=int, default=5)
@@ -119,6 +136,10 @@ def main():
     print("  ".join(f"{h:>14}" for h in header))
     for row in rows:
         print("  ".join(f"{str(row[h]):>14}" for h in header))
+    launch = launch_costs(phongcl, 4 * args.rounds)
+    print("medians of %d: %s" % (4 * args.rounds, ", ".join(f"{n} {t * 1e3:.0f} ms" for n, t in launch.items())))
+    print(f"  so MPI_Init + MPI_Finalize cost about "
+          f"{(launch['mpirun phongcl --help'] - launch['mpirun true'] - launch['phongcl --help']) * 1e3:.0f} ms")
     if args.without_mpi:
         a, b, ratio = startup_ratio(phongcl, os.path.join(args.without_mpi, "phongcl"), 4 * args.rounds)
         print(f"plain render of the default scene at 64x48, medians of {4 * args.rounds}: with MPI linked "
