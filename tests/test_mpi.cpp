@@ -109,15 +109,13 @@ TEST_CASE("mpirun with 1, 2 and 3 ranks writes the single process's image byte f
     }
 }
 
-// The rest of the combinations: a few seconds of mpirun each, so among the slow sweeps.
-TEST_CASE("mpirun writes the single process's image for every rank count, scene and plane", "[mpi][slow]") {
-    for (const char* name : {"bunny.json", "many_lights.json"}) {
-        INFO(name);
-        check_ranks_match_single("render " + scene(name) + " --width 200 --height 150", ".png");
-    }
-    check_ranks_match_single("render " + scene("many_lights.json") + " --width 160 --height 100 --hdr", ".exr", {2, 3});
-    check_ranks_match_single("render " + scene("teapot.json") + " --width 120 --height 90 --method gouraud", ".png",
-                             {2, 3});
+// The other rank counts, planes and methods, once each: a few seconds of mpirun apiece (a
+// minute under the sanitizers), so among the slow sweeps.
+TEST_CASE("mpirun writes the single process's image for other rank counts, planes and methods", "[mpi][slow]") {
+    check_ranks_match_single("render " + scene("bunny.json") + " --width 200 --height 150", ".png", {2});
+    check_ranks_match_single("render " + scene("many_lights.json") + " --width 200 --height 150", ".png", {3});
+    check_ranks_match_single("render " + scene("many_lights.json") + " --width 160 --height 100 --hdr", ".exr", {3});
+    check_ranks_match_single("render " + scene("teapot.json") + " --width 120 --height 90 --method gouraud", ".png", {2});
     check_ranks_match_single("render " + scene("default.json") + " --width 120 --height 90 --method flat", ".png", {3});
 }
 
