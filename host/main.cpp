@@ -409,16 +409,18 @@ int run_render_sequence_mpi(const CliOptions& options, const MpiJob& job, const 
         const ShadeRequest filled = filled_planes(p.request, p.render.method);
         ShadedImage band;
         for (int k = 0; k < frames; ++k) {
+            // Frames before k are whole on disk (or being written) when frame k fails.
+            const std::string outcome = "frames " + std::to_string(k) + " on were not written";
             if (const int code = agreed_step(job, [&] {
                     sequence->render(k, band);
                     leave_if_test_says(job, "before its band was gathered");
-                }))
+                }, outcome.c_str()))
                 return code;
             if (const int code = agreed_step(job, [&] {
                     ShadedImage whole = gather_image(job, band, split.bands, p.scene.image.width,
                                                      p.scene.image.height, filled);
                     if (writer) writer->submit(pattern.name(k), whole);
-                }))
+                }, outcome.c_str()))
                 return code;
         }
         if (const int code = agreed_step(job, [&] { if (writer) writer->finish(); })) return code;
