@@ -40,6 +40,16 @@ endforeach()
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
 find_package(nlohmann_json 3 REQUIRED)        # nlohmann-json3-dev
 find_package(Threads REQUIRED)
+# MPI (libopenmpi-dev, openmpi-bin): `mpirun -n R phongcl render ...` splits a frame's rows or a
+# sequence's frames across ranks (docs/distributed.md). On when CMake finds it; without it the
+# program builds and runs as one process, exactly as before.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API only: Open MPI's C++ bindings are deprecated
+find_package(MPI COMPONENTS CXX)
+option(PHONGCL_MPI "Split frames and sequences across the ranks of an MPI job (needs MPI)" ${MPI_CXX_FOUND})
+if(PHONGCL_MPI AND NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "PHONGCL_MPI is ON but CMake found no MPI: install libopenmpi-dev openmpi-bin "
+                        "(scripts/install-deps.sh) or configure with -DPHONGCL_MPI=OFF")
+endif()
 
 ######## Warnings, for every target of ours
 add_library(phongcl_warnings INTERFACE)
@@ -120,6 +130,7 @@ add_library(phongcl_core STATIC
     host/render/frame_pipeline.cpp
     host/render/renderer.cpp
     host/render/frame_sequence.cpp
+    host/render/band_split.cpp
     # command line
     host/cli/cli.cpp
 )
@@ -134,9 +145,19 @@ target_link_libraries(phongcl_core
     PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp glm::glm OpenImageIO::OpenImageIO
     PRIVATE nlohmann_json::nlohmann_json Threads::Threads phongcl_warnings)
 
+######## Distributed rendering: the ranks of an MPI job (only with MPI)
+if(PHONGCL_MPI)
+    add_library(phongcl_distributed STATIC host/distributed/mpi_job.cpp)
+    target_link_libraries(phongcl_distributed PUBLIC phongcl_core MPI::MPI_CXX PRIVATE phongcl_warnings)
+endif()
+
 ######## The command-line program
 add_executable(phongcl host/main.cpp)
 target_link_libraries(phongcl PRIVATE phongcl_core phongcl_warnings)
+if(PHONGCL_MPI)
+    target_link_libraries(phongcl PRIVATE phongcl_distributed)
+    target_compile_definitions(phongcl PRIVATE PHONGCL_MPI=1)
+endif()
 install(TARGETS phongcl)
 
 ######## Tests
@@ -153,6 +174,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_render.cpp
         tests/test_frame_sequence.cpp
         tests/test_frame_sequence_cli.cpp
+        tests/test_band_split.cpp
         tests/test_scene.cpp
         tests/test_scene_robustness.cpp
         tests/test_obj_loader.cpp
@@ -201,6 +223,11 @@ if(PHONGCL_BUILD_TESTS)
         PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
         PHONGCL_CLI="$<TARGET_FILE:phongcl>")
     add_dependencies(phongcl_tests phongcl)
+    # The MPI jobs' tests: mpirun with 1, 2 and 3 ranks on this machine (tests/test_mpi.cpp).
+    if(PHONGCL_MPI)
+        target_sources(phongcl_tests PRIVATE tests/test_mpi.cpp)
+        target_compile_definitions(phongcl_tests PRIVATE PHONGCL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    endif()
     # The soak: a short run among the tests (tests/test_soak.cpp), the long one as its own
     # program, phongcl_soak (scripts/soak.sh), on the same code.
     add_library(phongcl_soak_support STATIC tests/soak.cpp)
@@ -316,6 +343,7 @@ set(_phongcl_test_cost_test_bench_program 23)
 set(_phongcl_test_cost_test_stability 20)
 set(_phongcl_test_cost_test_lecture_scenes 20)
 set(_phongcl_test_cost_test_gallery_scenes 19)
+set(_phongcl_test_cost_test_mpi 70)
 set(_phongcl_test_cost_test_cli_robustness 14)
 set(_phongcl_test_cost_test_cli 12)
 set(_phongcl_test_cost_test_soak 10)

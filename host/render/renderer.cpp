@@ -9,6 +9,8 @@
 #include "shading/cl_shader.h"
 #include "shading/reference_shader.h"
 
+#include <algorithm>
+#include <chrono>
 #include <memory>
 
 namespace phongcl {
@@ -38,8 +40,14 @@ LightingRate lighting_rate_of(ShadingMethod method) {
     return LightingRate::per_pixel;
 }
 
-Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& options, const ShadeRequest& request) {
+Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& options, const ShadeRequest& request,
+                   const BandChooser& band_of) {
     Frame frame;
+    using Clock = std::chrono::steady_clock;
+    const auto seconds_since = [](Clock::time_point start) {
+        return std::chrono::duration<double>(Clock::now() - start).count();
+    };
+    auto start = Clock::now();
     // Geometry: every object's mesh, the material table its triangles index, eye space.
     const std::vector<Mesh> meshes = build_scene_meshes(scene);
     const MaterialTable table = build_material_table(scene, meshes);
@@ -48,10 +56,19 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
     frame.material_names = table.names;
     frame.inputs = make_shading_inputs(scene, view_from_world_double(scene.camera), table);
 
+    frame.seconds.geometry = seconds_since(start);
+    start = Clock::now();
+    RasterOptions raster;
+    raster.threads = options.raster_threads;
+    if (band_of) raster.rows = frame.rows = band_of(view);
+    frame.seconds.band = seconds_since(start);
+    start = Clock::now();
     FramePipeline pipeline;
     pipeline.set_complete_gbuffer(options.complete_gbuffer);
     pipeline.render(view, lighting_rate_of(options.method), *make_shader(runtime, options), frame.inputs, request,
-                    frame.image);
+                    frame.image, raster);
+    frame.seconds.shade = pipeline.last_shade_seconds();
+    frame.seconds.raster = std::max(0.0, seconds_since(start) - frame.seconds.shade);
     frame.gbuffer = std::move(pipeline.gbuffer());  // empty unless the frame was lit per pixel
     return frame;
 }
@@ -59,7 +76,7 @@ Frame render_scene(ClRuntime& runtime, const Scene& scene, const RenderOptions& 
 ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, const CameraTransforms& camera,
                                 const std::vector<std::string>& material_names, const Scene& scene,
                                 const RenderOptions& options, const ShadeRequest& request,
-                                const std::string& gbuffer_file) {
+                                const std::string& gbuffer_file, const RowRange& rows) {
     if (lighting_rate_of(options.method) != LightingRate::per_pixel)
         throw InputError(gbuffer_file, "--method", "a saved G-buffer is shaded per pixel: phong or reference");
     const MaterialTable table =
@@ -73,7 +90,12 @@ ShadedImage shade_saved_gbuffer(ClRuntime& runtime, const GBuffer& gbuffer, cons
     inputs.near = camera.near;
     inputs.far = camera.far;
     ShadedImage image;
-    FramePipeline().shade_gbuffer(gbuffer, *make_shader(runtime, options), inputs, request, image);
+    const RowRange band = resolve_rows(rows, gbuffer.height);
+    if (band.begin == 0 && band.end == gbuffer.height)
+        FramePipeline().shade_gbuffer(gbuffer, *make_shader(runtime, options), inputs, request, image);
+    else
+        FramePipeline().shade_gbuffer(gbuffer_rows(gbuffer, band.begin, band.end), *make_shader(runtime, options), inputs,
+                                      request, image);
     return image;
 }
 
