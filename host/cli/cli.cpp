@@ -90,7 +90,8 @@ std::string usage(std::optional<Subcommand> subcommand) {
                            "  --method M          ") + kMethods + "\n" + kernel_help() +
                "  --device D          OpenCL device: P:D indices or part of its name (see `phongcl info`)\n"
                "  --hdr               store the sum before the clamp (.exr .hdr .tif .dpx .fits .rla: formats that store float)\n"
-               "  --gbuffer FILE.exr  also save the G-buffer\n" + kErrorBudget +
+               "  --gbuffer FILE.exr  also save the G-buffer, every plane (a render without it stores only\n"
+               "                      the planes its kernel reads)\n" + kErrorBudget +
                "  --frames N          render N frames in one process; OUT is a pattern with one frame\n"
                "                      number field, e.g. out_%04d.png (frame 7: out_0007.png); the scene's\n"
                "                      animation keys (docs/scene-format.md) move the camera and lights\n"
