@@ -113,6 +113,7 @@ add_library(phongcl_core STATIC
     host/shading/light_bounds.cpp
     host/shading/light_culling.cpp
     host/shading/culling_outlook.cpp
+    host/shading/band_counts.cpp
     host/shading/cl_light_bounder.cpp
     host/shading/power_approximation.cpp
     host/shading/cl_shader.cpp

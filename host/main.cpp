@@ -362,6 +362,8 @@ PreparedRender prepare_render(const CliOptions& options, const MpiJob& job) {
     p.request = request_for(options.frames ? FramePattern(options.output, "-o").name(0) : options.output, options.hdr);
     p.render = render_options(options);
     p.render.raster_threads = threads_per_rank(job.local_size());
+    // A split frame's bands decide light culling as the whole frame (shading/band_counts.h).
+    if (split) p.render.count_bands = job.band_counter();
     if (!options.gbuffer_output.empty() && lighting_rate_of(p.render.method) != LightingRate::per_pixel)
         throw UsageError("--gbuffer needs a per-pixel method (phong or reference)");
     return p;
@@ -443,13 +445,16 @@ int run_render_mpi(const CliOptions& options, const MpiJob& job) {
     if (options.frames) return run_render_sequence_mpi(options, job, p);
     BandSplit split{job, p.scene.lights.size(), p.render.raster_threads, p.render.error_budget, {}};
     Frame frame;
+    // The device first, agreed apart: the bands' shading counts light culling's decisions
+    // over the ranks, which a rank without a device would never reach.
+    std::optional<ClRuntime> runtime;
+    if (const int code = agreed_step(job, [&] { runtime.emplace(options.device); })) return code;
     // This rank's band, from the meshes to its colours (with the kernel programs' load from
     // PoCL's cache, the same on every rank).
     double render_seconds = 0.0;
     if (const int code = agreed_step(job, [&] {
-            ClRuntime runtime(options.device);
             const auto start = std::chrono::steady_clock::now();
-            frame = render_scene(runtime, p.scene, p.render, p.request, std::ref(split));
+            frame = render_scene(*runtime, p.scene, p.render, p.request, std::ref(split));
             render_seconds = seconds_since(start);
             leave_if_test_says(job, "before its band was gathered");
         }))
@@ -498,16 +503,18 @@ int run_shade_mpi(const CliOptions& options, const MpiJob& job) {
             file = load_gbuffer_exr(options.input);
             request = request_for(options.output, options.hdr);
             render = render_options(options);
+            render.count_bands = job.band_counter();
             bands = split_rows(row_costs_of_gbuffer(file->gbuffer, scene->lights.size()), job.size(),
                                band_alignment(render.error_budget));
         }))
         return code;
+    std::optional<ClRuntime> runtime;
+    if (const int code = agreed_step(job, [&] { runtime.emplace(options.device); })) return code;
     ShadedImage band;
     double shade_seconds = 0.0;
     if (const int code = agreed_step(job, [&] {
-            ClRuntime runtime(options.device);
             const auto start = std::chrono::steady_clock::now();
-            band = shade_saved_gbuffer(runtime, file->gbuffer, file->camera, file->material_names, *scene, render,
+            band = shade_saved_gbuffer(*runtime, file->gbuffer, file->camera, file->material_names, *scene, render,
                                        request, options.input, bands[std::size_t(job.rank())]);
             shade_seconds = seconds_since(start);
             leave_if_test_says(job, "before its band was gathered");

@@ -40,6 +40,24 @@ std::vector<double> MpiJob::share(double value) const {
     return values;
 }
 
+BandTotals MpiJob::count_bands(const std::vector<std::uint64_t>& counts) const {
+    const std::size_t n = counts.size();
+    std::vector<std::uint64_t> every(n * std::size_t(size_), 0);
+    MPI_Allgather(counts.data(), int(n), MPI_UINT64_T, every.data(), int(n), MPI_UINT64_T, MPI_COMM_WORLD);
+    BandTotals totals{std::vector<std::uint64_t>(n, 0), std::vector<std::uint64_t>(n, 0)};
+    for (int r = 0; r < size_; ++r)
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::uint64_t v = every[std::size_t(r) * n + k];
+            totals.frame[k] += v;
+            if (r < rank_) totals.above[k] += v;
+        }
+    return totals;
+}
+
+BandCounter MpiJob::band_counter() const {
+    return [this](const std::vector<std::uint64_t>& counts) { return count_bands(counts); };
+}
+
 void MpiJob::gather_rows(const void* band, const RowRange& own, std::size_t row_bytes,
                          const std::vector<RowRange>& bands, void* whole) const {
     if (int(bands.size()) != size_) throw InternalError("gather_rows: one band per rank is needed");

@@ -8,6 +8,7 @@
 
 #include "gbuffer/gbuffer.h"
 #include "gbuffer/rasterizer.h"
+#include "shading/band_counts.h"
 #include "shading/shaded_image.h"
 
 #include <string>
@@ -38,6 +39,13 @@ public:
 
     // Every rank's value (a time, say), by rank, known to every rank.
     std::vector<double> share(double value) const;
+
+    // A split frame's BandCounter (rank r holds band r, in row order): `counts` summed over the
+    // ranks before this one and over all, known to every rank. One MPI_Allgather; every rank
+    // passes as many counts.
+    BandTotals count_bands(const std::vector<std::uint64_t>& counts) const;
+    // That, as a RenderOptions::count_bands for a frame this job splits (the job outlives it).
+    BandCounter band_counter() const;
 
     // Gathers the rows `band` of a frame `row_bytes` wide from every rank into `whole` on rank 0
     // (`bands`: every rank's rows, as split_rows gave them; `whole` holds all the frame's rows

@@ -58,11 +58,17 @@ struct GBuffer {
     AlignedVector<std::uint8_t> coverage;
     // The planes this G-buffer holds; the others are empty.
     GBufferPlanes planes;
+    // Where these rows lie in their frame: rows [first_row, first_row + height) of a frame
+    // frame_height rows high (a band of a frame split across processes, whose light culling
+    // decides as the whole frame: shading/band_counts.h). frame_height 0: the whole frame.
+    int first_row = 0;
+    int frame_height = 0;
 
     GBuffer() = default;
     GBuffer(int w, int h, GBufferPlanes held = GBufferPlanes::all()) { resize(w, h, held); }
 
     std::size_t pixel_count() const { return std::size_t(width) * std::size_t(height); }
+    int full_frame_height() const { return frame_height > 0 ? frame_height : height; }
 
     // Sizes the planes `held` names, empties the others, and marks every pixel background.
     void resize(int w, int h, GBufferPlanes held = GBufferPlanes::all()) {
@@ -115,6 +121,8 @@ struct GBuffer {
 // processes). The caller keeps the rows inside the G-buffer.
 inline GBuffer gbuffer_rows(const GBuffer& gbuffer, int begin, int end) {
     GBuffer band(gbuffer.width, end - begin);
+    band.first_row = gbuffer.first_row + begin;
+    band.frame_height = gbuffer.full_frame_height();
     const std::size_t first = std::size_t(begin) * std::size_t(gbuffer.width);
     const std::size_t count = band.pixel_count();
     auto copy = [&](const auto& from, auto& to) { std::copy_n(from.begin() + std::ptrdiff_t(first), count, to.begin()); };

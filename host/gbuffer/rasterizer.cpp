@@ -692,6 +692,8 @@ void Rasterizer::draw_gbuffer(const ViewGeometry& view, GBuffer& out, const Rast
     // Every pixel of every held plane is written below, so an unchanged layout needs no clearing.
     if (out.width != view.width || out.height != band_height || out.planes != options.planes || !out.sized())
         out.resize(view.width, band_height, options.planes);
+    out.first_row = rows.begin;
+    out.frame_height = view.height;
     Inputs in;
     in.mode = Mode::gbuffer;
     in.view = &view;

@@ -19,6 +19,8 @@ std::unique_ptr<Shader> make_shader(ClRuntime& runtime, const RenderOptions& opt
     if (options.method == ShadingMethod::reference) return std::make_unique<ReferenceShader>();
     ClShaderOptions shader = options_for_variant(options.kernel);
     shader.error_budget = options.error_budget;
+    // Gouraud's and flat's points are every band's, not a band of rows.
+    if (lighting_rate_of(options.method) == LightingRate::per_pixel) shader.count_bands = options.count_bands;
     return std::make_unique<ClShader>(runtime, shader);
 }
 

@@ -41,6 +41,10 @@ struct RenderOptions {
     // The rasterizer's threads; 0: every core. A process that shares the machine's cores with
     // other ranks of a job takes its share.
     int raster_threads = 0;
+    // A frame split into bands across processes, one band each: adds the light culling
+    // decisions' counts over the bands (shading/band_counts.h), so phong's bands are culled or
+    // dense as the whole frame is. Empty: one process, or bands that decide alone.
+    BandCounter count_bands;
 };
 
 // The shader that lights every point of a frame: the reference for --method reference, else

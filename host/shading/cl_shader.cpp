@@ -137,7 +137,25 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     const std::string list_options = plan.build_options + " -DPHONGCL_LIGHT_LISTS";
     last_build_options_ = try_culling ? list_options : plan.build_options;
     runtime_.program(plan.file, last_build_options_);
-    if (pixels == 0) return;
+    CullingModel model;
+    model.local_viewer = inputs.light_model.local_viewer;
+    model.blinn = inputs.light_model.specular_model == SpecularModel::blinn;
+    model.point_ambient_in_loop = plan.point_ambient_in_loop;
+    const LightArray array{&plan.lights, plan.directional_count, plan.point_count, plan.spot_count};
+    const std::size_t light_count = plan.lights.size();
+    if (gbuffer.first_row < 0 || gbuffer.first_row + gbuffer.height > gbuffer.full_frame_height())
+        throw InternalError("ClShader: a band's rows must lie inside its frame");
+    if (pixels == 0) {
+        // An empty band of a split frame (more processes than blocks of rows) shades nothing,
+        // but the frame's decisions count over every band: it adds its zeros where the others
+        // add their counts, with no device work.
+        if (try_culling && options_.culling == LightCulling::automatic && options_.count_bands &&
+            !(outlook_of_frame(CullingOutlook{}, light_count, options_.count_bands).least_kept_fraction >
+              kDenseAboveKeptFraction))
+            cull_lights(array, {}, make_tile_grid(std::max(1, gbuffer.width), 0, options_.tile_size), model,
+                        options_.error_budget, nullptr, kDenseAboveKeptFraction, nullptr, options_.count_bands);
+        return;
+    }
 
     cl::Context& context = runtime_.context();
     cl::CommandQueue& queue = runtime_.queue();
@@ -181,15 +199,12 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     std::vector<cl_uint4> ranges = {cl_uint4{{0, 0, 0, 0}}};
     std::vector<cl_uint> listed = {0};
     bool culled = false;
-    CullingModel model;
-    model.local_viewer = inputs.light_model.local_viewer;
-    model.blinn = inputs.light_model.specular_model == SpecularModel::blinn;
-    model.point_ambient_in_loop = plan.point_ambient_in_loop;
-    const LightArray array{&plan.lights, plan.directional_count, plan.point_count, plan.spot_count};
     const auto binning_start = std::chrono::steady_clock::now();
     if (try_culling && options_.culling == LightCulling::automatic) {
-        // Before any bound: a few pixels tell whether every tile must keep most lights anyway.
-        const CullingOutlook outlook = look_ahead(gbuffer, array, plan.materials, model, options_.error_budget);
+        // Before any bound: a few pixels tell whether every tile must keep most lights anyway
+        // (over the whole frame when this is a band of it).
+        const CullingOutlook outlook = outlook_of_frame(
+            look_ahead(gbuffer, array, plan.materials, model, options_.error_budget), light_count, options_.count_bands);
         last_culling_.tried = true;
         last_culling_.sampled_pixels = outlook.sampled_pixels;
         last_culling_.least_kept_fraction = outlook.least_kept_fraction;
@@ -233,10 +248,11 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_);
         if (bounder_) bounder_->reset_total();
         TileLightLists lists = cull_lights(array, tiles, grid, model, options_.error_budget, culling_pool_.get(), give_up,
-                                           options_.binning == CullingBinning::device ? bounder_.get() : nullptr);
+                                           options_.binning == CullingBinning::device ? bounder_.get() : nullptr,
+                                           options_.count_bands);
 
-        culled = !lists.gave_up &&
-                 (options_.culling == LightCulling::always || lists.mean_kept_fraction <= kDenseAboveKeptFraction);
+        culled = !lists.gave_up && (options_.culling == LightCulling::always ||
+                                    lists.frame_mean_kept_fraction <= kDenseAboveKeptFraction);
         if (culled) {
             ranges = std::move(lists.ranges);
             listed = std::move(lists.indices);

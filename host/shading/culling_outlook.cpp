@@ -90,25 +90,36 @@ std::size_t most_droppable(const std::vector<double>& terms, double budget) {
     return dropped;
 }
 
+namespace {
+
+double kept_fraction(std::uint64_t kept, std::size_t samples, std::size_t light_count) {
+    return samples > 0 ? double(kept) / (double(samples) * double(light_count)) : 0.0;
+}
+
+}  // namespace
+
 CullingOutlook look_ahead(const GBuffer& g, const LightArray& lights, const std::vector<PhongclMaterial>& materials,
                           const CullingModel& model, double error_budget, std::size_t evaluations) {
     CullingOutlook out;
     const std::size_t light_count = std::size_t(lights.directional) + lights.point + lights.spot;
-    if (light_count == 0 || g.width <= 0 || g.height <= 0) return out;
+    const int frame_height = g.full_frame_height();
+    if (light_count == 0 || g.width <= 0 || frame_height <= 0) return out;
     const std::size_t wanted = std::clamp<std::size_t>(evaluations / light_count, 16, 256);
-    // A grid of about `wanted` points as square as the frame.
-    const double aspect = double(g.width) / double(g.height);
+    // A grid of about `wanted` points as square as the frame (the whole frame, when this is a
+    // band of it, so every band samples the single process's points).
+    const double aspect = double(g.width) / double(frame_height);
     const std::size_t across = std::clamp<std::size_t>(std::size_t(std::lround(std::sqrt(double(wanted) * aspect))), 1,
                                                        std::min(std::size_t(g.width), wanted));
-    const std::size_t down = std::clamp<std::size_t>((wanted + across - 1) / across, 1, std::size_t(g.height));
+    const std::size_t down = std::clamp<std::size_t>((wanted + across - 1) / across, 1, std::size_t(frame_height));
     std::array<std::vector<double>, 3> terms;
     for (auto& t : terms) t.resize(light_count);
-    double kept_sum = 0.0;
-    for (std::size_t row = 0; row < down; ++row)
+    const std::size_t first_row = std::size_t(g.first_row), end_row = first_row + std::size_t(std::max(0, g.height));
+    for (std::size_t row = 0; row < down; ++row) {
+        const std::size_t y = std::size_t((double(row) + 0.5) * double(frame_height) / double(down));
+        if (y < first_row || y >= end_row) continue;  // another band's
         for (std::size_t column = 0; column < across; ++column) {
             const std::size_t x = std::size_t((double(column) + 0.5) * double(g.width) / double(across));
-            const std::size_t y = std::size_t((double(row) + 0.5) * double(g.height) / double(down));
-            const std::size_t i = y * std::size_t(g.width) + x;
+            const std::size_t i = (y - first_row) * std::size_t(g.width) + x;
             if (!lit(g, i, materials.size())) continue;
             const glm::dvec3 p(g.pos_x[i], g.pos_y[i], g.pos_z[i]), n(g.normal_x[i], g.normal_y[i], g.normal_z[i]);
             const PhongclMaterial& m = materials[g.material_at(i)];
@@ -119,11 +130,21 @@ CullingOutlook look_ahead(const GBuffer& g, const LightArray& lights, const std:
             // Every channel's dropped bounds fit the budget, so the least count of the three caps it.
             std::size_t droppable = light_count;
             for (const auto& t : terms) droppable = std::min(droppable, most_droppable(t, error_budget));
-            kept_sum += double(light_count - droppable) / double(light_count);
+            out.least_kept_lights += light_count - droppable;
             ++out.sampled_pixels;
         }
-    if (out.sampled_pixels > 0) out.least_kept_fraction = kept_sum / double(out.sampled_pixels);
+    }
+    out.least_kept_fraction = kept_fraction(out.least_kept_lights, out.sampled_pixels, light_count);
     return out;
+}
+
+CullingOutlook outlook_of_frame(const CullingOutlook& band, std::size_t light_count, const BandCounter& counter) {
+    const BandTotals totals = count_over_bands(counter, {std::uint64_t(band.sampled_pixels), band.least_kept_lights});
+    CullingOutlook frame;
+    frame.sampled_pixels = std::size_t(totals.frame[0]);
+    frame.least_kept_lights = totals.frame[1];
+    frame.least_kept_fraction = kept_fraction(frame.least_kept_lights, frame.sampled_pixels, light_count);
+    return frame;
 }
 
 }  // namespace phongcl

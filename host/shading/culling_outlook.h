@@ -12,26 +12,36 @@
 #pragma once
 
 #include "gbuffer/gbuffer.h"
+#include "shading/band_counts.h"
 #include "shading/light_bounds.h"
 #include "shading/light_culling.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace phongcl {
 
 struct CullingOutlook {
     std::size_t sampled_pixels = 0;  // lit pixels of the sample
-    // The mean, over the sampled pixels, of the least share of the lights their tiles keep at
-    // the budget: the culled frame keeps at least this share there.
+    // Summed over the sampled pixels: the least count of the lights their tiles keep at the
+    // budget. A count, so a split frame's bands add theirs exactly (outlook_of_frame).
+    std::uint64_t least_kept_lights = 0;
+    // least_kept_lights / (sampled_pixels · lights): the mean least share of the lights the
+    // sampled pixels' tiles keep. The culled frame keeps at least this share there.
     double least_kept_fraction = 0.0;
 };
 
 // At most about `evaluations` (pixel, light) contributions, on a grid of pixels spread over
 // the frame (at least 16 and at most 256 of them). `materials` is the kernel's table (indexed
-// by the G-buffer's material plane).
+// by the G-buffer's material plane). A band of a frame (GBuffer::first_row, frame_height)
+// samples the points of the whole frame's grid that fall in its rows.
 CullingOutlook look_ahead(const GBuffer& gbuffer, const LightArray& lights, const std::vector<PhongclMaterial>& materials,
                           const CullingModel& model, double error_budget, std::size_t evaluations = 1u << 15);
+
+// The whole frame's outlook from one band's, its counts added over the bands by `counter`
+// (none: the band is the frame). Every band calls it, an empty one with an empty outlook.
+CullingOutlook outlook_of_frame(const CullingOutlook& band, std::size_t light_count, const BandCounter& counter);
 
 // Channel c of what `light` adds at least to the unclamped sum at one lit pixel (position p,
 // normal n of any nonzero length, material m): its diffuse and, where the kernel sums it per

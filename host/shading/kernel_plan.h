@@ -8,6 +8,7 @@
 
 #include "gbuffer/gbuffer.h"
 #include "kernels/phongcl_shared.h"
+#include "shading/band_counts.h"
 #include "shading/kernel_variants.h"
 #include "shading/power_approximation.h"
 #include "shading/shaded_image.h"
@@ -51,6 +52,11 @@ struct ClShaderOptions {
     bool flush_denormals = true;      // -cl-denorms-are-zero
     std::string extra_build_options;  // appended verbatim; for experiments in bench/
     std::size_t work_group_size = 0;  // work-items per group; 0 picks kDefaultWorkGroupSize
+    // Set when every G-buffer this shader is given is one band of a frame split across
+    // processes (GBuffer::first_row, frame_height), every band shaded by such a shader once:
+    // automatic culling's decisions then count over all the bands (shading/band_counts.h), so
+    // the split frame is culled or dense as the whole frame is. Empty: each G-buffer decides alone.
+    BandCounter count_bands;
 };
 
 inline ClShaderOptions options_for_variant(KernelVariant variant) {

@@ -41,7 +41,7 @@ std::size_t TileGrid::tile_of_item(std::size_t item) const {
 }
 
 TileGrid make_tile_grid(int width, int height, unsigned tile_size) {
-    if (width <= 0 || height <= 0 || tile_size == 0)
+    if (width <= 0 || height < 0 || tile_size == 0)
         throw InternalError("make_tile_grid: an empty frame or tile");
     TileGrid grid;
     grid.width = width;
@@ -308,7 +308,7 @@ struct PassLayout {
 
 TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBounds>& tiles, const TileGrid& grid,
                            const CullingModel& model, double error_budget, WorkerPool* pool,
-                           double give_up_fraction, LightBounder* bounder) {
+                           double give_up_fraction, LightBounder* bounder, const BandCounter& counter) {
     if (!(error_budget >= 0.0) || error_budget == std::numeric_limits<double>::infinity())
         throw InternalError("cull_lights: the error budget must be finite and >= 0");
     if (tiles.size() != grid.tile_count()) throw InternalError("cull_lights: one bound per tile");
@@ -404,26 +404,37 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
 
     TileLightLists out;
     // Whether it pays is judged before the fine tiles are done: on the coarse tiles (which keep
-    // at least what their fine tiles do), then on a sample of one lit fine tile in 64.
-    if (give_up_fraction < 1.0 && light_count > 0 && !lit_tiles.empty()) {
-        std::size_t coarse_kept = 0, lit_coarse = 0;
+    // at least what their fine tiles do), then on a sample of one lit fine tile in 64. Both
+    // from counts over the whole frame, so every band of a split frame judges as one process.
+    const bool judged = give_up_fraction < 1.0 && light_count > 0;
+    if (judged) {
+        std::uint64_t coarse_kept = 0, lit_coarse = 0;
         for (std::size_t c = 0; c < coarse_count; ++c)
             if (coarse[c].lit) {
                 coarse_kept += directional_survivors[c].size() + fine_layout.pass.sets[c].size();
                 ++lit_coarse;
             }
-        if (double(coarse_kept) > 0.97 * double(lit_coarse * light_count)) {
-            out.gave_up = true;
-            return out;
-        }
-        std::vector<std::size_t> sample;
-        for (std::size_t k = 0; k < lit_tiles.size(); k += 64) sample.push_back(lit_tiles[k]);
-        cull_fine_tiles(sample);
-        std::size_t sampled_kept = 0;
-        for (std::size_t t : sample) sampled_kept += kept[t].size();
-        if (double(sampled_kept) / double(sample.size() * light_count) > give_up_fraction) {
-            out.gave_up = true;
-            return out;
+        const BandTotals totals = count_over_bands(counter, {coarse_kept, lit_coarse, lit_tiles.size()});
+        const std::uint64_t frame_coarse_kept = totals.frame[0], frame_lit_coarse = totals.frame[1];
+        if (totals.frame[2] > 0) {
+            if (double(frame_coarse_kept) > 0.97 * double(frame_lit_coarse * light_count)) {
+                out.gave_up = true;
+                return out;
+            }
+            // Every 64th lit tile of the frame, counting from its first: the lit tiles of the
+            // bands above come first.
+            const std::uint64_t lit_above = totals.above[2];
+            std::vector<std::size_t> sample;
+            for (std::size_t k = std::size_t((64 - lit_above % 64) % 64); k < lit_tiles.size(); k += 64)
+                sample.push_back(lit_tiles[k]);
+            cull_fine_tiles(sample);
+            std::uint64_t sampled_kept = 0;
+            for (std::size_t t : sample) sampled_kept += kept[t].size();
+            const BandTotals sampled = count_over_bands(counter, {sampled_kept, sample.size()});
+            if (double(sampled.frame[0]) / double(sampled.frame[1] * light_count) > give_up_fraction) {
+                out.gave_up = true;
+                return out;
+            }
         }
     }
     cull_fine_tiles(lit_tiles);
@@ -442,9 +453,18 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
         if (tiles[t].lit) ++out.lit_tiles;
         out.largest_dropped_bound = std::max(out.largest_dropped_bound, dropped_sum[t]);
     }
+    // The share as the mean over lit tiles, then over lights, in this order on every band.
+    auto kept_fraction = [&](std::uint64_t kept_lights, std::uint64_t tiles_lit) {
+        return tiles_lit > 0 && light_count ? double(kept_lights) / double(tiles_lit) / double(light_count) : 0.0;
+    };
     if (out.lit_tiles > 0) {
         out.mean_kept = double(total) / double(out.lit_tiles);
-        out.mean_kept_fraction = light_count ? out.mean_kept / double(light_count) : 0.0;
+        out.mean_kept_fraction = kept_fraction(total, out.lit_tiles);
+    }
+    out.frame_mean_kept_fraction = out.mean_kept_fraction;
+    if (judged) {
+        const BandTotals frame = count_over_bands(counter, {total, out.lit_tiles});
+        out.frame_mean_kept_fraction = kept_fraction(frame.frame[0], frame.frame[1]);
     }
     if (out.indices.empty()) out.indices.push_back(0);  // a kernel argument cannot be empty
     return out;

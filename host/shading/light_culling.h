@@ -23,6 +23,7 @@
 #pragma once
 
 #include "kernels/phongcl_shared.h"
+#include "shading/band_counts.h"
 #include "shading/light_bounds.h"
 
 #include <glm/glm.hpp>
@@ -50,6 +51,7 @@ struct TileGrid {
     std::size_t tile_of_item(std::size_t item) const;
 };
 
+// A height of 0 is an empty band of a split frame: no tiles.
 TileGrid make_tile_grid(int width, int height, unsigned tile_size = PHONGCL_TILE_SIZE);
 
 // The tiles' bounds from bound_work_items's records, one per work-item; `pool` merges rows of
@@ -102,6 +104,9 @@ struct TileLightLists {
     std::size_t lit_tiles = 0;
     double mean_kept = 0.0;        // lights kept per lit tile, on average
     double mean_kept_fraction = 0.0;
+    // The same share over the whole frame when this was one band of it (cull_lights's
+    // counter): what decides whether the frame is shaded culled. Else mean_kept_fraction.
+    double frame_mean_kept_fraction = 0.0;
     // The largest sum of dropped bounds in any channel of any tile: at most the budget.
     double largest_dropped_bound = 0.0;
     // The coarse tiles kept more than give_up_fraction of the lights: culling would not pay,
@@ -114,8 +119,13 @@ struct TileLightLists {
 // `bounder` evaluates the positional lights' bounds (null: HostLightBounder on `pool`).
 // When the coarse tiles keep more than `give_up_fraction` of the lights on average, stops
 // before the fine tiles, which would cost the most, and says so (gave_up).
+// With a `counter`, the tiles are one band of a frame (its grid the band's rows, which start on
+// a coarse tile's row) and those decisions are the whole frame's, from counts added over its
+// bands (shading/band_counts.h): give_up_fraction < 1 calls the counter the same number of
+// times on every band, an empty band (no tiles) included.
 TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBounds>& tiles, const TileGrid& grid,
                            const CullingModel& model, double error_budget, WorkerPool* pool,
-                           double give_up_fraction = 1.0, LightBounder* bounder = nullptr);
+                           double give_up_fraction = 1.0, LightBounder* bounder = nullptr,
+                           const BandCounter& counter = {});
 
 }  // namespace phongcl
