@@ -8,11 +8,17 @@
 
 #include <catch2/catch.hpp>
 
+#include "shading/culling_outlook.h"
+#include "shading/kernel_plan.h"
+
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <mutex>
 #include <numeric>
 #include <random>
+#include <thread>
 
 using namespace phongcl;
 
@@ -224,31 +230,138 @@ TEST_CASE("An empty band renders no rows", "[band_split]") {
     CHECK(band.image.rgba8.empty());
 }
 
-TEST_CASE("With an error budget, bands on coarse culling tiles stay within the budget of the whole frame",
-          "[band_split]") {
-    // Each band culls its own tiles, certified within E of the dense sum; the whole frame may
-    // make another choice (here it shades densely), so a band is within E of it, not equal.
+namespace {
+
+// The bands of one frame, each shaded on its own thread as MPI's ranks would in their
+// processes: BandCounter's collective, from a barrier (every band deposits its counts, the
+// last to arrive adds them up, and each takes its totals before the next round begins).
+class ThreadBands {
+public:
+    explicit ThreadBands(int bands) : deposits_(std::size_t(bands)) {}
+
+    BandCounter counter_for(int band) {
+        return [this, band](const std::vector<std::uint64_t>& counts) { return count(band, counts); };
+    }
+    int rounds() const { return rounds_; }
+
+private:
+    BandTotals count(int band, const std::vector<std::uint64_t>& counts) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        exits_.wait(lock, [&] { return leaving_ == 0; });  // the last round's bands have their totals
+        deposits_[std::size_t(band)] = counts;
+        const int round = rounds_;
+        if (++arrived_ == int(deposits_.size())) {
+            arrived_ = 0;
+            leaving_ = int(deposits_.size());
+            ++rounds_;
+            arrivals_.notify_all();
+        } else {
+            arrivals_.wait(lock, [&] { return rounds_ != round; });
+        }
+        BandTotals totals{std::vector<std::uint64_t>(counts.size(), 0), std::vector<std::uint64_t>(counts.size(), 0)};
+        for (std::size_t b = 0; b < deposits_.size(); ++b)
+            for (std::size_t k = 0; k < counts.size(); ++k) {
+                totals.frame[k] += deposits_[b].at(k);
+                if (int(b) < band) totals.above[k] += deposits_[b][k];
+            }
+        if (--leaving_ == 0) exits_.notify_all();
+        return totals;
+    }
+
+    std::mutex mutex_;
+    std::condition_variable arrivals_, exits_;
+    std::vector<std::vector<std::uint64_t>> deposits_;
+    int arrived_ = 0, leaving_ = 0, rounds_ = 0;
+};
+
+}  // namespace
+
+TEST_CASE("count_over_bands without a counter: the band is the frame", "[band_split]") {
+    const BandTotals alone = count_over_bands({}, {3, 0, 7});
+    CHECK(alone.frame == std::vector<std::uint64_t>{3, 0, 7});
+    CHECK(alone.above == std::vector<std::uint64_t>{0, 0, 0});
+}
+
+TEST_CASE("The look ahead's counts over a frame's bands are the whole frame's", "[band_split]") {
+    // The grid's points are the frame's, each band sampling those in its rows: the bands'
+    // counts add up to the whole frame's exactly, however the rows are cut.
     const Scene scene = scene_at("many_lights.json", 320, 200);
-    RenderOptions options;
-    options.error_budget = 0.05;
-    const ShadeRequest request{true, false, false};
-    RenderOptions dense;
-    const Frame whole = render_scene(test_runtime(), scene, dense, request);
+    const Frame frame = render_scene(test_runtime(), scene, RenderOptions{}, ShadeRequest{false, false, true});
+    const ClShaderOptions options;
+    const KernelPlan plan = plan_shading_kernel(frame.inputs, ShadeRequest{}, options, 1u << 16);
+    const LightArray lights{&plan.lights, plan.directional_count, plan.point_count, plan.spot_count};
+    for (double budget : {1.0 / 510.0, 0.05}) {
+        const CullingOutlook whole = look_ahead(frame.gbuffer, lights, plan.materials, CullingModel{}, budget);
+        REQUIRE(whole.sampled_pixels > 16);
+        for (const std::vector<int>& cuts : {std::vector<int>{0, 128, 200}, std::vector<int>{0, 16, 48, 200, 200}}) {
+            std::size_t sampled = 0;
+            std::uint64_t kept = 0;
+            for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+                const CullingOutlook band = look_ahead(gbuffer_rows(frame.gbuffer, cuts[k], cuts[k + 1]), lights,
+                                                       plan.materials, CullingModel{}, budget);
+                sampled += band.sampled_pixels;
+                kept += band.least_kept_lights;
+            }
+            INFO("budget " << budget << ", " << cuts.size() - 1 << " bands");
+            CHECK(sampled == whole.sampled_pixels);
+            CHECK(kept == whole.least_kept_lights);
+        }
+    }
+}
+
+namespace {
+
+// Renders `scene` whole and as `parts` bands on as many threads, the bands counting culling's
+// decisions together; every band's pixels must be the whole frame's bit for bit.
+void check_counted_bands_equal_whole(const Scene& scene, const RenderOptions& options, int parts) {
+    const ShadeRequest request{true, true, true};
+    const Frame whole = render_scene(test_runtime(), scene, options, request);
+    ThreadBands counted(parts);
+    std::vector<Frame> bands(static_cast<std::size_t>(parts));
+    std::vector<std::string> failures(static_cast<std::size_t>(parts));
+    std::vector<std::thread> threads;
+    for (int part = 0; part < parts; ++part)
+        threads.emplace_back([&, part] {
+            try {
+                RenderOptions banded = options;
+                banded.count_bands = counted.counter_for(part);
+                bands[std::size_t(part)] = render_scene(test_runtime(), scene, banded, request, [&](const ViewGeometry& view) {
+                    return split_rows(predict_row_costs(view, scene.lights.size()), parts,
+                                      band_alignment(options.error_budget))[std::size_t(part)];
+                });
+            } catch (const std::exception& e) {
+                failures[std::size_t(part)] = e.what();
+            }
+        });
+    for (std::thread& t : threads) t.join();
+    CHECK(counted.rounds() > 0);
+    int rows_seen = 0;
+    for (int part = 0; part < parts; ++part) {
+        const Frame& band = bands[std::size_t(part)];
+        INFO("band " << part << " of " << parts << ": rows [" << band.rows.begin << ", " << band.rows.end << ")");
+        REQUIRE(failures[std::size_t(part)].empty());
+        rows_seen += band.image.height;
+        CHECK(same_rows(whole.image.rgba8, band.image.rgba8, band.rows, scene.image.width));
+        CHECK(same_rows(whole.image.red, band.image.red, band.rows, scene.image.width));
+        CHECK(same_rows(whole.image.unclamped_blue, band.image.unclamped_blue, band.rows, scene.image.width));
+    }
+    CHECK(rows_seen == scene.image.height);
+}
+
+}  // namespace
+
+TEST_CASE("With an error budget, bands that count culling's decisions together are the whole frame bit for bit",
+          "[band_split]") {
     CHECK(band_alignment(0.05) == int(PHONGCL_TILE_SIZE * kCoarseFactor));
     CHECK(band_alignment(0.0) == int(PHONGCL_TILE_SIZE));
-    for (int part = 0; part < 2; ++part) {
-        const Frame band = render_scene(test_runtime(), scene, options, request, [&](const ViewGeometry& view) {
-            return split_rows(predict_row_costs(view, scene.lights.size()), 2, band_alignment(0.05))[std::size_t(part)];
-        });
-        INFO("rows [" << band.rows.begin << ", " << band.rows.end << ")");
-        CHECK(band.rows.begin % 128 == 0);
-        double largest = 0.0;
-        for (std::size_t i = 0; i < band.image.red.size(); ++i) {
-            const std::size_t j = std::size_t(band.rows.begin) * 320 + i;
-            largest = std::max({largest, double(std::abs(band.image.red[i] - whole.image.red[j])),
-                                double(std::abs(band.image.green[i] - whole.image.green[j])),
-                                double(std::abs(band.image.blue[i] - whole.image.blue[j]))});
-        }
-        CHECK(largest <= 0.05 + 1e-6);
+    // 320x200 cuts into bands of 128 and 72 rows, and at 3 parts an empty one. At E = 0.05 the
+    // whole frame is shaded densely, where a band deciding alone would cull (its pixels then
+    // only within E of the frame's).
+    for (double budget : {1.0 / 510.0, 0.05}) {
+        RenderOptions options;
+        options.error_budget = budget;
+        INFO("budget " << budget);
+        check_counted_bands_equal_whole(scene_at("many_lights.json", 320, 200), options, 2);
+        check_counted_bands_equal_whole(scene_at("many_lights.json", 320, 200), options, 3);
     }
 }
