@@ -354,14 +354,18 @@ TEST_CASE("With an error budget, bands that count culling's decisions together a
           "[band_split]") {
     CHECK(band_alignment(0.05) == int(PHONGCL_TILE_SIZE * kCoarseFactor));
     CHECK(band_alignment(0.0) == int(PHONGCL_TILE_SIZE));
-    // 320x200 cuts into bands of 128 and 72 rows, and at 3 parts an empty one. At E = 0.05 the
-    // whole frame is shaded densely, where a band deciding alone would cull (its pixels then
-    // only within E of the frame's).
+    RenderOptions options;
+    // 320x200 cuts into bands of 128 and 72 rows, and at 3 parts an empty one.
     for (double budget : {1.0 / 510.0, 0.05}) {
-        RenderOptions options;
         options.error_budget = budget;
         INFO("budget " << budget);
         check_counted_bands_equal_whole(scene_at("many_lights.json", 320, 200), options, 2);
         check_counted_bands_equal_whole(scene_at("many_lights.json", 320, 200), options, 3);
     }
+    // Frames where a band deciding alone is culled or dense other than the whole frame (its
+    // pixels then only within E of the frame's).
+    options.error_budget = 0.1;
+    check_counted_bands_equal_whole(scene_at("many_lights.json", 256, 400), options, 2);
+    options.error_budget = 0.05;
+    check_counted_bands_equal_whole(scene_at("many_lights.json", 480, 300), options, 3);
 }

@@ -110,18 +110,19 @@ TEST_CASE("mpirun with 1, 2 and 3 ranks writes the single process's image byte f
 }
 
 // With an error budget the bands decide light culling as the whole frame (shading/band_counts.h):
-// the many-light scene at 320x200 is two bands of 128 rows and, at 3 ranks, an empty one; the
-// whole frame is shaded densely at E = 0.05, where a band alone would cull.
+// at 640x400 and E = 0.05, a band of 2 or 3 deciding alone is culled or dense other than the
+// whole frame, and its pixels are then only within E of the single process's.
 TEST_CASE("mpirun with an error budget writes the single process's image byte for byte", "[mpi]") {
-    check_ranks_match_single("render " + scene("many_lights.json") + " --width 320 --height 200 --error-budget 0.05",
+    check_ranks_match_single("render " + scene("many_lights.json") + " --width 640 --height 400 --error-budget 0.05",
                              ".png", {1, 2, 3});
 }
 
 // The other budgets, a frame that is culled, and one the look ahead sends to the dense kernel.
 TEST_CASE("mpirun with error budgets: culled, dense and looked-ahead frames match the single process", "[mpi][slow]") {
     const std::string many = "render " + scene("many_lights.json");
+    // Bands of 128 and 72 rows, and at 3 ranks an empty one.
     check_ranks_match_single(many + " --width 320 --height 200 --error-budget 0.00196078431372549", ".png", {2, 3});
-    check_ranks_match_single(many + " --width 256 --height 400 --error-budget 0.05", ".png", {2, 3});
+    check_ranks_match_single(many + " --width 256 --height 400 --error-budget 0.1", ".png", {2, 3});
     check_ranks_match_single(many + " --width 200 --height 300 --error-budget 0.02 --hdr", ".exr", {3});
     // Every light reaches everything undimmed: the look ahead finds no tile can drop half of them.
     const TempFolder folder;
