@@ -15,10 +15,9 @@
 // tiles, so each pixel of a band is lit with the same inputs in the same order as in the whole
 // frame: the gathered image is the single process's bit for bit. With an error budget E > 0
 // the coarse culling tiles (kCoarseFactor fine ones a side) decide what the fine ones may
-// drop, so bands are aligned to them instead (band_alignment); even then each band decides on
-// its own whether culling pays (ClShader's dense fallback), so a band may be shaded densely
-// where the whole frame was culled: its pixels then stay within E of the single process's
-// (docs/distributed.md).
+// drop, so bands are aligned to them instead (band_alignment), and whether culling pays is
+// decided from counts added over the bands (RenderOptions::count_bands, shading/band_counts.h),
+// so a band is culled or dense as the whole frame is (docs/distributed.md).
 #pragma once
 
 #include "gbuffer/gbuffer.h"
