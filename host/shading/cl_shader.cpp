@@ -142,7 +142,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     model.blinn = inputs.light_model.specular_model == SpecularModel::blinn;
     model.point_ambient_in_loop = plan.point_ambient_in_loop;
     const LightArray array{&plan.lights, plan.directional_count, plan.point_count, plan.spot_count};
-    const std::size_t light_count = plan.lights.size();
+    const std::size_t light_count = std::size_t(plan.directional_count) + plan.point_count + plan.spot_count;
     if (gbuffer.first_row < 0 || gbuffer.first_row + gbuffer.height > gbuffer.full_frame_height())
         throw InternalError("ClShader: a band's rows must lie inside its frame");
     if (pixels == 0) {
