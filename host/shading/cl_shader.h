@@ -30,7 +30,8 @@ struct CullingReport {
     std::size_t lit_tiles = 0;
     // The look ahead of automatic culling (culling_outlook.h), before any bound: the lit pixels
     // it sampled, the least share of the lights their tiles keep, and whether that alone sent
-    // the frame to the dense kernel (no bounds were computed then).
+    // the frame to the dense kernel (no bounds were computed then). For a band of a split frame
+    // (ClShaderOptions::count_bands) these are the whole frame's; the fields above, the band's.
     std::size_t sampled_pixels = 0;
     double least_kept_fraction = 0.0;
     bool looked_ahead_only = false;
