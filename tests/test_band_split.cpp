@@ -1,15 +1,16 @@
 // A frame cut into bands: the split by predicted cost, and each band's pixels equal to the
 // whole frame's bit for bit (what lets ranks of an MPI job render parts of one image).
 #include "support/test_runtime.h"
+#include "temp_folder.h"
 #include "gbuffer/rasterizer.h"
 #include "render/band_split.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
-
-#include <catch2/catch.hpp>
-
+#include "shading/cl_shader.h"
 #include "shading/culling_outlook.h"
 #include "shading/kernel_plan.h"
+
+#include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -311,6 +312,21 @@ TEST_CASE("The look ahead's counts over a frame's bands are the whole frame's", 
 
 namespace {
 
+// 32 gray point lights over a floor, undimmed by distance: every light adds more than half a
+// unit of 8 bits at every pixel, so at E = 1/510 the look ahead sends the frame to the dense
+// kernel (checked below); tests/test_mpi.cpp runs it as a job.
+std::string undimmed_lights_scene() {
+    std::string lights;
+    for (int k = 0; k < 32; ++k)
+        lights += std::string(k ? "," : "") + "{\"position\": [" + std::to_string(k % 8 - 3.5) + ", 1.5, " +
+                  std::to_string(k / 8 - 1.5) + ", 1], \"diffuse\": [0.3, 0.3, 0.3], \"specular\": [0.3, 0.3, 0.3]}";
+    return R"({"image": {"width": 200, "height": 300},
+               "camera": {"eye": [0, 6.5, 8], "target": [0, 0, 0.4], "up": [0, 1, 0], "fovy": 40, "near": 1, "far": 40},
+               "materials": {"floor": {"diffuse": [0.45, 0.45, 0.45]}},
+               "objects": [{"mesh": "plane", "material": "floor", "transform": {"scale": [5, 1, 5]}}],
+               "lights": [)" + lights + "]}";
+}
+
 // Renders `scene` whole and as `parts` bands on as many threads, the bands counting culling's
 // decisions together; every band's pixels must be the whole frame's bit for bit.
 void check_counted_bands_equal_whole(const Scene& scene, const RenderOptions& options, int parts) {
@@ -368,4 +384,18 @@ TEST_CASE("With an error budget, bands that count culling's decisions together a
     check_counted_bands_equal_whole(scene_at("many_lights.json", 256, 400), options, 2);
     options.error_budget = 0.05;
     check_counted_bands_equal_whole(scene_at("many_lights.json", 480, 300), options, 3);
+    // The scene tests/test_mpi.cpp runs as a job: the look ahead sends it to the dense kernel.
+    const phongcl::testing::TempFolder folder;
+    const Scene bright = load_scene(folder.write("undimmed.json", undimmed_lights_scene()).string());
+    const Frame frame = render_scene(test_runtime(), bright, RenderOptions{}, ShadeRequest{false, false, true});
+    ClShaderOptions culled;
+    culled.error_budget = 1.0 / 510.0;
+    ClShader shader(test_runtime(), culled);
+    ShadedImage image;
+    shader.shade(frame.gbuffer, frame.inputs, ShadeRequest{false, false, true}, image);
+    INFO("least kept share " << shader.last_culling().least_kept_fraction);
+    CHECK(shader.last_culling().looked_ahead_only);
+    options.error_budget = culled.error_budget;
+    check_counted_bands_equal_whole(bright, options, 2);
+    check_counted_bands_equal_whole(bright, options, 3);
 }

@@ -75,6 +75,21 @@ std::size_t files_in(const fs::path& folder) {
     return std::size_t(std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
 }
 
+// 32 gray point lights over a floor, undimmed by distance: every light adds more than half a
+// unit of 8 bits at every pixel, so at E = 1/510 the look ahead sends the frame to the dense
+// kernel (tests/test_band_split.cpp checks that it does).
+std::string undimmed_lights_scene() {
+    std::string lights;
+    for (int k = 0; k < 32; ++k)
+        lights += std::string(k ? "," : "") + "{\"position\": [" + std::to_string(k % 8 - 3.5) + ", 1.5, " +
+                  std::to_string(k / 8 - 1.5) + ", 1], \"diffuse\": [0.3, 0.3, 0.3], \"specular\": [0.3, 0.3, 0.3]}";
+    return R"({"image": {"width": 200, "height": 300},
+               "camera": {"eye": [0, 6.5, 8], "target": [0, 0, 0.4], "up": [0, 1, 0], "fovy": 40, "near": 1, "far": 40},
+               "materials": {"floor": {"diffuse": [0.45, 0.45, 0.45]}},
+               "objects": [{"mesh": "plane", "material": "floor", "transform": {"scale": [5, 1, 5]}}],
+               "lights": [)" + lights + "]}";
+}
+
 // Renders `arguments` (with -o OUT appended) in one process, then under mpirun with each of
 // `rank_counts`; every job's file must be the single process's byte for byte.
 void check_ranks_match_single(const std::string& arguments, const std::string& extension,
@@ -121,18 +136,13 @@ TEST_CASE("mpirun with an error budget writes the single process's image byte fo
 TEST_CASE("mpirun with error budgets: culled, dense and looked-ahead frames match the single process", "[mpi][slow]") {
     const std::string many = "render " + scene("many_lights.json");
     // Bands of 128 and 72 rows, and at 3 ranks an empty one.
-    check_ranks_match_single(many + " --width 320 --height 200 --error-budget 0.00196078431372549", ".png", {2, 3});
-    check_ranks_match_single(many + " --width 256 --height 400 --error-budget 0.1", ".png", {2, 3});
+    check_ranks_match_single(many + " --width 320 --height 200 --error-budget 0.00196078431372549", ".png", {3});
+    check_ranks_match_single(many + " --width 256 --height 400 --error-budget 0.1", ".png", {2});
     check_ranks_match_single(many + " --width 200 --height 300 --error-budget 0.02 --hdr", ".exr", {3});
-    // Every light reaches everything undimmed: the look ahead finds no tile can drop half of them.
     const TempFolder folder;
-    std::string text = file_bytes(fs::path(PHONGCL_SCENE_DIR) / "many_lights.json");
-    const std::string falloff = "\"quadraticAttenuation\": 10", none = "\"quadraticAttenuation\": 0";
-    for (std::size_t at = 0; (at = text.find(falloff, at)) != std::string::npos; at += none.size())
-        text.replace(at, falloff.size(), none);
-    REQUIRE(text.find(falloff) == std::string::npos);
-    const fs::path bright = folder.write("bright.json", text);
-    check_ranks_match_single("render " + quoted(bright) + " --width 200 --height 300 --error-budget 0.05", ".png", {2, 3});
+    check_ranks_match_single("render " + quoted(folder.write("undimmed.json", undimmed_lights_scene())) +
+                                 " --error-budget 0.00196078431372549",
+                             ".png", {2});
 }
 
 // The other rank counts, planes and methods, once each: a few seconds of mpirun apiece (a
