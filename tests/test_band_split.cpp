@@ -2,6 +2,7 @@
 // whole frame's bit for bit (what lets ranks of an MPI job render parts of one image).
 #include "support/test_runtime.h"
 #include "temp_folder.h"
+#include "undimmed_lights_scene.h"
 #include "gbuffer/rasterizer.h"
 #include "render/band_split.h"
 #include "render/renderer.h"
@@ -22,6 +23,7 @@
 #include <thread>
 
 using namespace phongcl;
+using phongcl::test::undimmed_lights_scene;
 
 namespace {
 
@@ -311,21 +313,6 @@ TEST_CASE("The look ahead's counts over a frame's bands are the whole frame's", 
 }
 
 namespace {
-
-// 32 gray point lights over a floor, undimmed by distance: every light adds more than half a
-// unit of 8 bits at every pixel, so at E = 1/510 the look ahead sends the frame to the dense
-// kernel (checked below); tests/test_mpi.cpp runs it as a job.
-std::string undimmed_lights_scene() {
-    std::string lights;
-    for (int k = 0; k < 32; ++k)
-        lights += std::string(k ? "," : "") + "{\"position\": [" + std::to_string(k % 8 - 3.5) + ", 1.5, " +
-                  std::to_string(k / 8 - 1.5) + ", 1], \"diffuse\": [0.3, 0.3, 0.3], \"specular\": [0.3, 0.3, 0.3]}";
-    return R"({"image": {"width": 200, "height": 300},
-               "camera": {"eye": [0, 6.5, 8], "target": [0, 0, 0.4], "up": [0, 1, 0], "fovy": 40, "near": 1, "far": 40},
-               "materials": {"floor": {"diffuse": [0.45, 0.45, 0.45]}},
-               "objects": [{"mesh": "plane", "material": "floor", "transform": {"scale": [5, 1, 5]}}],
-               "lights": [)" + lights + "]}";
-}
 
 // Renders `scene` whole and as `parts` bands on as many threads, the bands counting culling's
 // decisions together; every band's pixels must be the whole frame's bit for bit.

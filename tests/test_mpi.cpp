@@ -5,6 +5,7 @@
 // where mpirun refuses to start without both).
 #include "cli_runner.h"
 #include "temp_folder.h"
+#include "undimmed_lights_scene.h"
 
 #include <catch2/catch.hpp>
 
@@ -17,6 +18,7 @@
 
 using phongcl::test::CliResult;
 using phongcl::test::run_cli;
+using phongcl::test::undimmed_lights_scene;
 using phongcl::testing::TempFolder;
 namespace fs = std::filesystem;
 
@@ -75,20 +77,6 @@ std::size_t files_in(const fs::path& folder) {
     return std::size_t(std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
 }
 
-// 32 gray point lights over a floor, undimmed by distance: every light adds more than half a
-// unit of 8 bits at every pixel, so at E = 1/510 the look ahead sends the frame to the dense
-// kernel (tests/test_band_split.cpp checks that it does).
-std::string undimmed_lights_scene() {
-    std::string lights;
-    for (int k = 0; k < 32; ++k)
-        lights += std::string(k ? "," : "") + "{\"position\": [" + std::to_string(k % 8 - 3.5) + ", 1.5, " +
-                  std::to_string(k / 8 - 1.5) + ", 1], \"diffuse\": [0.3, 0.3, 0.3], \"specular\": [0.3, 0.3, 0.3]}";
-    return R"({"image": {"width": 200, "height": 300},
-               "camera": {"eye": [0, 6.5, 8], "target": [0, 0, 0.4], "up": [0, 1, 0], "fovy": 40, "near": 1, "far": 40},
-               "materials": {"floor": {"diffuse": [0.45, 0.45, 0.45]}},
-               "objects": [{"mesh": "plane", "material": "floor", "transform": {"scale": [5, 1, 5]}}],
-               "lights": [)" + lights + "]}";
-}
 
 // Renders `arguments` (with -o OUT appended) in one process, then under mpirun with each of
 // `rank_counts`; every job's file must be the single process's byte for byte.
