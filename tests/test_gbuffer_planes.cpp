@@ -388,3 +388,23 @@ TEST_CASE("A G-buffer lacking a plane the kernel reads is refused, and a saved o
                          fast, every_output());
     CHECK(frame.gbuffer.planes == (GBufferPlanes{false, false}));
 }
+
+TEST_CASE("A band of a G-buffer holds the planes the G-buffer holds, with their rows", "[gbuffer][planes]") {
+    // 3 x 4 pixels, normals and coverage only: pixel i has normal (i, 2i, 3i), covered when odd.
+    GBuffer whole(3, 4, GBufferPlanes{false, false});
+    for (std::size_t i = 0; i < whole.pixel_count(); ++i)
+        whole.set(i, glm::vec3(0.0f), glm::vec3(float(i), 2.0f * float(i), 3.0f * float(i)),
+                  i % 2 ? 0u : PHONGCL_BACKGROUND);
+    const GBuffer band = gbuffer_rows(whole, 1, 3);  // rows 1 and 2: pixels 3 to 8
+    CHECK(band.planes == whole.planes);
+    REQUIRE(band.sized());
+    CHECK(band.pos_x.empty());
+    CHECK(band.material.empty());
+    CHECK(band.first_row == 1);
+    CHECK(band.full_frame_height() == 4);
+    for (std::size_t k = 0; k < band.pixel_count(); ++k) {
+        const std::size_t i = k + 3;
+        CHECK(band.normal_y[k] == 2.0f * float(i));
+        CHECK(band.covered(k) == (i % 2 == 1));
+    }
+}

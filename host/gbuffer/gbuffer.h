@@ -120,12 +120,15 @@ struct GBuffer {
 // Rows [begin, end) of `gbuffer` as a G-buffer of their own (a band of a frame split across
 // processes). The caller keeps the rows inside the G-buffer.
 inline GBuffer gbuffer_rows(const GBuffer& gbuffer, int begin, int end) {
-    GBuffer band(gbuffer.width, end - begin);
+    GBuffer band(gbuffer.width, end - begin, gbuffer.planes);
     band.first_row = gbuffer.first_row + begin;
     band.frame_height = gbuffer.full_frame_height();
     const std::size_t first = std::size_t(begin) * std::size_t(gbuffer.width);
     const std::size_t count = band.pixel_count();
-    auto copy = [&](const auto& from, auto& to) { std::copy_n(from.begin() + std::ptrdiff_t(first), count, to.begin()); };
+    // The band holds the planes the G-buffer holds; a plane it does not hold is empty in both.
+    auto copy = [&](const auto& from, auto& to) {
+        if (!to.empty()) std::copy_n(from.begin() + std::ptrdiff_t(first), count, to.begin());
+    };
     copy(gbuffer.pos_x, band.pos_x);
     copy(gbuffer.pos_y, band.pos_y);
     copy(gbuffer.pos_z, band.pos_z);
@@ -133,6 +136,7 @@ inline GBuffer gbuffer_rows(const GBuffer& gbuffer, int begin, int end) {
     copy(gbuffer.normal_y, band.normal_y);
     copy(gbuffer.normal_z, band.normal_z);
     copy(gbuffer.material, band.material);
+    copy(gbuffer.coverage, band.coverage);
     return band;
 }
 
