@@ -291,6 +291,11 @@ if(PHONGCL_BUILD_BENCH)
         PHONGCL_CLI_PATH="$<TARGET_FILE:phongcl>")  # the frame part spawns it
     add_dependencies(phongcl_bench phongcl)
 
+    # phongcl_bench_culling: one culled frame split into its stages (bench/NOTES.md, "Many lights").
+    add_executable(phongcl_bench_culling bench/culling_profile_main.cpp)
+    target_link_libraries(phongcl_bench_culling PRIVATE phongcl_bench_harness phongcl_warnings)
+    target_compile_definitions(phongcl_bench_culling PRIVATE PHONGCL_SCENE_DIR="${CMAKE_SOURCE_DIR}/scenes")
+
     add_executable(phongcl_bench_ceilings bench/ceilings_main.cpp)
     target_link_libraries(phongcl_bench_ceilings PRIVATE phongcl_bench_support phongcl_warnings)
 

@@ -1,0 +1,107 @@
+// phongcl_bench_culling: where a culled frame's time goes, on the many-light part's scenes.
+//
+// The many-light part (bench/many_lights.h) times whole frames; this program splits one
+// culled frame into its stages, as medians of several frames after a warm-up, for the work on
+// the binning (bench/NOTES.md, "Many lights"). It prints a table, writes nothing.
+//
+//   phongcl_bench_culling [--scene floor|bunny] [--lights L] [--budget E] [--frames N] [--size WxH]
+//                         [--dense]   (also time the dense kernel once, for the ratio)
+#include "bench/many_lights.h"
+#include "bench/statistics.h"
+#include "cl/runtime.h"
+#include "shading/cl_shader.h"
+#include "shading/shaded_image.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
+
+using namespace phongcl;
+
+namespace {
+
+double median_of(std::vector<double> v) { return bench::summarize(std::move(v)).median; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string scene_name = "floor";
+    int light_count = 4096;
+    double budget = 1.0 / 510.0;
+    int frames = 9;
+    bool dense = false;
+    bench::FrameSize size{1920, 1080};
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto next = [&]() -> std::string {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "phongcl_bench_culling: %s needs a value\n", a.c_str());
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--scene") scene_name = next();
+        else if (a == "--lights") light_count = std::stoi(next());
+        else if (a == "--budget") budget = std::stod(next());
+        else if (a == "--frames") frames = std::stoi(next());
+        else if (a == "--dense") dense = true;
+        else if (a == "--size") {
+            const std::string s = next();
+            if (std::sscanf(s.c_str(), "%dx%d", &size.width, &size.height) != 2) {
+                std::fprintf(stderr, "phongcl_bench_culling: --size wants WxH, not '%s'\n", s.c_str());
+                return 2;
+            }
+        } else {
+            std::fprintf(stderr, "phongcl_bench_culling: unknown option '%s'\n", a.c_str());
+            return 2;
+        }
+    }
+    const auto scene = bench::ManyLightScene::make(scene_name, size, std::string(PHONGCL_SCENE_DIR) + "/meshes/stanford-bunny.obj");
+    const ShadingInputs inputs = scene->inputs(light_count);
+    ClRuntime runtime;
+    ClShaderOptions options;
+    options.culling = LightCulling::always;
+    options.error_budget = budget;
+    ClShader shader(runtime, options);
+    ShadedImage image;
+    const ShadeRequest request{};
+    std::vector<double> wall, binning, tile_bounds, light_bounds, host_binning, shading, kept;
+    for (int f = 0; f < frames + 1; ++f) {
+        const auto start = std::chrono::steady_clock::now();
+        shader.shade(scene->gbuffer(), inputs, request, image);
+        const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (f == 0) continue;  // the warm-up builds the programs
+        const CullingReport& r = shader.last_culling();
+        wall.push_back(w);
+        binning.push_back(r.binning_seconds);
+        tile_bounds.push_back(r.tile_bounds_seconds);
+        light_bounds.push_back(r.light_bounds_seconds);
+        host_binning.push_back(r.binning_seconds - r.tile_bounds_seconds - r.light_bounds_seconds);
+        shading.push_back(shader.last_kernel_seconds());
+        kept.push_back(r.mean_kept);
+    }
+    const double b = median_of(binning), s = median_of(shading);
+    std::printf("%s, %d lights, E = %.6g, %dx%d, medians of %d frames (ms)\n", scene_name.c_str(), light_count, budget,
+                size.width, size.height, frames);
+    std::printf("  binning          %9.3f  (%.1f%% of binning + shading)\n", 1e3 * b, 100.0 * b / (b + s));
+    std::printf("    tile bounds    %9.3f\n", 1e3 * median_of(tile_bounds));
+    std::printf("    light bounds   %9.3f\n", 1e3 * median_of(light_bounds));
+    std::printf("    host (rest)    %9.3f\n", 1e3 * median_of(host_binning));
+    std::printf("  shading          %9.3f\n", 1e3 * s);
+    std::printf("  shade() wall     %9.3f\n", 1e3 * median_of(wall));
+    std::printf("  lights kept a tile %.2f\n", median_of(kept));
+    if (dense) {
+        ClShaderOptions dense_options;
+        dense_options.culling = LightCulling::off;
+        ClShader dense_shader(runtime, dense_options);
+        dense_shader.shade(scene->gbuffer(), inputs, request, image);
+        dense_shader.shade(scene->gbuffer(), inputs, request, image);
+        const double d = dense_shader.last_kernel_seconds();
+        std::printf("  dense shading    %9.3f  (culled frame %.1fx faster, shading %.1fx)\n", 1e3 * d, d / (b + s), d / s);
+    }
+    return 0;
+}
