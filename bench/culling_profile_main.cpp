@@ -6,6 +6,9 @@
 //
 //   phongcl_bench_culling [--scene floor|bunny] [--lights L] [--budget E] [--frames N] [--size WxH]
 //                         [--dense]   (also time the dense kernel once, for the ratio)
+//                         [--versus work-items|host-binning]  (and a second shader with that
+//                         option, its frames alternating with the first's, for a ratio
+//                         within one run on a busy machine)
 #include "bench/many_lights.h"
 #include "bench/statistics.h"
 #include "cl/runtime.h"
@@ -26,6 +29,32 @@ namespace {
 
 double median_of(std::vector<double> v) { return bench::summarize(std::move(v)).median; }
 
+struct StageTimes {
+    std::vector<double> wall, binning, tile_bounds, light_bounds, host_binning, shading, kept;
+
+    void add(const ClShader& shader, double wall_seconds) {
+        const CullingReport& r = shader.last_culling();
+        wall.push_back(wall_seconds);
+        binning.push_back(r.binning_seconds);
+        tile_bounds.push_back(r.tile_bounds_seconds);
+        light_bounds.push_back(r.light_bounds_seconds);
+        host_binning.push_back(r.binning_seconds - r.tile_bounds_seconds - r.light_bounds_seconds);
+        shading.push_back(shader.last_kernel_seconds());
+        kept.push_back(r.mean_kept);
+    }
+    void print(const char* title) const {
+        const double b = median_of(binning), s = median_of(shading);
+        std::printf("%s\n", title);
+        std::printf("  binning          %9.3f  (%.1f%% of binning + shading)\n", 1e3 * b, 100.0 * b / (b + s));
+        std::printf("    tile bounds    %9.3f\n", 1e3 * median_of(tile_bounds));
+        std::printf("    light bounds   %9.3f\n", 1e3 * median_of(light_bounds));
+        std::printf("    host (rest)    %9.3f\n", 1e3 * median_of(host_binning));
+        std::printf("  shading          %9.3f\n", 1e3 * s);
+        std::printf("  shade() wall     %9.3f\n", 1e3 * median_of(wall));
+        std::printf("  lights kept a tile %.2f\n", median_of(kept));
+    }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,6 +63,7 @@ int main(int argc, char** argv) {
     double budget = 1.0 / 510.0;
     int frames = 9;
     bool dense = false;
+    std::string versus;
     bench::FrameSize size{1920, 1080};
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -49,6 +79,7 @@ int main(int argc, char** argv) {
         else if (a == "--budget") budget = std::stod(next());
         else if (a == "--frames") frames = std::stoi(next());
         else if (a == "--dense") dense = true;
+        else if (a == "--versus") versus = next();
         else if (a == "--size") {
             const std::string s = next();
             if (std::sscanf(s.c_str(), "%dx%d", &size.width, &size.height) != 2) {
@@ -67,33 +98,39 @@ int main(int argc, char** argv) {
     options.culling = LightCulling::always;
     options.error_budget = budget;
     ClShader shader(runtime, options);
+    ClShaderOptions other_options = options;
+    if (versus == "work-items")
+        other_options.tile_records = TileRecords::work_items;
+    else if (versus == "host-binning")
+        other_options.binning = CullingBinning::host;
+    else if (!versus.empty()) {
+        std::fprintf(stderr, "phongcl_bench_culling: --versus wants work-items or host-binning, not '%s'\n",
+                     versus.c_str());
+        return 2;
+    }
+    ClShader other(runtime, other_options);
     ShadedImage image;
     const ShadeRequest request{};
-    std::vector<double> wall, binning, tile_bounds, light_bounds, host_binning, shading, kept;
-    for (int f = 0; f < frames + 1; ++f) {
-        const auto start = std::chrono::steady_clock::now();
-        shader.shade(scene->gbuffer(), inputs, request, image);
-        const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (f == 0) continue;  // the warm-up builds the programs
-        const CullingReport& r = shader.last_culling();
-        wall.push_back(w);
-        binning.push_back(r.binning_seconds);
-        tile_bounds.push_back(r.tile_bounds_seconds);
-        light_bounds.push_back(r.light_bounds_seconds);
-        host_binning.push_back(r.binning_seconds - r.tile_bounds_seconds - r.light_bounds_seconds);
-        shading.push_back(shader.last_kernel_seconds());
-        kept.push_back(r.mean_kept);
+    StageTimes times, other_times;
+    for (int f = 0; f < frames + 1; ++f)
+        for (int which = 0; which < (versus.empty() ? 1 : 2); ++which) {
+            ClShader& s = which == 0 ? shader : other;
+            const auto start = std::chrono::steady_clock::now();
+            s.shade(scene->gbuffer(), inputs, request, image);
+            const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            if (f > 0) (which == 0 ? times : other_times).add(s, w);  // the first builds the programs
+        }
+    char title[256];
+    std::snprintf(title, sizeof title, "%s, %d lights, E = %.6g, %dx%d, medians of %d frames (ms)", scene_name.c_str(),
+                  light_count, budget, size.width, size.height, frames);
+    times.print(title);
+    if (!versus.empty()) {
+        other_times.print(("versus " + versus + ", frames alternating with the above").c_str());
+        std::printf("  binning ratio (versus / first) %.3f, shading ratio %.3f\n",
+                    median_of(other_times.binning) / median_of(times.binning),
+                    median_of(other_times.shading) / median_of(times.shading));
     }
-    const double b = median_of(binning), s = median_of(shading);
-    std::printf("%s, %d lights, E = %.6g, %dx%d, medians of %d frames (ms)\n", scene_name.c_str(), light_count, budget,
-                size.width, size.height, frames);
-    std::printf("  binning          %9.3f  (%.1f%% of binning + shading)\n", 1e3 * b, 100.0 * b / (b + s));
-    std::printf("    tile bounds    %9.3f\n", 1e3 * median_of(tile_bounds));
-    std::printf("    light bounds   %9.3f\n", 1e3 * median_of(light_bounds));
-    std::printf("    host (rest)    %9.3f\n", 1e3 * median_of(host_binning));
-    std::printf("  shading          %9.3f\n", 1e3 * s);
-    std::printf("  shade() wall     %9.3f\n", 1e3 * median_of(wall));
-    std::printf("  lights kept a tile %.2f\n", median_of(kept));
+    const double b = median_of(times.binning), s = median_of(times.shading);
     if (dense) {
         ClShaderOptions dense_options;
         dense_options.culling = LightCulling::off;

@@ -786,15 +786,59 @@ INLINE float min16(float16 v) {
 }
 INLINE float max16(float16 v) { return -min16(-v); }
 
-__kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,
-                               GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y, GBUFFER_PLANE normal_z,
-                               MATERIAL_PLANE material_index, MATERIAL_SPACE const PhongclMaterial* materials,
-                               const PhongclShadingParameters parameters, __global PhongclItemBounds* bounds) {
-    const uint item = (uint)get_global_id(0);
-    const uint pixel_count = parameters.sizes.x, material_count = parameters.sizes.y;
-    const uint base = item * PIXELS_PER_ITEM;
-    if (base >= pixel_count) return;
-    const uint count = min((uint)PIXELS_PER_ITEM, pixel_count - base);
+/* Running extremes of the values a tile's bounds are made of, lane by lane: each lane keeps
+ * its own minimum and maximum over the groups of 16 pixels it is given, and the 16 lanes are
+ * reduced once, at the end. min and max round nothing, so the order of the groups changes
+ * no value. */
+/* A box of vectors, lane by lane. */
+typedef struct {
+    float16 lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
+} LaneBox;
+
+INLINE void empty_box(LaneBox* b) {
+    b->lo_x = b->lo_y = b->lo_z = INFINITY;
+    b->hi_x = b->hi_y = b->hi_z = -INFINITY;
+}
+
+/* Widens each lane's box by its (x, y, z) where `lit`. */
+INLINE void widen_box(LaneBox* b, float16 x, float16 y, float16 z, int16 lit) {
+    const float16 inf = INFINITY;
+    b->lo_x = fmin(b->lo_x, select(inf, x, lit));
+    b->lo_y = fmin(b->lo_y, select(inf, y, lit));
+    b->lo_z = fmin(b->lo_z, select(inf, z, lit));
+    b->hi_x = fmax(b->hi_x, select(-inf, x, lit));
+    b->hi_y = fmax(b->hi_y, select(-inf, y, lit));
+    b->hi_z = fmax(b->hi_z, select(-inf, z, lit));
+}
+
+typedef struct {
+    LaneBox positions, normals, mirrors;  /* P, the unit N, M = 2(N.V)N - V */
+    float16 offset_lo, offset_hi;         /* N.P */
+    float16 m_offset_lo;                  /* M.P */
+    float4 ka, kd, ks;  /* the largest coefficients; ks.w the least shininess with a highlight */
+    uint previous_material;
+    int any_lit;
+} BoundsAccumulator;
+
+INLINE void start_bounds(BoundsAccumulator* a) {
+    empty_box(&a->positions);
+    empty_box(&a->normals);
+    empty_box(&a->mirrors);
+    a->offset_lo = a->m_offset_lo = INFINITY;
+    a->offset_hi = -INFINITY;
+    a->ka = a->kd = (float4)(0.0f);
+    a->ks = (float4)(0.0f, 0.0f, 0.0f, INFINITY);
+    a->previous_material = 0xFFFFFFFFu;
+    a->any_lit = 0;
+}
+
+/* Adds the `count` pixels from `base`: their lit ones only, with the normals as shade_phong
+ * normalizes them and M as it forms it (the same expressions under the same build options,
+ * so the same floats). */
+INLINE void add_to_bounds(BoundsAccumulator* a, GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,
+                          GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y, GBUFFER_PLANE normal_z,
+                          MATERIAL_PLANE material_index, MATERIAL_SPACE const PhongclMaterial* materials,
+                          uint material_count, uint base, uint count) {
     const float16 px = load_plane16(pos_x, base, count, 0.0f);
     const float16 py = load_plane16(pos_y, base, count, 0.0f);
     const float16 pz = load_plane16(pos_z, base, count, 0.0f);
@@ -803,25 +847,19 @@ __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER
     const float16 nz = load_plane16(normal_z, base, count, 1.0f);
     const uint16 index = load_material16(material_index, base, count);
     const int16 lit = lit_lanes(px, py, pz, nx, ny, nz, index == PHONGCL_BACKGROUND);
+    if (!any(lit)) return;
+    a->any_lit = 1;
 
-    PhongclItemBounds out;
-    if (!any(lit)) {
-        out.position_min = (float4)(0.0f);  /* w = 0: nothing here is lit */
-        bounds[item] = out;
-        return;
-    }
     const float16 inv_n = rsqrt(fma(nx, nx, fma(ny, ny, nz * nz)));
     const float16 ux = nx * inv_n, uy = ny * inv_n, uz = nz * inv_n;
     const float16 inf = INFINITY;
-    out.position_min = (float4)(min16(select(inf, px, lit)), min16(select(inf, py, lit)), min16(select(inf, pz, lit)), 1.0f);
-    out.position_max = (float4)(max16(select(-inf, px, lit)), max16(select(-inf, py, lit)), max16(select(-inf, pz, lit)), 0.0f);
+    widen_box(&a->positions, px, py, pz, lit);
+    widen_box(&a->normals, ux, uy, uz, lit);
     /* N.P, the offset of each pixel's tangent plane: over a floor, however it is tilted,
      * N.(P_light - P) is the light's height, which an axis-aligned box cannot tell. */
     const float16 offset = fma(ux, px, fma(uy, py, uz * pz));
-    out.normal_min = (float4)(min16(select(inf, ux, lit)), min16(select(inf, uy, lit)), min16(select(inf, uz, lit)),
-                              min16(select(inf, offset, lit)));
-    out.normal_max = (float4)(max16(select(-inf, ux, lit)), max16(select(-inf, uy, lit)), max16(select(-inf, uz, lit)),
-                              max16(select(-inf, offset, lit)));
+    a->offset_lo = fmin(a->offset_lo, select(inf, offset, lit));
+    a->offset_hi = fmax(a->offset_hi, select(-inf, offset, lit));
 
     /* M = 2(N.V)N - V as shade_phong forms it (R.V = L.M), and M.P, which bound the
      * highlight of a far light as N and N.P bound its N.L. */
@@ -837,12 +875,11 @@ __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER
     const float16 mx = 2.0f * uz * ux, my = 2.0f * uz * uy, mz = fma(2.0f * uz, uz, -1.0f);
 #endif
     const float16 mirror_offset = fma(mx, px, fma(my, py, mz * pz));
-    out.mirror_min = (float4)(min16(select(inf, mx, lit)), min16(select(inf, my, lit)), min16(select(inf, mz, lit)),
-                              min16(select(inf, mirror_offset, lit)));
-    out.mirror_max = (float4)(max16(select(-inf, mx, lit)), max16(select(-inf, my, lit)), max16(select(-inf, mz, lit)),
-                              0.0f);
+    widen_box(&a->mirrors, mx, my, mz, lit);
+    a->m_offset_lo = fmin(a->m_offset_lo, select(inf, mirror_offset, lit));
 
-    /* Neighbouring pixels usually share one material: then one read, else one per lit lane. */
+    /* Neighbouring pixels usually share one material: then one read (none when the last
+     * group's was the same), else one per lit lane. */
     const uint16 lit_index = select((uint16)0xFFFFFFFFu, min(index, material_count - 1u), lit);
     const uint8 m8 = min(lit_index.lo, lit_index.hi);
     const uint4 m4 = min(m8.lo, m8.hi);
@@ -851,22 +888,90 @@ __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER
     const int uniform = all((lit_index == lowest) | (lit == 0));
     uint lane_index[PIXELS_PER_ITEM];
     vstore16(lit_index, 0, lane_index);
-    float4 ka = (float4)(0.0f), kd = (float4)(0.0f), ks = (float4)(0.0f, 0.0f, 0.0f, INFINITY);
-    uint previous = 0xFFFFFFFFu;
     for (uint k = 0; k < (uniform ? 1u : PIXELS_PER_ITEM); ++k) {
         const uint material = uniform ? lowest : lane_index[k];
-        if (material == 0xFFFFFFFFu || material == previous) continue;
-        previous = material;
+        if (material == 0xFFFFFFFFu || material == a->previous_material) continue;
+        a->previous_material = material;
         MATERIAL_SPACE const PhongclMaterial* m = materials + material;
-        ka = fmax(ka, m->ambient);
-        kd = fmax(kd, m->diffuse);
+        a->ka = fmax(a->ka, m->ambient);
+        a->kd = fmax(a->kd, m->diffuse);
         /* Only a material with a highlight bounds the shininess: a matte one's q = 0 would
          * otherwise make every tile's highlight bound 1. */
         const int shiny = any(m->specular.xyz != (float3)(0.0f));
-        ks = (float4)(fmax(ks.xyz, m->specular.xyz), shiny ? fmin(ks.w, m->specular.w) : ks.w);
+        a->ks = (float4)(fmax(a->ks.xyz, m->specular.xyz), shiny ? fmin(a->ks.w, m->specular.w) : a->ks.w);
     }
-    out.ambient_max = ka;
-    out.diffuse_max = kd;
-    out.specular_max = ks;
-    bounds[item] = out;
+}
+
+INLINE PhongclItemBounds finish_bounds(const BoundsAccumulator* a) {
+    PhongclItemBounds out;
+    if (!a->any_lit) {
+        out.position_min = (float4)(0.0f);  /* w = 0: nothing here is lit */
+        return out;
+    }
+    const LaneBox* p = &a->positions;
+    const LaneBox* n = &a->normals;
+    const LaneBox* m = &a->mirrors;
+    out.position_min = (float4)(min16(p->lo_x), min16(p->lo_y), min16(p->lo_z), 1.0f);
+    out.position_max = (float4)(max16(p->hi_x), max16(p->hi_y), max16(p->hi_z), 0.0f);
+    out.normal_min = (float4)(min16(n->lo_x), min16(n->lo_y), min16(n->lo_z), min16(a->offset_lo));
+    out.normal_max = (float4)(max16(n->hi_x), max16(n->hi_y), max16(n->hi_z), max16(a->offset_hi));
+    out.mirror_min = (float4)(min16(m->lo_x), min16(m->lo_y), min16(m->lo_z), min16(a->m_offset_lo));
+    out.mirror_max = (float4)(max16(m->hi_x), max16(m->hi_y), max16(m->hi_z), 0.0f);
+    out.ambient_max = a->ka;
+    out.diffuse_max = a->kd;
+    out.specular_max = a->ks;
+    return out;
+}
+
+/* One record per work-item of shade_phong; the host merges them into tiles (each work-item
+ * belongs to the tile of its first pixel, so this holds for any frame width). */
+__kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,
+                               GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y, GBUFFER_PLANE normal_z,
+                               MATERIAL_PLANE material_index, MATERIAL_SPACE const PhongclMaterial* materials,
+                               const PhongclShadingParameters parameters, __global PhongclItemBounds* bounds) {
+    const uint item = (uint)get_global_id(0);
+    const uint pixel_count = parameters.sizes.x, material_count = parameters.sizes.y;
+    const uint base = item * PIXELS_PER_ITEM;
+    if (base >= pixel_count) return;
+    BoundsAccumulator a;
+    start_bounds(&a);
+    add_to_bounds(&a, pos_x, pos_y, pos_z, normal_x, normal_y, normal_z, material_index, materials, material_count,
+                  base, min((uint)PIXELS_PER_ITEM, pixel_count - base));
+    bounds[item] = finish_bounds(&a);
+}
+
+/* One record per tile, for a frame whose width and tile side are multiples of 16: then each
+ * of shade_phong's work-items is one row of one tile, and a work-item here walks a whole
+ * tile, row by row, reducing its lanes once. The records equal bound_work_items's merged by
+ * tile (min and max are exact), at a sixteenth of the reductions and of the bytes written.
+ * grid: the frame's width and height, the tile side, the tiles per row. */
+__kernel void bound_tiles(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,
+                          GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y, GBUFFER_PLANE normal_z,
+                          MATERIAL_PLANE material_index, MATERIAL_SPACE const PhongclMaterial* materials,
+                          const PhongclShadingParameters parameters, __global PhongclItemBounds* bounds,
+                          const uint4 grid, const uint tile_count) {
+    const uint tile = (uint)get_global_id(0);
+    if (tile >= tile_count) return;
+    const uint material_count = parameters.sizes.y;
+    const uint width = grid.x, height = grid.y, side = grid.z;
+    const uint x0 = (tile % grid.w) * side, y0 = (tile / grid.w) * side;
+    const uint x1 = min(width, x0 + side), y1 = min(height, y0 + side);
+    BoundsAccumulator a;
+    start_bounds(&a);
+    for (uint y = y0; y < y1; ++y)
+        for (uint x = x0; x < x1; x += PIXELS_PER_ITEM) {
+            /* Rows of a tile are a frame's width apart, which the hardware's prefetchers do
+             * not follow: ask for the lines two rows down now. */
+            const uint ahead = min(y + 2u, height - 1u) * width + x;
+            __builtin_prefetch(pos_x + ahead, 0, 0);
+            __builtin_prefetch(pos_y + ahead, 0, 0);
+            __builtin_prefetch(pos_z + ahead, 0, 0);
+            __builtin_prefetch(normal_x + ahead, 0, 0);
+            __builtin_prefetch(normal_y + ahead, 0, 0);
+            __builtin_prefetch(normal_z + ahead, 0, 0);
+            __builtin_prefetch(material_index + ahead, 0, 0);
+            add_to_bounds(&a, pos_x, pos_y, pos_z, normal_x, normal_y, normal_z, material_index, materials,
+                          material_count, y * width + x, min((uint)PIXELS_PER_ITEM, x1 - x));
+        }
+    bounds[tile] = finish_bounds(&a);
 }

@@ -531,3 +531,59 @@ TEST_CASE("the look ahead's least kept share is below what binning keeps on a on
     }
     CHECK(between >= 2);  // the comparison is not all or nothing
 }
+
+namespace {
+
+bool same_tile_bounds(const TileBounds& a, const TileBounds& b) {
+    return a.lit == b.lit &&
+           (!a.lit || (a.position_min == b.position_min && a.position_max == b.position_max &&
+                       a.normal_min == b.normal_min && a.normal_max == b.normal_max &&
+                       a.plane_offset_min == b.plane_offset_min && a.mirror_min == b.mirror_min &&
+                       a.mirror_max == b.mirror_max && a.mirror_offset_min == b.mirror_offset_min &&
+                       a.ambient_max == b.ambient_max && a.diffuse_max == b.diffuse_max &&
+                       a.specular_max == b.specular_max && a.shininess_min == b.shininess_min));
+}
+
+}  // namespace
+
+TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records merged", "[culling][opencl]") {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    RandomSceneSpec spec;
+    spec.light_count = 40;
+    // 96 × 72: six tiles across and a last row of tiles half as tall; 32-pixel tiles too.
+    GBuffer g = random_gbuffer(96, 72, rng, std::uint32_t(spec.shininess.size()));
+    for (int y = 16; y < 32; ++y)  // one tile with no surface at all
+        for (int x = 32; x < 48; ++x) g.material[std::size_t(y) * 96 + x] = PHONGCL_BACKGROUND;
+    for (bool local_viewer : {false, true})
+        for (KernelVariant variant : {KernelVariant::exact, KernelVariant::half_gbuffer})
+            for (unsigned tile_size : {16u, 32u}) {
+                INFO(kernel_variant_name(variant) << (local_viewer ? ", local viewer" : "") << ", tiles of "
+                                                  << tile_size);
+                ShadingInputs inputs = random_inputs(spec, rng);
+                inputs.light_model.local_viewer = local_viewer;
+                ClShaderOptions whole = culled(kHalfStep);
+                whole.variant = variant;
+                whole.tile_size = tile_size;
+                ClShaderOptions items = whole;
+                items.tile_records = TileRecords::work_items;
+                ClShader whole_shader(test_runtime(), whole), items_shader(test_runtime(), items);
+                ShadedImage a, b;
+                whole_shader.shade(g, inputs, kEverything, a);
+                items_shader.shade(g, inputs, kEverything, b);
+                const std::vector<TileBounds>& from_tiles = whole_shader.last_tile_bounds();
+                const std::vector<TileBounds>& from_items = items_shader.last_tile_bounds();
+                const std::size_t tiles = std::size_t((96 + tile_size - 1) / tile_size) * ((72 + tile_size - 1) / tile_size);
+                REQUIRE(from_tiles.size() == tiles);
+                REQUIRE(from_items.size() == tiles);
+                std::size_t lit = 0, differing = 0;
+                for (std::size_t t = 0; t < tiles; ++t) {
+                    lit += from_tiles[t].lit;
+                    differing += !same_tile_bounds(from_tiles[t], from_items[t]);
+                }
+                CHECK(differing == 0);
+                CHECK(lit == (tile_size == 16 ? tiles - 1 : tiles));  // only the emptied tile is unlit
+                CHECK(bit_identical(a, b));
+            }
+}

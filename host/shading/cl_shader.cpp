@@ -70,6 +70,10 @@ constexpr double kDenseAboveKeptFraction = 0.5;
 // ((1 − cos cutoff)/2: a quarter at 60 degrees).
 constexpr double kMostCoveredByExactCones = 0.25;
 
+// bound_tiles's work-items per group: one tile each, so a 1080p frame's 8,160 tiles are
+// 510 groups, plenty to share among the device's threads.
+constexpr std::size_t kTileBoundsGroup = 16;
+
 bool should_cull(const KernelPlan& plan, const ClShaderOptions& options) {
     if (!plan.specializable || options.culling == LightCulling::off) return false;
     if (options.culling == LightCulling::always) return true;
@@ -116,6 +120,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     last_kernel_seconds_ = 0.0;
     last_packing_seconds_ = 0.0;
     last_culling_ = CullingReport{};
+    last_tile_bounds_.clear();
     const std::size_t pixels = gbuffer.pixel_count();
     if (pixels > std::numeric_limits<cl_uint>::max() - 64)
         throw InternalError("ClShader: a G-buffer of more than 2^32 - 64 pixels is not supported");
@@ -225,25 +230,40 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         const TileGrid grid = make_tile_grid(gbuffer.width, gbuffer.height, options_.tile_size);
         // The bounds kernel lives in the shading program, so it reads the planes as the
         // shading does (half ones included) under the same options.
-        // Kept between frames: 144 bytes a work-item, and fresh pages cost a tenth of the
+        // One record a tile where each work-item lies in one tile's row (bound_tiles), else
+        // one a work-item, merged here. Kept between frames: fresh pages cost a tenth of the
         // bounds kernel.
-        if (item_records_.size() < items) item_records_.resize(items);
+        const bool whole_tiles = options_.tile_records == TileRecords::whole_tiles && tiles_are_whole_items(grid);
+        const std::size_t records = whole_tiles ? grid.tile_count() : items;
+        if (item_records_.size() < records) item_records_.resize(records);
         cl::Buffer bounds_buffer = wrap_output(context, item_records_);
-        cl::Kernel bounds(runtime_.program(plan.file, list_options), "bound_work_items");
+        cl::Kernel bounds(runtime_.program(plan.file, list_options), whole_tiles ? "bound_tiles" : "bound_work_items");
         for (cl_uint k = 0; k < 7; ++k) bounds.setArg(PHONGCL_BOUNDS_ARG_POS_X + k, inputs_wrapped[k]);
         bounds.setArg(PHONGCL_BOUNDS_ARG_MATERIALS, materials);
         bounds.setArg(PHONGCL_BOUNDS_ARG_PARAMETERS, sizeof(parameters), &parameters);
         bounds.setArg(PHONGCL_BOUNDS_ARG_OUT, bounds_buffer);
+        std::size_t bounds_global = global, bounds_group = group;
+        if (whole_tiles) {
+            const cl_uint4 tile_grid{{cl_uint(grid.width), cl_uint(grid.height), grid.tile_size, grid.tiles_x}};
+            bounds.setArg(PHONGCL_BOUNDS_ARG_TILE_GRID, tile_grid);
+            bounds.setArg(PHONGCL_BOUNDS_ARG_TILE_COUNT, cl_uint(grid.tile_count()));
+            bounds_group = kTileBoundsGroup;
+            bounds_global = (grid.tile_count() + bounds_group - 1) / bounds_group * bounds_group;
+        }
         cl::Event bounded;
-        queue.enqueueNDRangeKernel(bounds, cl::NullRange, cl::NDRange(global), cl::NDRange(group), nullptr, &bounded);
-        void* mapped = queue.enqueueMapBuffer(bounds_buffer, CL_TRUE, CL_MAP_READ, 0, items * sizeof(PhongclItemBounds));
+        queue.enqueueNDRangeKernel(bounds, cl::NullRange, cl::NDRange(bounds_global), cl::NDRange(bounds_group), nullptr,
+                                   &bounded);
+        void* mapped =
+            queue.enqueueMapBuffer(bounds_buffer, CL_TRUE, CL_MAP_READ, 0, records * sizeof(PhongclItemBounds));
         queue.enqueueUnmapMemObject(bounds_buffer, mapped);
         queue.finish();
         last_culling_.tile_bounds_seconds = double(bounded.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
                                                    bounded.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-9;
 
         if (!culling_pool_) culling_pool_ = std::make_unique<WorkerPool>(int(std::thread::hardware_concurrency()) - 1);
-        const std::vector<TileBounds> tiles = merge_item_bounds(item_records_.data(), items, grid, culling_pool_.get());
+        last_tile_bounds_ = whole_tiles ? tile_bounds_of_records(item_records_.data(), grid)
+                                        : merge_item_bounds(item_records_.data(), items, grid, culling_pool_.get());
+        const std::vector<TileBounds>& tiles = last_tile_bounds_;
         const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;
         if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_);
         if (bounder_) bounder_->reset_total();

@@ -63,6 +63,8 @@ public:
     // write half itself; shade()'s wall time includes it.
     double last_packing_seconds() const { return last_packing_seconds_; }
     const CullingReport& last_culling() const { return last_culling_; }
+    // The tiles' bounds the last shade() culled with (empty when it did not bound any).
+    const std::vector<TileBounds>& last_tile_bounds() const { return last_tile_bounds_; }
 
 private:
     ClRuntime& runtime_;
@@ -75,6 +77,7 @@ private:
     std::map<std::pair<int, float>, double> power_errors_;
 
     CullingReport last_culling_;
+    std::vector<TileBounds> last_tile_bounds_;
     AlignedVector<PhongclItemBounds> item_records_;  // bound_work_items's records, reused between frames
     std::unique_ptr<HalfGBufferPacker> packer_;  // made on the first half_gbuffer shade()
     std::unique_ptr<WorkerPool> culling_pool_;   // made on the first culled shade()

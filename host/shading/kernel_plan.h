@@ -37,6 +37,16 @@ enum class CullingBinning {
     host,    // in double, light_bounds.h, on the host's threads
 };
 
+// How light culling's first step reads the G-buffer into tiles' bounds.
+enum class TileRecords {
+    // bound_tiles, one record a tile, where each work-item lies in one row of one tile (the
+    // width and the tile side multiples of 16); else work_items.
+    whole_tiles,
+    // bound_work_items, one record a work-item, merged by tile on the host: any frame width.
+    // For tests and benchmarks, which hold the two to the same bounds.
+    work_items,
+};
+
 struct ClShaderOptions {
     KernelVariant variant = KernelVariant::exact;
     // The largest error, per pixel and RGB channel in the [0,1] units of the clamped colour,
@@ -46,6 +56,7 @@ struct ClShaderOptions {
     LightCulling culling = LightCulling::automatic;
     unsigned tile_size = PHONGCL_TILE_SIZE;  // culling tiles' side in pixels (bench/NOTES.md measures the choice)
     CullingBinning binning = CullingBinning::device;
+    TileRecords tile_records = TileRecords::whole_tiles;
     // Compile only what the scene uses. Off: one generic program with every feature, which
     // exists so benchmarks can measure what specialization buys.
     bool specialize = true;

@@ -65,6 +65,31 @@ void keep_max(phongcl_float4& a, const phongcl_float4& b) {
 
 }  // namespace
 
+TileBounds tile_bounds_of_record(const PhongclItemBounds& b) {
+    TileBounds t;
+    if (b.position_min.s[3] == 0.0f) return t;  // nothing lit
+    t.lit = true;
+    t.position_min = to_d(b.position_min);
+    t.position_max = to_d(b.position_max);
+    t.normal_min = to_d(b.normal_min);
+    t.normal_max = to_d(b.normal_max);
+    t.ambient_max = to_d(b.ambient_max);
+    t.diffuse_max = to_d(b.diffuse_max);
+    t.specular_max = to_d(b.specular_max);
+    t.shininess_min = b.specular_max.s[3];
+    t.plane_offset_min = b.normal_min.s[3];
+    t.mirror_min = to_d(b.mirror_min);
+    t.mirror_max = to_d(b.mirror_max);
+    t.mirror_offset_min = b.mirror_min.s[3];
+    return t;
+}
+
+std::vector<TileBounds> tile_bounds_of_records(const PhongclItemBounds* records, const TileGrid& grid) {
+    std::vector<TileBounds> tiles(grid.tile_count());
+    for (std::size_t t = 0; t < tiles.size(); ++t) tiles[t] = tile_bounds_of_record(records[t]);
+    return tiles;
+}
+
 std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::size_t count, const TileGrid& grid,
                                          WorkerPool* pool) {
     // Merged in float as the kernel wrote them (exact: min and max round nothing), then
@@ -103,24 +128,8 @@ std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::s
             keep_min(m.mirror_min, b.mirror_min);
             keep_max(m.mirror_max, b.mirror_max);
         }
-        for (std::size_t column = 0; column < grid.tiles_x; ++column) {
-            if (!lit[column]) continue;
-            const PhongclItemBounds& b = merged[column];
-            TileBounds& t = tiles[row_start + column];
-            t.lit = true;
-            t.position_min = to_d(b.position_min);
-            t.position_max = to_d(b.position_max);
-            t.normal_min = to_d(b.normal_min);
-            t.normal_max = to_d(b.normal_max);
-            t.ambient_max = to_d(b.ambient_max);
-            t.diffuse_max = to_d(b.diffuse_max);
-            t.specular_max = to_d(b.specular_max);
-            t.shininess_min = b.specular_max.s[3];
-            t.plane_offset_min = b.normal_min.s[3];
-            t.mirror_min = to_d(b.mirror_min);
-            t.mirror_max = to_d(b.mirror_max);
-            t.mirror_offset_min = b.mirror_min.s[3];
-        }
+        for (std::size_t column = 0; column < grid.tiles_x; ++column)
+            if (lit[column]) tiles[row_start + column] = tile_bounds_of_record(merged[column]);
     };
     if (pool)
         pool->run(grid.tiles_y, merge_row);
@@ -193,13 +202,21 @@ struct Candidates {
 // `spent`), in index order. The same lights as sorting by bound and dropping a prefix, in
 // linear time: bounds are bucketed by powers of two below the budget, whole buckets go from
 // the smallest up, and only the bucket where the budget runs out is sorted. The bounds are
-// read once; each candidate's bucket is kept as a byte for the passes after.
+// read once; each candidate's bucket is kept for the passes after.
+//
+// This runs for every (tile, candidate) pair of the binning, so its first loop is written for
+// speed: the buckets are 16-bit (a char-typed store may alias anything, and made the compiler
+// reload every pointer after each one), the pass's floats are read block by block, and a
+// float's bucket comes from its own exponent bits (the same as its double's for the normal
+// floats; any subnormal lands in the last bucket either way).
 void select_within_budget(const Candidates& candidates, glm::dvec3& spent, double budget, std::vector<cl_uint>& kept) {
     kept.clear();
-    constexpr std::int8_t kNothing = -2, kAlwaysKept = -1;  // a zero bound; one over the budget
+    using Code = std::int16_t;
+    constexpr Code kNothing = -2, kAlwaysKept = -1;  // a zero bound; one over the budget
     // Scratch kept per thread: this runs once per tile, thousands of times a frame.
-    thread_local std::vector<std::int8_t> codes;
-    codes.resize(candidates.size());
+    thread_local std::vector<Code> codes_storage;
+    codes_storage.resize(candidates.size());
+    Code* const codes = codes_storage.data();
     if (budget <= 0.0) {
         candidates.for_each([&](std::size_t k, const glm::dvec3&, double key) {
             if (key > 0.0) kept.push_back(candidates.index(k));
@@ -208,25 +225,46 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, doubl
     }
     constexpr int kBuckets = 64;
     const int top = binary_exponent(budget);
-    std::array<glm::dvec3, kBuckets> sums{};
-    std::array<std::size_t, kBuckets> counts{};
-    candidates.for_each([&](std::size_t k, const glm::dvec3& bound, double key) {
+    // Two sets of sums, for even and odd candidates: neighbours often share a bucket, and one
+    // set would chain every add on the last one's store. Added together before use.
+    std::array<glm::dvec3, kBuckets> sums[2] = {};
+    std::array<std::uint32_t, kBuckets> counts{};
+    auto add = [&](std::size_t k, const glm::dvec3& bound, double key, int exponent) {
         if (!(key > 0.0)) {
             codes[k] = kNothing;
         } else if (key > budget) {
             codes[k] = kAlwaysKept;  // never dropped
         } else {
-            const int b = std::min(kBuckets - 1, top - binary_exponent(key));
-            codes[k] = std::int8_t(b);
-            sums[std::size_t(b)] += bound;
+            const int b = std::min(kBuckets - 1, top - exponent);
+            codes[k] = Code(b);
+            sums[k & 1][std::size_t(b)] += bound;
             ++counts[std::size_t(b)];
         }
-    });
+    };
+    const std::vector<Bounded>& here = *candidates.here;
+    for (std::size_t k = 0; k < here.size(); ++k) {
+        const glm::dvec3& b = here[k].bound;
+        const double key = std::max(b.x, std::max(b.y, b.z));
+        add(k, b, key, key > 0.0 ? binary_exponent(key) : 0);
+    }
+    const std::size_t offset = here.size(), n = candidates.set->size();
+    const float* block = candidates.pass + candidates.first_block * 3 * kBlock;
+    for (std::size_t start = 0; start < n; start += kBlock, block += 3 * kBlock) {
+        const std::size_t lanes = std::min(kBlock, n - start);
+        for (std::size_t j = 0; j < lanes; ++j) {
+            const float r = block[j], g = block[kBlock + j], b = block[2 * kBlock + j];
+            const float key = std::max(r, std::max(g, b));
+            std::uint32_t bits;
+            std::memcpy(&bits, &key, sizeof bits);
+            add(offset + start + j, glm::dvec3(r, g, b), double(key), int((bits >> 23) & 0xFF) - 127);
+        }
+    }
+    for (int b = 0; b < kBuckets; ++b) sums[0][std::size_t(b)] += sums[1][std::size_t(b)];
     auto fits = [&](const glm::dvec3& next) { return next.x <= budget && next.y <= budget && next.z <= budget; };
     int whole = kBuckets;  // buckets [whole, kBuckets) are dropped entirely
-    while (whole > 0 && fits(spent + sums[std::size_t(whole - 1)])) {
+    while (whole > 0 && fits(spent + sums[0][std::size_t(whole - 1)])) {
         --whole;
-        spent += sums[std::size_t(whole)];
+        spent += sums[0][std::size_t(whole)];
     }
     // The bucket where the budget runs out, in index order, and which of its lights go.
     struct Boundary {
@@ -238,8 +276,9 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, doubl
     thread_local std::vector<char> dropped;
     boundary.clear();
     const int edge = whole - 1;
+    const std::size_t count = codes_storage.size();
     if (edge >= 0 && counts[std::size_t(edge)] > 0) {
-        for (std::size_t k = 0; k < codes.size(); ++k)
+        for (std::size_t k = 0; k < count; ++k)
             if (codes[k] == edge) {
                 const glm::dvec3 bound = candidates.bound(k);
                 boundary.push_back({std::max(bound.x, std::max(bound.y, bound.z)), bound, boundary.size()});
@@ -252,13 +291,26 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, doubl
             dropped[b.order] = 1;
         }
     }
+    // The kept ones, in index order; for the pass's set without a branch on each, since
+    // whether a light stays is no pattern a predictor learns.
     std::size_t next_boundary = 0;
-    for (std::size_t k = 0; k < codes.size(); ++k) {
-        const int code = codes[k];
-        if (code == kNothing) continue;
-        if (code == kAlwaysKept || code < edge || (code == edge && !dropped[next_boundary++]))
-            kept.push_back(candidates.index(k));
+    auto stays = [&](int code) {
+        if (code == kAlwaysKept) return true;  // before the edge, which is -1 when every bucket went
+        if (code == edge) return !dropped[next_boundary++];  // a few a tile
+        return code >= 0 && code < edge;
+    };
+    for (std::size_t k = 0; k < offset; ++k)
+        if (stays(codes[k])) kept.push_back(here[k].index);
+    const std::size_t before = kept.size();
+    kept.resize(before + n);
+    cl_uint* out = kept.data() + before;
+    const cl_uint* const ids = candidates.set->data();
+    std::size_t m = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+        out[m] = ids[j];
+        m += stays(codes[offset + j]) ? 1 : 0;
     }
+    kept.resize(before + m);
 }
 
 }  // namespace

@@ -54,6 +54,17 @@ struct TileGrid {
 // A height of 0 is an empty band of a split frame: no tiles.
 TileGrid make_tile_grid(int width, int height, unsigned tile_size = PHONGCL_TILE_SIZE);
 
+// Whether the kernel bound_tiles can write one record per tile: every work-item of
+// shade_phong then lies in one row of one tile (the width and the tile side are multiples of
+// its 16 pixels), so a tile's record is its work-items' merged.
+inline bool tiles_are_whole_items(const TileGrid& grid) {
+    return grid.width % PHONGCL_PIXELS_PER_ITEM == 0 && grid.tile_size % PHONGCL_PIXELS_PER_ITEM == 0;
+}
+
+// A tile's bounds from its record (bound_tiles's, or work-items' merged), widened to double.
+TileBounds tile_bounds_of_record(const PhongclItemBounds& record);
+std::vector<TileBounds> tile_bounds_of_records(const PhongclItemBounds* records, const TileGrid& grid);
+
 // The tiles' bounds from bound_work_items's records, one per work-item; `pool` merges rows of
 // tiles in parallel (may be null).
 std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::size_t count, const TileGrid& grid,
