@@ -256,15 +256,20 @@ int run_compare(const CliOptions& options) {
 // Runs `step` on every rank; returns the worst exit code any rank had (0: every rank did it).
 // A failure rank 0 shares (a bad input every rank read) is told once, by rank 0; one that
 // only some ranks had (their OpenCL device) is told by those ranks, naming themselves, and
-// rank 0 says so, with what it means for the output (`outcome`).
+// rank 0 says so, with what it means for the output (`outcome`). A rank that failed in the
+// middle of its step ends it for the others too: they leave at their next exchange
+// (StepFailedElsewhere, distributed/mpi_job.h), where the job has agreed already.
 int agreed_step(const MpiJob& job, const std::function<void()>& step, const char* outcome = "nothing was written") {
     ErrorReport report;
+    std::optional<std::vector<int>> agreed;  // when another rank's failure ended the step
     try {
         step();
+    } catch (const StepFailedElsewhere& e) {
+        agreed = e.codes();
     } catch (...) {
         report = describe(std::current_exception());
     }
-    const std::vector<int> codes = job.agree(report.exit_code);
+    const std::vector<int> codes = agreed ? *agreed : job.agree(report.exit_code);
     if (report.exit_code != 0 && (job.rank() == 0 || codes[0] == 0)) {
         std::string text = report.text;
         if (job.rank() != 0)  // "phongcl: rank R: ..." on each of its lines

@@ -1,6 +1,7 @@
 // `mpirun -n R phongcl ...`: a frame's bands and a sequence's frames across the ranks of an MPI
 // job on this one machine, against the single process's files byte for byte; and the faults
-// (a bad input, a rank that dies, a rank whose OpenCL device fails). Built only with MPI.
+// (a bad input, a rank that dies, a rank whose OpenCL device fails at its start or that fails in
+// the middle of its band). Built only with MPI.
 // Every mpirun here is given Open MPI's two allow-root variables (CI runs as root in a container,
 // where mpirun refuses to start without both).
 #include "cli_runner.h"
@@ -38,10 +39,23 @@ std::string leak_options() {
     return options ? " LSAN_OPTIONS='" + std::string(options) + ":fast_unwind_on_malloc=0'" : "";
 }
 
-// `ranks` processes of phongcl under mpirun (two cores: --oversubscribe lets three share them).
-CliResult run_mpi(int ranks, const std::string& arguments, const std::string& environment = "") {
-    const std::string command = "env " + kAllowRoot + leak_options() + " " + environment + " '" + PHONGCL_MPIEXEC + "' -n " + std::to_string(ranks) +
-                                " --oversubscribe '" + PHONGCL_CLI + "' " + arguments + " 2>&1";
+// A job's limit: far above the few seconds a job of these tests takes, so a job that hangs
+// fails its test (timeout's exit code, 124) instead of holding up the suite.
+const std::string kJobTimeLimit = "timeout -k 10 150";
+
+// Each rank's own exit code, printed after it as "rank exited N": mpirun's status tells only
+// the first non-zero one. With the variable, mpirun waits for every rank to exit rather than
+// killing the others once one exits non-zero.
+const std::string kReportEachRank = R"(sh -c '"$0" "$@"; code=$?; echo "rank exited $code"; exit $code')";
+const std::string kWaitForEveryRank = "OMPI_MCA_orte_abort_on_non_zero_status=0";
+
+// `ranks` processes of phongcl under mpirun (two cores: --oversubscribe lets three share them),
+// each started through `launcher` when one is given.
+CliResult run_mpi(int ranks, const std::string& arguments, const std::string& environment = "",
+                  const std::string& launcher = "") {
+    const std::string command = kJobTimeLimit + " env " + kAllowRoot + leak_options() + " " + environment + " '" +
+                                PHONGCL_MPIEXEC + "' -n " + std::to_string(ranks) + " --oversubscribe " + launcher +
+                                " '" + PHONGCL_CLI + "' " + arguments + " 2>&1";
     CliResult result;
     FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) return result;
@@ -250,4 +264,48 @@ TEST_CASE("Under mpirun a rank whose OpenCL device fails makes the job exit 3, n
     CHECK(output.find("phongcl: rank 1: no OpenCL platform found") != std::string::npos);
     CHECK(output.find("phongcl: rank 1 of 2 failed (exit 3): nothing was written") != std::string::npos);
     CHECK(files_in(folder.path) == 0);
+}
+
+// A rank that throws in the middle of its band (a device lost, an allocation refused) while
+// the others carry on: at the culling counts, the others are in the counts' exchange; at the
+// gather, in the gather. Every rank must leave at the next exchange with the failed rank's code.
+TEST_CASE("Under mpirun a rank that fails while shading or gathering ends the job: every rank exits 3", "[mpi]") {
+    const std::string culled = "render " + scene("many_lights.json") + " --width 320 --height 256 --error-budget 0.05";
+    const std::string small = "render " + scene("default.json") + " --width 64 --height 48";
+    struct Case {
+        int ranks, failing;
+        const char* where;
+        std::string render;
+        bool plain_mpirun_too;  // also as users run it: mpirun ends the job at the first rank's exit
+    };
+    for (const Case& c : {Case{2, 1, "counts", culled, true}, Case{3, 2, "counts", culled, false},
+                          Case{3, 0, "counts", culled, false}, Case{2, 1, "gather", small, false},
+                          Case{3, 0, "gather", small, true}}) {
+        const TempFolder folder;
+        const std::string render = c.render + " -o " + quoted(folder.path / "out.png");
+        const std::string fail = "PHONGCL_TEST_FAIL_RANK=" + std::to_string(c.failing) + ":" + c.where;
+        const CliResult job = run_mpi(c.ranks, render, kWaitForEveryRank + " " + fail, kReportEachRank);
+        INFO("rank " << c.failing << " of " << c.ranks << " fails at its " << c.where << ": " << job.output);
+        CHECK(count_of(job.output, "rank exited 3") == c.ranks);  // none hung (a timeout prints none)
+        CHECK(count_of(job.output, "rank exited") == c.ranks);
+        const std::string failed = "this rank fails at its band's " + std::string(c.where);
+        if (c.failing == 0) {
+            // Rank 0 tells its own failure, once; nothing else is said.
+            CHECK(count_of(job.output, "phongcl: PHONGCL_TEST_FAIL_RANK: " + failed) == 1);
+            CHECK(count_of(job.output, "phongcl: ") == 1);
+        } else {
+            const std::string rank = std::to_string(c.failing);
+            CHECK(count_of(job.output, "phongcl: rank " + rank + ": PHONGCL_TEST_FAIL_RANK: " + failed) == 1);
+            CHECK(count_of(job.output, "phongcl: rank " + rank + " of " + std::to_string(c.ranks) +
+                                           " failed (exit 3): nothing was written") == 1);
+            CHECK(count_of(job.output, "phongcl: ") == 2);
+        }
+        CHECK(files_in(folder.path) == 0);  // neither the image nor a temporary
+        if (c.plain_mpirun_too) {
+            const CliResult plain = run_mpi(c.ranks, render, fail);
+            INFO("plain mpirun: " << plain.output);
+            CHECK(plain.exit_code == 3);
+            CHECK(files_in(folder.path) == 0);
+        }
+    }
 }
