@@ -152,10 +152,26 @@ if(PHONGCL_MPI)
     target_link_libraries(phongcl_distributed PUBLIC phongcl_core MPI::MPI_CXX PRIVATE phongcl_warnings)
 endif()
 
-######## The command-line program
-add_executable(phongcl host/main.cpp)
+######## The command-line program: main.cpp dispatches to one file per subcommand (host/cli/)
+add_executable(phongcl
+    host/main.cpp
+    host/cli/error_report.cpp
+    host/cli/render_settings.cpp
+    host/cli/render_command.cpp
+    host/cli/shade_command.cpp
+    host/cli/info_command.cpp
+    host/cli/compare_command.cpp
+)
 target_link_libraries(phongcl PRIVATE phongcl_core phongcl_warnings)
 if(PHONGCL_MPI)
+    # The same subcommands as the ranks of an MPI job.
+    target_sources(phongcl PRIVATE
+        host/cli/mpi_rank.cpp
+        host/cli/mpi_render_command.cpp
+        host/cli/mpi_shade_command.cpp
+        host/cli/rank_steps.cpp
+        host/cli/rank_timings.cpp
+    )
     target_link_libraries(phongcl PRIVATE phongcl_distributed)
     target_compile_definitions(phongcl PRIVATE PHONGCL_MPI=1)
 endif()

@@ -1,6 +1,6 @@
 // Errors the library throws; only the programs' main() catches them and picks exit codes.
 //
-// The ladder, from the user's fault to ours (host/main.cpp maps each to its exit code):
+// The ladder, from the user's fault to ours (host/cli/error_report.cpp maps each to its exit code):
 //   UsageError, InputError  the user asked for something wrong: fix the command or the file (2)
 //   DeviceError             the OpenCL platform or device failed (3)
 //   InternalError           phongcl broke one of its own invariants: a bug to report (4)

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 // The stages in pipeline order. support/ holds what any stage may use; cl/ (the OpenCL runtime)
 // is used by shading and later; distributed/ (MPI, the ranks of a job) runs render's frames
-// across processes; cli/ parses the command line for main.cpp.
+// across processes; cli/ parses the command line and runs its subcommands for main.cpp.
 const std::vector<std::string> kStageOrder = {"support", "scene",  "geometry",    "gbuffer", "cl",
                                               "shading", "image",  "render",      "distributed", "cli"};
 
