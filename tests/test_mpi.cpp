@@ -230,7 +230,7 @@ TEST_CASE("Under mpirun a rank that dies fails the job, named, with no file writ
     CHECK(files_in(folder.path) == 0);  // neither the image nor a temporary
 }
 
-TEST_CASE("Under mpirun a rank that dies in a split sequence fails the job, with no frame written", "[mpi][slow]") {
+TEST_CASE("Under mpirun a rank that dies or fails in a split sequence fails the job, with no frame written", "[mpi][slow]") {
     const TempFolder folder;
     const CliResult sequence = run_mpi(3, "render " + scene("default.json") + " --width 64 --height 48 --frames 2 -o " +
                                               quoted(folder.path / "f_%d.png"),
@@ -242,6 +242,16 @@ TEST_CASE("Under mpirun a rank that dies in a split sequence fails the job, with
     const CliResult usage = run_mpi(2, "render " + scene("default.json") + " --no-such-option");
     CHECK(usage.exit_code == 2);
     CHECK(count_of(usage.output, "--no-such-option") == 1);
+    // A rank that fails at its culling counts in the first frame: every rank leaves the sequence.
+    const CliResult failed = run_mpi(3, "render " + scene("many_lights.json") +
+                                            " --width 320 --height 256 --error-budget 0.05 --frames 2 -o " +
+                                            quoted(folder.path / "g_%d.png"),
+                                     kWaitForEveryRank + " PHONGCL_TEST_FAIL_RANK=1:counts", kReportEachRank);
+    INFO(failed.output);
+    CHECK(count_of(failed.output, "rank exited 3") == 3);
+    CHECK(count_of(failed.output, "rank exited") == 3);
+    CHECK(count_of(failed.output, "phongcl: rank 1 of 3 failed (exit 3): frames 0 on were not written") == 1);
+    CHECK(files_in(folder.path) == 0);
 }
 
 TEST_CASE("Under mpirun a rank whose OpenCL device fails makes the job exit 3, naming it", "[mpi]") {
