@@ -5,7 +5,7 @@
 // the binning (bench/NOTES.md, "Many lights"). It prints a table, writes nothing.
 //
 //   phongcl_bench_culling [--scene floor|bunny] [--lights L] [--budget E] [--frames N] [--size WxH]
-//                         [--dense]   (also time the dense kernel once, for the ratio)
+//                         [--tile-size T] [--dense]   (also time the dense kernel once, for the ratio)
 //                         [--versus work-items|host-binning]  (and a second shader with that
 //                         option, its frames alternating with the first's, for a ratio
 //                         within one run on a busy machine)
@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     double budget = 1.0 / 510.0;
     int frames = 9;
     bool dense = false;
+    unsigned tile_size = PHONGCL_TILE_SIZE;
     std::string versus;
     bench::FrameSize size{1920, 1080};
     for (int i = 1; i < argc; ++i) {
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
         else if (a == "--budget") budget = std::stod(next());
         else if (a == "--frames") frames = std::stoi(next());
         else if (a == "--dense") dense = true;
+        else if (a == "--tile-size") tile_size = unsigned(std::stoul(next()));
         else if (a == "--versus") versus = next();
         else if (a == "--size") {
             const std::string s = next();
@@ -97,6 +99,7 @@ int main(int argc, char** argv) {
     ClShaderOptions options;
     options.culling = LightCulling::always;
     options.error_budget = budget;
+    options.tile_size = tile_size;
     ClShader shader(runtime, options);
     ClShaderOptions other_options = options;
     if (versus == "work-items")

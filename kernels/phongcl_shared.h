@@ -100,7 +100,10 @@ enum PhongclShadingArgument {
  * pixel; under PHONGCL_LIGHT_LISTS it sums only its tile's lights: tile_ranges[tile] =
  * (start, directional, point, spot counts) into tile_lights, which holds indices into the
  * lights array, ascending within each kind, so the sums keep the dense kernel's order. */
-#define PHONGCL_TILE_SIZE 16u
+/* 32: measured against 16, 48 and 64 on the benchmark's many-light scenes, a 32-pixel tile
+ * keeps more lights than a 16-pixel one but costs a quarter of the bounds and selections,
+ * which pays more (bench/NOTES.md, "Binning by whole tiles, and the tile size"). */
+#define PHONGCL_TILE_SIZE 32u
 
 /* What bound_work_items (kernels/shade_phong.cl) records of one work-item's lit pixels, the
  * pixels the kernel lights rather than giving them emission and global ambient only. */

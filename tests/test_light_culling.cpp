@@ -410,7 +410,9 @@ TEST_CASE("65,536 lights: culled within the budget of the dense kernel, keeping 
     Rng rng(13);
     const GBuffer g = floor_gbuffer(256, 128, rng, 32.0f);
     const ShadingInputs inputs = pools_inputs(65536, rng, false, 32.0f);
-    ClShader culled_shader(test_runtime(), culled(kHalfStep)), dense_shader(test_runtime(), dense());
+    ClShaderOptions options = culled(kHalfStep);
+    options.tile_size = 16;  // 128 tiles of 16 pixels, as the share above was counted
+    ClShader culled_shader(test_runtime(), options), dense_shader(test_runtime(), dense());
     ShadedImage a, b;
     culled_shader.shade(g, inputs, kEverything, a);
     dense_shader.shade(g, inputs, kEverything, b);
@@ -510,8 +512,9 @@ TEST_CASE("automatic culling's look ahead sends a frame to the dense kernel only
 }
 
 TEST_CASE("the look ahead's least kept share is below what binning keeps on a one-tile frame", "[culling][opencl]") {
-    // One 16×16 tile holds every sampled pixel, and each says how many lights the tile keeps
-    // at least: the binning's count must not be below any of them, so not below their mean.
+    // One tile (a 16×16 frame) holds every sampled pixel, and each says how many lights the
+    // tile keeps at least: the binning's count must not be below any of them, so not below
+    // their mean.
     Rng rng(29);
     const GBuffer g = floor_gbuffer(16, 16, rng, 0.3f);
     const ShadingInputs inputs = pools_inputs(200, rng, false, 0.3f);

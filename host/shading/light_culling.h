@@ -18,7 +18,7 @@
 //     not an estimate. With E = 0 only lights whose bound is exactly 0 go (outside a spot
 //     cone, behind every surface of the tile with no ambient), and the kept lights are
 //     summed in the dense order, so the image is the dense image bit for bit.
-// Tiles are grouped by 8×8 into coarse tiles, culled first with half the budget, so a fine
+// Tiles are grouped by 4×4 into coarse tiles, culled first with half the budget, so a fine
 // tile only bounds the lights its coarse tile kept.
 #pragma once
 
@@ -35,8 +35,10 @@ namespace phongcl {
 
 class WorkerPool;
 
-// Fine tiles per coarse tile along each axis.
-inline constexpr unsigned kCoarseFactor = 8;
+// Fine tiles per coarse tile along each axis: coarse tiles of 128 pixels a side, measured
+// against 64, 96 and 256 with 32-pixel tiles (bench/NOTES.md, "Binning by whole tiles, and
+// the tile size").
+inline constexpr unsigned kCoarseFactor = 4;
 
 // The frame cut into square tiles; a work-item of 16 pixels belongs to the tile of its first
 // pixel, so when the width is not a multiple of 16 a tile's bounds also cover the few pixels
