@@ -209,6 +209,7 @@ if(PHONGCL_BUILD_TESTS)
         tests/test_kernel_specialization.cpp
         tests/test_kernel_rewrites.cpp
         tests/test_light_culling.cpp
+        tests/test_clamp_shortcut.cpp
         tests/test_cl_light_bounder.cpp
         tests/test_culling_outlook.cpp
         tests/test_approximate_kernels.cpp

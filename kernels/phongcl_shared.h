@@ -96,6 +96,13 @@ enum PhongclShadingArgument {
     PHONGCL_ARG_COUNT
 };
 
+/* The clamp shortcut (PHONGCL_CLAMP_SHORTCUT, kernels/shade_phong.cl): a work-item looks
+ * whether all its lit pixels have saturated every channel each time this many more lights have
+ * been summed, before summing the next. A -D may set another count, for measurements. */
+#ifndef PHONGCL_CLAMP_CHECK_LIGHTS
+#define PHONGCL_CLAMP_CHECK_LIGHTS 16u
+#endif
+
 /* Light culling (host/shading/light_culling.h). A work-item belongs to the tile of its first
  * pixel; under PHONGCL_LIGHT_LISTS it sums only its tile's lights: tile_ranges[tile] =
  * (start, directional, point, spot counts) into tile_lights, which holds indices into the

@@ -50,6 +50,9 @@
  *                                                      host/shading/light_culling.h), in the
  *                                                      dense order, so skipping a light that
  *                                                      adds exactly 0 changes no bit
+ *   PHONGCL_CLAMP_SHORTCUT                             stop summing lights once every lit
+ *                                                      pixel of the work-item has saturated
+ *                                                      (see "The clamp shortcut" below)
  *
  * The memory spaces, the lane loads and stores and the argument list come from
  * kernels/lanes.cl, prepended by the host. bench/NOTES.md ("Each optimization") records
@@ -507,15 +510,67 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
 #endif
 }
 
+/* ---- The clamp shortcut -----------------------------------------------------------------
+ * The colour is clamp(I) with I = kd*Sd + ks*Ss + ka*(A' + Sa) + e, and every light adds
+ * terms >= 0 to Sd, Ss and Sa: the host's inputs hold colours, coefficients and attenuations
+ * >= 0, f, the spot factor and every power of the highlight (exact, on t, or approximated from a
+ * base clamped to [0, 1]) are >= 0, and the selects that drop unusable lanes at the end act on
+ * the sums, not in them. Round-to-nearest float addition, multiplication and fma are
+ * monotone in each operand when the others are >= 0, so a sum and every expression of the sums
+ * below only grow as lights are added. Hence once a lit lane's I, computed from the partial
+ * sums with exactly the operations of the end of shade_phong, is >= 1 in a channel, the final I
+ * is >= 1 there too, and clamp gives exactly 1.0 either way; the depth cue and the 8-bit
+ * quantization act on the clamped value. A work-item whose lit lanes are all >= 1 in all three
+ * channels (its other lanes keep emission and global ambient, which no light changes) can stop
+ * summing lights, in every loop, and writes the image of the dense kernel bit for bit.
+ * Where it would not hold, the host leaves PHONGCL_CLAMP_SHORTCUT out (kernel_plan.cpp):
+ * - with PHONGCL_WRITE_UNCLAMPED, the sum itself is written (tests define both to see where
+ *   the sums stopped);
+ * - where some sum could overflow to Inf: a coefficient of 0 times Inf is NaN, which the clamp
+ *   turns into 0, so a later light could still change a saturated lane.
+ * Under PHONGCL_GRAY_SPECULAR, Ss is s_r in every channel, as it becomes after the loops. */
+#ifdef PHONGCL_CLAMP_SHORTCUT
+INLINE int16 channel_saturated(float16 kd, float16 sum_d, float16 ks, float16 sum_s, float16 ka, float ambient,
+                               float16 sum_a, float16 e) {
+    return fma(kd, sum_d, ks * sum_s) + fma(ka, ambient + sum_a, e) >= 1.0f;  /* as at the end */
+}
+
+#ifdef PHONGCL_GRAY_SPECULAR
+#define SUM_S_G sum.s_r
+#define SUM_S_B sum.s_r
+#else
+#define SUM_S_G sum.s_g
+#define SUM_S_B sum.s_b
+#endif
+#define EVERY_LIT_LANE_SATURATED()                                                               \
+    all(~lit | (channel_saturated(kd_r, sum.d_r, ks_r, sum.s_r, ka_r, folded_ambient.x, sum.a_r, e_r) & \
+                channel_saturated(kd_g, sum.d_g, ks_g, SUM_S_G, ka_g, folded_ambient.y, sum.a_g, e_g) & \
+                channel_saturated(kd_b, sum.d_b, ks_b, SUM_S_B, ka_b, folded_ambient.z, sum.a_b, e_b)))
+
+/* Before the next light, once `summed` lights (over all the loops) reach the next multiple of
+ * PHONGCL_CLAMP_CHECK_LIGHTS: a scalar branch per iteration, and the check itself (about 20
+ * vector instructions) once per PHONGCL_CLAMP_CHECK_LIGHTS lights. Never after the last light,
+ * where it would save nothing. */
+#define STOP_IF_SATURATED(summed)                                                             \
+    if ((summed) >= next_check) {                                                             \
+        if (EVERY_LIT_LANE_SATURATED()) goto lights_summed;                                   \
+        next_check += PHONGCL_CLAMP_CHECK_LIGHTS;                                             \
+    }
+#else
+#define STOP_IF_SATURATED(summed)
+#endif
+
 /* Sums `count` lights of one kind starting at `first`, two per iteration so that their
- * independent chains overlap (see the top of this file). */
+ * independent chains overlap (see the top of this file); `before` lights of other kinds came
+ * first. */
 #define LIGHTS_PER_ITERATION 2u
 /* The same over a tile's list of light indices (PHONGCL_LIGHT_LISTS): one index load per
  * light more, in the dense loop's order and pairing. */
-#define SUM_LISTED_LIGHTS(term_of, list, count, ambient_varies)                               \
+#define SUM_LISTED_LIGHTS(term_of, list, count, before, ambient_varies)                       \
     {                                                                                         \
         uint m = 0;                                                                           \
         for (; m + 2u <= (count); m += 2u) {                                                  \
+            STOP_IF_SATURATED((before) + m)                                                   \
             LIGHT_SPACE const PhongclLight* la = lights + (list)[m];                          \
             LIGHT_SPACE const PhongclLight* lb = lights + (list)[m + 1u];                     \
             const LightTerm a = term_of(&s, la), b = term_of(&s, lb);                         \
@@ -523,22 +578,25 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
             add_light(&sum, &s, &q, lb, &b, (ambient_varies));                                \
         }                                                                                     \
         for (; m < (count); ++m) {                                                            \
+            STOP_IF_SATURATED((before) + m)                                                   \
             LIGHT_SPACE const PhongclLight* la = lights + (list)[m];                          \
             const LightTerm a = term_of(&s, la);                                              \
             add_light(&sum, &s, &q, la, &a, (ambient_varies));                                \
         }                                                                                     \
     }
 
-#define SUM_LIGHTS(term_of, first, count, ambient_varies)                                     \
+#define SUM_LIGHTS(term_of, first, count, before, ambient_varies)                             \
     {                                                                                         \
         LIGHT_SPACE const PhongclLight* light = (first);                                      \
         uint m = 0;                                                                           \
         for (; LIGHTS_PER_ITERATION == 2u && m + 2u <= (count); m += 2u, light += 2) {        \
+            STOP_IF_SATURATED((before) + m)                                                   \
             const LightTerm a = term_of(&s, light), b = term_of(&s, light + 1);               \
             add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
             add_light(&sum, &s, &q, light + 1, &b, (ambient_varies));                         \
         }                                                                                     \
         for (; m < (count); ++m, ++light) {                                                   \
+            STOP_IF_SATURATED((before) + m)                                                   \
             const LightTerm a = term_of(&s, light);                                           \
             add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
         }                                                                                     \
@@ -704,29 +762,35 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
 #else
 #define POINT_AMBIENT_VARIES 0  /* ambient folded by the host */
 #endif
+#ifdef PHONGCL_CLAMP_SHORTCUT
+    uint next_check = PHONGCL_CLAMP_CHECK_LIGHTS;
+#endif
 #ifdef PHONGCL_LIGHT_LISTS
     /* Only the lights the host kept for this work-item's tile (host/shading/light_culling.h). */
     const uint4 range = tile_ranges[tile_of(base, parameters.tiles)];
     __global const uint* listed = tile_lights + range.x;
 #ifdef PHONGCL_DIRECTIONAL
-    SUM_LISTED_LIGHTS(directional_term, listed, range.y, 0)
+    SUM_LISTED_LIGHTS(directional_term, listed, range.y, 0u, 0)
 #endif
 #ifdef PHONGCL_POINT
-    SUM_LISTED_LIGHTS(point_term, listed + range.y, range.z, POINT_AMBIENT_VARIES)
+    SUM_LISTED_LIGHTS(point_term, listed + range.y, range.z, range.y, POINT_AMBIENT_VARIES)
 #endif
 #ifdef PHONGCL_SPOT
-    SUM_LISTED_LIGHTS(spot_term, listed + range.y + range.z, range.w, 1)
+    SUM_LISTED_LIGHTS(spot_term, listed + range.y + range.z, range.w, range.y + range.z, 1)
 #endif
 #else
 #ifdef PHONGCL_DIRECTIONAL
-    SUM_LIGHTS(directional_term, lights, directional_count, 0)
+    SUM_LIGHTS(directional_term, lights, directional_count, 0u, 0)
 #endif
 #ifdef PHONGCL_POINT
-    SUM_LIGHTS(point_term, lights + directional_count, point_count, POINT_AMBIENT_VARIES)
+    SUM_LIGHTS(point_term, lights + directional_count, point_count, directional_count, POINT_AMBIENT_VARIES)
 #endif
 #ifdef PHONGCL_SPOT
-    SUM_LIGHTS(spot_term, lights + directional_count + point_count, spot_count, 1)
+    SUM_LIGHTS(spot_term, lights + directional_count + point_count, spot_count, directional_count + point_count, 1)
 #endif
+#endif
+#ifdef PHONGCL_CLAMP_SHORTCUT
+lights_summed:;
 #endif
 
 #ifdef PHONGCL_GRAY_SPECULAR

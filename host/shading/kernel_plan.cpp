@@ -2,6 +2,7 @@
 #include "shading/kernel_plan.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 
 namespace phongcl {
@@ -155,6 +156,62 @@ MaterialPlan plan_materials(const ShadingInputs& inputs, bool specialize, PowerA
     return plan;
 }
 
+bool nonnegative(const phongcl_float4& c) { return c.s[0] >= 0.0f && c.s[1] >= 0.0f && c.s[2] >= 0.0f; }
+
+// The clamp shortcut (PHONGCL_CLAMP_SHORTCUT, kernels/shade_phong.cl) stops a work-item's light
+// sums once all its lit pixels have saturated; it keeps the image bit for bit only where every
+// term is ≥ 0 and no sum can reach Inf (0·Inf is NaN, which the clamp makes 0), and it pays
+// only where a check point exists (more lights than PHONGCL_CLAMP_CHECK_LIGHTS) and some
+// material can reach 1 in all three channels. The bounds are per light and loose (att ≤ 1/kc,
+// or the kernel's cap 2^64 when kc = 0; N·L, the spot factor and every highlight power ≤ 1 up
+// to rounding, which the factor 1.001 covers), so nearly every scene with many lights passes.
+bool clamp_shortcut_applies(const ShadingInputs& inputs, const LightPlan& lights, const MaterialPlan& materials) {
+    const std::size_t count = lights.directional.size() + lights.point.size() + lights.spot.size();
+    if (count <= PHONGCL_CLAMP_CHECK_LIGHTS) return false;
+    const glm::vec3 global = inputs.light_model.ambient;
+    if (!(global.r >= 0.0f && global.g >= 0.0f && global.b >= 0.0f)) return false;
+    glm::dvec3 ambient(global), diffuse(0.0), specular(0.0);
+    for (const std::vector<PhongclLight>* kind : {&lights.directional, &lights.point, &lights.spot})
+        for (const PhongclLight& light : *kind) {
+            if (!nonnegative(light.ambient) || !nonnegative(light.diffuse) || !nonnegative(light.specular) ||
+                !(light.attenuation.s[3] >= 0.0f))
+                return false;
+            const float kc = light.attenuation.s[0], kl = light.attenuation.s[1], kq = light.attenuation.s[2];
+            const bool directional = light.position.s[3] == 0.0f;
+            const double weight = directional ? 1.0
+                                  : kc > 0.0f && kl >= 0.0f && kq >= 0.0f
+                                      ? std::min(1.0 / kc, double(PHONGCL_ATTENUATION_MAX))
+                                      : double(PHONGCL_ATTENUATION_MAX);
+            for (int c = 0; c < 3; ++c) {
+                ambient[c] += weight * light.ambient.s[c];
+                diffuse[c] += weight * light.diffuse.s[c];
+                specular[c] += weight * light.specular.s[c];
+            }
+        }
+    // Float sums of `count` terms ≥ 0 exceed the exact sum by less than a factor 1 + count·2^-23.
+    const double slack = 1.001 * (1.0 + double(count + 1) * 0x1p-23);
+    ambient *= slack;
+    diffuse *= slack;
+    specular *= slack;
+    const double finite_limit = double(FLT_MAX) / 4.0;
+    for (int c = 0; c < 3; ++c)
+        if (!(ambient[c] <= finite_limit && diffuse[c] <= finite_limit && specular[c] <= finite_limit)) return false;
+    bool can_saturate = false;
+    for (const PhongclMaterial& m : materials.materials) {
+        if (!nonnegative(m.ambient) || !nonnegative(m.diffuse) || !nonnegative(m.specular) ||
+            !nonnegative(m.emission) || !(m.specular.s[3] >= 0.0f))
+            return false;
+        bool saturates = true;
+        for (int c = 0; c < 3; ++c) {
+            const double most = double(m.emission.s[c]) + double(m.ambient.s[c]) * ambient[c] +
+                                double(m.diffuse.s[c]) * diffuse[c] + double(m.specular.s[c]) * specular[c];
+            saturates &= most * (1.0 + 0x1p-20) >= 1.0;
+        }
+        can_saturate |= saturates;
+    }
+    return can_saturate;
+}
+
 // The -D options: what the scene uses, where lights and materials live, what is written.
 std::string plan_build_options(const ShadingInputs& inputs, const ShadeRequest& request,
                                const ClShaderOptions& options, const KernelVariantRow& row, bool specialize,
@@ -198,6 +255,11 @@ std::string plan_build_options(const ShadingInputs& inputs, const ShadeRequest& 
                 define(o, "PHONGCL_SPECULAR_T");
         }
         if (specular && specialize && lights.all_specular_gray) define(o, "PHONGCL_GRAY_SPECULAR");
+        // The unclamped output is the whole sum, which the shortcut would cut short; the
+        // unspecialized program stays one program whatever the lights.
+        if (options.clamp_shortcut && specialize && !request.unclamped &&
+            clamp_shortcut_applies(inputs, lights, materials))
+            define(o, "PHONGCL_CLAMP_SHORTCUT");
     }
     if (plan.half_gbuffer) define(o, "PHONGCL_HALF_GBUFFER");
     if (!options.extra_build_options.empty()) o += " " + options.extra_build_options;

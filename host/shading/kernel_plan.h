@@ -50,6 +50,10 @@ struct ClShaderOptions {
     // exists so benchmarks can measure what specialization buys.
     bool specialize = true;
     bool flush_denormals = true;      // -cl-denorms-are-zero
+    // Stop a work-item's light sums once all its lit pixels have saturated, where the host can
+    // tell that the image stays bit for bit the same (PHONGCL_CLAMP_SHORTCUT in
+    // kernels/shade_phong.cl). Off: always every light, for benchmarks and tests to compare.
+    bool clamp_shortcut = true;
     std::string extra_build_options;  // appended verbatim; for experiments in bench/
     std::size_t work_group_size = 0;  // work-items per group; 0 picks kDefaultWorkGroupSize
     // Set when every G-buffer this shader is given is one band of a frame split across
