@@ -105,6 +105,73 @@ ShadingInputs scene(int light_count, Kind kind, float shininess = 32.0f) {
     return inputs;
 }
 
+// The library's point lights `factor` times brighter (diffuse and specular): 16 makes about
+// 90% of the synthetic frame saturate, 64 nearly all of it and early in the light loop
+// (bench/NOTES.md, "The clamp shortcut").
+ShadingInputs brightened(ShadingInputs inputs, float factor) {
+    for (Light& light : inputs.lights) {
+        light.diffuse *= factor;
+        light.specular *= factor;
+    }
+    return inputs;
+}
+
+// How far the clamp shortcut reaches on a scene: the share of pixels whose unclamped sum is
+// >= 1 in every channel, of work-items that stop early, and of the pixel-lights summed. The
+// shortcut forced on beside the unclamped output (which the host never plans together) writes
+// each stopped work-item's sum where it stopped; summing the lights one at a time, the first
+// count whose dense sum equals it everywhere in the work-item is where it stopped.
+struct ClampShortcutReach {
+    double saturated_pixels = 0.0, stopped_items = 0.0, summed_pixel_lights = 1.0;
+};
+
+ClampShortcutReach clamp_shortcut_reach(ClRuntime& runtime, const GBuffer& gbuffer, const ShadingInputs& inputs) {
+    const ShadeRequest unclamped{false, true, false};
+    ClShaderOptions forced;
+    forced.extra_build_options = "-DPHONGCL_CLAMP_SHORTCUT";
+    ClShader dense_shader(runtime, ClShaderOptions{}), stopping_shader(runtime, forced);
+    ShadedImage dense, stopped;
+    dense_shader.shade(gbuffer, inputs, unclamped, dense);
+    stopping_shader.shade(gbuffer, inputs, unclamped, stopped);
+    const std::size_t n = gbuffer.pixel_count(), items = (n + 15) / 16;
+    auto same = [](const ShadedImage& a, const ShadedImage& b, std::size_t i) {
+        return a.unclamped_red[i] == b.unclamped_red[i] && a.unclamped_green[i] == b.unclamped_green[i] &&
+               a.unclamped_blue[i] == b.unclamped_blue[i];
+    };
+    ClampShortcutReach reach;
+    std::size_t saturated = 0, stopped_items = 0;
+    std::vector<std::size_t> stop_of(items, inputs.lights.size());
+    for (std::size_t item = 0; item < items; ++item) {
+        bool differs = false;
+        for (std::size_t i = item * 16; i < std::min(n, item * 16 + 16); ++i) {
+            saturated += dense.unclamped_red[i] >= 1.0f && dense.unclamped_green[i] >= 1.0f && dense.unclamped_blue[i] >= 1.0f;
+            differs |= !same(dense, stopped, i);
+        }
+        stopped_items += differs;
+        if (differs) stop_of[item] = 0;  // found below
+    }
+    // The lights of one kind are summed in pairs, so a stop comes after an even count: shade the
+    // first k lights for each such k from the first check on.
+    for (std::size_t k = PHONGCL_CLAMP_CHECK_LIGHTS; k < inputs.lights.size(); k += 2) {
+        ShadingInputs first = inputs;
+        first.lights.resize(k);
+        ShadedImage partial;
+        dense_shader.shade(gbuffer, first, unclamped, partial);
+        for (std::size_t item = 0; item < items; ++item) {
+            if (stop_of[item] != 0) continue;
+            bool all_same = true;
+            for (std::size_t i = item * 16; i < std::min(n, item * 16 + 16); ++i) all_same &= same(partial, stopped, i);
+            if (all_same) stop_of[item] = k;
+        }
+    }
+    double summed = 0.0;
+    for (std::size_t item = 0; item < items; ++item) summed += double(stop_of[item]);
+    reach.saturated_pixels = double(saturated) / double(n);
+    reach.stopped_items = double(stopped_items) / double(items);
+    reach.summed_pixel_lights = summed / (double(items) * double(inputs.lights.size()));
+    return reach;
+}
+
 struct Case {
     std::string name;
     int lights = 0;                      // 0 for the floor kernels
@@ -294,6 +361,33 @@ int main(int argc, char** argv) {
             cases.push_back(std::move(c));
         }
 
+        // The clamp shortcut (bench/NOTES.md, "The clamp shortcut"): on the library's lights it
+        // never fires and costs its checks; with the lights 16 or 64 times brighter, work-items
+        // that saturate skip the rest of their lights. Each is paired with its scene with the
+        // shortcut off, so every ratio is the time with it over the time without.
+        const std::vector<int> clamp_light_counts = settings.quick ? std::vector<int>{32} : std::vector<int>{64, 256};
+        const std::vector<unsigned> check_intervals = {8u, 32u};  // besides PHONGCL_CLAMP_CHECK_LIGHTS
+        const std::vector<float> brightness = {1.0f, 16.0f, 64.0f};
+        auto clamp_kind = [](float factor) {
+            return factor == 1.0f ? std::string("point") : "point x" + std::to_string(int(factor));
+        };
+        ClShaderOptions shortcut_off;
+        shortcut_off.clamp_shortcut = false;
+        for (int l : clamp_light_counts)
+            for (float factor : brightness) {
+                const std::string kind = clamp_kind(factor);
+                const std::string when = factor == 1.0f ? " (never fires)" : "";
+                const ShadingInputs inputs = brightened(scene(l, Kind::point), factor);
+                add_shader_case(kind + ", clamp shortcut off", l, inputs, shortcut_off);
+                // The same program paired with itself: how far the pairing alone moves a ratio.
+                add_shader_case(kind + ", clamp shortcut off, again", l, inputs, shortcut_off);
+                add_shader_case(kind + ", clamp shortcut" + when, l, inputs, ClShaderOptions{});
+                for (unsigned k : check_intervals)
+                    add_shader_case(kind + ", clamp shortcut, checks " + std::to_string(k) + " apart" + when, l, inputs,
+                                    with_extra("-DPHONGCL_CLAMP_CHECK_LIGHTS=" + std::to_string(k)));
+
+            }
+
         auto index_of = [&](const std::string& name, int lights) {
             for (std::size_t k = 0; k < cases.size(); ++k)
                 if (cases[k].name == name && cases[k].lights == lights) return int(k);
@@ -315,6 +409,15 @@ int main(int argc, char** argv) {
             index_of("exact, directional, s^32 denormal", study);
         for (int l : half_light_counts)
             cases[index_of("half G-buffer, point", l)].baseline = index_of("exact, point", l);
+        for (int l : clamp_light_counts)
+            for (float factor : brightness) {
+                const std::string kind = clamp_kind(factor);
+                const int off = index_of(kind + ", clamp shortcut off", l);
+                cases[std::size_t(off)].baseline = copy_index;
+                for (std::size_t k = std::size_t(off) + 1;
+                     k < cases.size() && cases[k].lights == l && cases[k].name.rfind(kind + ", clamp", 0) == 0; ++k)
+                    cases[k].baseline = off;
+            }
 
         const DeviceDescription& device = runtime.description();
         std::printf("device: %s (%s), %u compute units\n", device.device_name.c_str(), device.version.c_str(),
@@ -365,6 +468,18 @@ int main(int argc, char** argv) {
         }
         std::printf("\nbuild options of \"exact, point\": %s\n",
                     cases[std::size_t(exact_study)].shader->last_build_options().c_str());
+        for (int l : clamp_light_counts)
+            for (float factor : brightness) {
+                const auto ran = [&](const Case& c) {
+                    return c.lights == l && c.name.rfind(clamp_kind(factor) + ", clamp", 0) == 0 && !c.seconds.empty();
+                };
+                if (std::none_of(cases.begin(), cases.end(), ran)) continue;
+                const ClampShortcutReach reach = clamp_shortcut_reach(runtime, gbuffer, brightened(scene(l, Kind::point), factor));
+                std::printf("%s, L = %d: %.1f%% of the pixels saturate, %.1f%% of the work-items stop early, "
+                            "summing %.1f%% of the frame's pixel-lights\n",
+                            clamp_kind(factor).c_str(), l, 100.0 * reach.saturated_pixels, 100.0 * reach.stopped_items,
+                            100.0 * reach.summed_pixel_lights);
+            }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "phongcl_bench_shade: %s\n", e.what());
         return 1;

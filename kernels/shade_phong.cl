@@ -510,6 +510,15 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
 #endif
 }
 
+/* The least and largest lane, by halves (a handful of shuffles, no branch). */
+INLINE float min16(float16 v) {
+    const float8 a = fmin(v.lo, v.hi);
+    const float4 b = fmin(a.lo, a.hi);
+    const float2 c = fmin(b.lo, b.hi);
+    return fmin(c.x, c.y);
+}
+INLINE float max16(float16 v) { return -min16(-v); }
+
 /* ---- The clamp shortcut -----------------------------------------------------------------
  * The colour is clamp(I) with I = kd*Sd + ks*Ss + ka*(A' + Sa) + e, and every light adds
  * terms >= 0 to Sd, Ss and Sa: the host's inputs hold colours, coefficients and attenuations
@@ -528,11 +537,22 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
  *   the sums stopped);
  * - where some sum could overflow to Inf: a coefficient of 0 times Inf is NaN, which the clamp
  *   turns into 0, so a later light could still change a saturated lane.
- * Under PHONGCL_GRAY_SPECULAR, Ss is s_r in every channel, as it becomes after the loops. */
+ * Under PHONGCL_GRAY_SPECULAR, Ss is s_r in every channel, as it becomes after the loops. Fast
+ * math changes nothing here: the expression has no sum of three terms to reorder, and its one
+ * product feeds an fma's addend, which no contraction can fuse. */
 #ifdef PHONGCL_CLAMP_SHORTCUT
-INLINE int16 channel_saturated(float16 kd, float16 sum_d, float16 ks, float16 sum_s, float16 ka, float ambient,
-                               float16 sum_a, float16 e) {
-    return fma(kd, sum_d, ks * sum_s) + fma(ka, ambient + sum_a, e) >= 1.0f;  /* as at the end */
+/* One channel of I from the partial sums, operation for operation as at the end of shade_phong. */
+INLINE float16 partial_intensity(float16 kd, float16 sum_d, float16 ks, float16 sum_s, float16 ka, float ambient,
+                                 float16 sum_a, float16 e) {
+    return fma(kd, sum_d, ks * sum_s) + fma(ka, ambient + sum_a, e);
+}
+
+/* The least channel of the lit lanes' partial I: +Inf without a lit lane, -1 where a channel is
+ * NaN (which fmin would pass over; the host's bounds keep lit lanes from NaN, and this keeps
+ * such a lane from ever counting as saturated). */
+INLINE float least_lit_intensity(float16 r, float16 g, float16 b, int16 lit) {
+    const float16 lane = select(fmin(fmin(r, g), b), (float16)(-1.0f), isnan(r + g + b));
+    return min16(select((float16)INFINITY, lane, lit));
 }
 
 #ifdef PHONGCL_GRAY_SPECULAR
@@ -542,19 +562,32 @@ INLINE int16 channel_saturated(float16 kd, float16 sum_d, float16 ks, float16 su
 #define SUM_S_G sum.s_g
 #define SUM_S_B sum.s_b
 #endif
-#define EVERY_LIT_LANE_SATURATED()                                                               \
-    all(~lit | (channel_saturated(kd_r, sum.d_r, ks_r, sum.s_r, ka_r, folded_ambient.x, sum.a_r, e_r) & \
-                channel_saturated(kd_g, sum.d_g, ks_g, SUM_S_G, ka_g, folded_ambient.y, sum.a_g, e_g) & \
-                channel_saturated(kd_b, sum.d_b, ks_b, SUM_S_B, ka_b, folded_ambient.z, sum.a_b, e_b)))
+#define LEAST_LIT_INTENSITY()                                                                     \
+    least_lit_intensity(partial_intensity(kd_r, sum.d_r, ks_r, sum.s_r, ka_r, folded_ambient.x, sum.a_r, e_r), \
+                        partial_intensity(kd_g, sum.d_g, ks_g, SUM_S_G, ka_g, folded_ambient.y, sum.a_g, e_g), \
+                        partial_intensity(kd_b, sum.d_b, ks_b, SUM_S_B, ka_b, folded_ambient.z, sum.a_b, e_b), lit)
 
-/* Before the next light, once `summed` lights (over all the loops) reach the next multiple of
- * PHONGCL_CLAMP_CHECK_LIGHTS: a scalar branch per iteration, and the check itself (about 20
- * vector instructions) once per PHONGCL_CLAMP_CHECK_LIGHTS lights. Never after the last light,
- * where it would save nothing. */
-#define STOP_IF_SATURATED(summed)                                                             \
-    if ((summed) >= next_check) {                                                             \
-        if (EVERY_LIT_LANE_SATURATED()) goto lights_summed;                                   \
-        next_check += PHONGCL_CLAMP_CHECK_LIGHTS;                                             \
+/* Before the next light, once `summed` lights (over all the loops) reach next_check; never
+ * after the last light, where it would save nothing. A check costs some 30 vector
+ * instructions, a mispredicted branch and a chain of dependent operations, about two lights'
+ * worth, so it is not repeated blindly: a channel that grows linearly, I = C + g*n with C >= 0, is I_n at n lights
+ * and reaches 1 no sooner than at n/I_n lights (n/I_n <= (1 - C)/g whenever I_n <= 1). Past
+ * the last light, no more checks; else the next one waits for it, at least
+ * PHONGCL_CLAMP_CHECK_LIGHTS more lights and at most four times as many, since real sums grow
+ * unevenly (a near light adds far more than a far one) and the least lane at a check is often
+ * one that has had few so far. The spacing only decides when to look; whether to stop is the
+ * check's alone. bench/NOTES.md ("The clamp shortcut") measures other spacings against this. */
+#define NEXT_CHECK(summed, least)                                                                 \
+    next_check_after((summed), (least) >= 0.0f ? convert_uint_sat((float)(summed) / (least)) : 0u, light_total)
+INLINE uint next_check_after(uint summed, uint linear_estimate, uint light_total) {
+    if (linear_estimate >= light_total) return UINT_MAX;
+    return min(summed + 4u * PHONGCL_CLAMP_CHECK_LIGHTS, max(summed + PHONGCL_CLAMP_CHECK_LIGHTS, linear_estimate));
+}
+#define STOP_IF_SATURATED(summed)                                                                 \
+    if ((summed) >= next_check) {                                                                 \
+        const float least = LEAST_LIT_INTENSITY();                                                \
+        if (least >= 1.0f) goto lights_summed;                                                    \
+        next_check = NEXT_CHECK((summed), least);                                                 \
     }
 #else
 #define STOP_IF_SATURATED(summed)
@@ -769,6 +802,9 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
     /* Only the lights the host kept for this work-item's tile (host/shading/light_culling.h). */
     const uint4 range = tile_ranges[tile_of(base, parameters.tiles)];
     __global const uint* listed = tile_lights + range.x;
+#ifdef PHONGCL_CLAMP_SHORTCUT
+    const uint light_total = range.y + range.z + range.w;
+#endif
 #ifdef PHONGCL_DIRECTIONAL
     SUM_LISTED_LIGHTS(directional_term, listed, range.y, 0u, 0)
 #endif
@@ -779,6 +815,9 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
     SUM_LISTED_LIGHTS(spot_term, listed + range.y + range.z, range.w, range.y + range.z, 1)
 #endif
 #else
+#ifdef PHONGCL_CLAMP_SHORTCUT
+    const uint light_total = directional_count + point_count + spot_count;
+#endif
 #ifdef PHONGCL_DIRECTIONAL
     SUM_LIGHTS(directional_term, lights, directional_count, 0u, 0)
 #endif
@@ -842,14 +881,6 @@ lights_summed:;
  * shade_phong normalizes them (the same expression under the same build options, so the
  * same floats), and its materials' largest coefficients and smallest shininess. It lives
  * in this file so that it is built, and reads the G-buffer, exactly as the shading does. */
-INLINE float min16(float16 v) {
-    const float8 a = fmin(v.lo, v.hi);
-    const float4 b = fmin(a.lo, a.hi);
-    const float2 c = fmin(b.lo, b.hi);
-    return fmin(c.x, c.y);
-}
-INLINE float max16(float16 v) { return -min16(-v); }
-
 __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,
                                GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y, GBUFFER_PLANE normal_z,
                                MATERIAL_PLANE material_index, MATERIAL_SPACE const PhongclMaterial* materials,
