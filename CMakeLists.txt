@@ -340,6 +340,7 @@ endif()
 # the times it measures and orders by those from its second run. Seconds, cold, measured.
 set(_phongcl_test_cost_test_shading_hand_values 120)
 set(_phongcl_test_cost_test_light_culling 64)
+set(_phongcl_test_cost_test_clamp_shortcut 40)
 set(_phongcl_test_cost_test_half_gbuffer 47)
 set(_phongcl_test_cost_test_approximate_kernels 45)
 set(_phongcl_test_cost_test_render 41)

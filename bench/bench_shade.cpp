@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -119,8 +120,8 @@ ShadingInputs brightened(ShadingInputs inputs, float factor) {
 // How far the clamp shortcut reaches on a scene: the share of pixels whose unclamped sum is
 // >= 1 in every channel, of work-items that stop early, and of the pixel-lights summed. The
 // shortcut forced on beside the unclamped output (which the host never plans together) writes
-// each stopped work-item's sum where it stopped; summing the lights one at a time, the first
-// count whose dense sum equals it everywhere in the work-item is where it stopped.
+// each stopped work-item's sum where it stopped; the first count of lights whose dense sum
+// equals it everywhere in the work-item is where it stopped.
 struct ClampShortcutReach {
     double saturated_pixels = 0.0, stopped_items = 0.0, summed_pixel_lights = 1.0;
 };
@@ -140,6 +141,7 @@ ClampShortcutReach clamp_shortcut_reach(ClRuntime& runtime, const GBuffer& gbuff
     };
     ClampShortcutReach reach;
     std::size_t saturated = 0, stopped_items = 0;
+    constexpr std::size_t kUnknown = SIZE_MAX;  // stopped, at a count not found yet
     std::vector<std::size_t> stop_of(items, inputs.lights.size());
     for (std::size_t item = 0; item < items; ++item) {
         bool differs = false;
@@ -148,7 +150,7 @@ ClampShortcutReach clamp_shortcut_reach(ClRuntime& runtime, const GBuffer& gbuff
             differs |= !same(dense, stopped, i);
         }
         stopped_items += differs;
-        if (differs) stop_of[item] = 0;  // found below
+        if (differs) stop_of[item] = kUnknown;
     }
     // The lights of one kind are summed in pairs, so a stop comes after an even count: shade the
     // first k lights for each such k from the first check on.
@@ -158,14 +160,15 @@ ClampShortcutReach clamp_shortcut_reach(ClRuntime& runtime, const GBuffer& gbuff
         ShadedImage partial;
         dense_shader.shade(gbuffer, first, unclamped, partial);
         for (std::size_t item = 0; item < items; ++item) {
-            if (stop_of[item] != 0) continue;
+            if (stop_of[item] != kUnknown) continue;
             bool all_same = true;
             for (std::size_t i = item * 16; i < std::min(n, item * 16 + 16); ++i) all_same &= same(partial, stopped, i);
             if (all_same) stop_of[item] = k;
         }
     }
     double summed = 0.0;
-    for (std::size_t item = 0; item < items; ++item) summed += double(stop_of[item]);
+    for (std::size_t item = 0; item < items; ++item)
+        summed += double(stop_of[item] == kUnknown ? inputs.lights.size() : stop_of[item]);
     reach.saturated_pixels = double(saturated) / double(n);
     reach.stopped_items = double(stopped_items) / double(items);
     reach.summed_pixel_lights = summed / (double(items) * double(inputs.lights.size()));
@@ -385,7 +388,6 @@ int main(int argc, char** argv) {
                 for (unsigned k : check_intervals)
                     add_shader_case(kind + ", clamp shortcut, checks " + std::to_string(k) + " apart" + when, l, inputs,
                                     with_extra("-DPHONGCL_CLAMP_CHECK_LIGHTS=" + std::to_string(k)));
-
             }
 
         auto index_of = [&](const std::string& name, int lights) {

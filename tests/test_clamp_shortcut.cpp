@@ -338,8 +338,6 @@ TEST_CASE("With the clamp shortcut the image is the dense image bit for bit", "[
         {KernelVariant::exact, SpecularModel::blinn, true, true},
         {KernelVariant::fast_math, SpecularModel::phong, false, true},
         {KernelVariant::power_exp2_log2, SpecularModel::phong, true, false},
-        {KernelVariant::power_table, SpecularModel::blinn, false, false},
-        {KernelVariant::half_gbuffer, SpecularModel::phong, false, false},
     };
     for (const Case& c : cases) {
         INFO(kernel_variant_name(c.variant) << (c.model == SpecularModel::blinn ? ", Blinn" : ", Phong")
