@@ -50,6 +50,9 @@
  *                                                      host/shading/light_culling.h), in the
  *                                                      dense order, so skipping a light that
  *                                                      adds exactly 0 changes no bit
+ *   PHONGCL_CLAMP_SHORTCUT                             stop summing lights once every lit
+ *                                                      pixel of the work-item has saturated
+ *                                                      (see "The clamp shortcut" below)
  *
  * The memory spaces, the lane loads and stores and the argument list come from
  * kernels/lanes.cl, prepended by the host. bench/NOTES.md ("Each optimization") records
@@ -507,15 +510,100 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
 #endif
 }
 
+/* The least and largest lane, by halves (a handful of shuffles, no branch). */
+INLINE float min16(float16 v) {
+    const float8 a = fmin(v.lo, v.hi);
+    const float4 b = fmin(a.lo, a.hi);
+    const float2 c = fmin(b.lo, b.hi);
+    return fmin(c.x, c.y);
+}
+INLINE float max16(float16 v) { return -min16(-v); }
+
+/* ---- The clamp shortcut -----------------------------------------------------------------
+ * The colour is clamp(I) with I = kd*Sd + ks*Ss + ka*(A' + Sa) + e, and every light adds
+ * terms >= 0 to Sd, Ss and Sa: the host's inputs hold colours, coefficients and attenuations
+ * >= 0, f, the spot factor and every power of the highlight (exact, on t, or approximated from a
+ * base clamped to [0, 1]) are >= 0, and the selects that drop unusable lanes at the end act on
+ * the sums, not in them. Round-to-nearest float addition, multiplication and fma are
+ * monotone in each operand when the others are >= 0, so a sum and every expression of the sums
+ * below only grow as lights are added. Hence once a lit lane's I, computed from the partial
+ * sums with exactly the operations of the end of shade_phong, is >= 1 in a channel, the final I
+ * is >= 1 there too, and clamp gives exactly 1.0 either way; the depth cue and the 8-bit
+ * quantization act on the clamped value. A work-item whose lit lanes are all >= 1 in all three
+ * channels (its other lanes keep emission and global ambient, which no light changes) can stop
+ * summing lights, in every loop, and writes the image of the dense kernel bit for bit.
+ * Where it would not hold, the host leaves PHONGCL_CLAMP_SHORTCUT out (kernel_plan.cpp):
+ * - with PHONGCL_WRITE_UNCLAMPED, the sum itself is written (tests define both to see where
+ *   the sums stopped);
+ * - where some sum could overflow to Inf: a coefficient of 0 times Inf is NaN, which the clamp
+ *   turns into 0, so a later light could still change a saturated lane.
+ * Under PHONGCL_GRAY_SPECULAR, Ss is s_r in every channel, as it becomes after the loops. Fast
+ * math changes nothing here: the expression has no sum of three terms to reorder, and its one
+ * product feeds an fma's addend, which no contraction can fuse. */
+#ifdef PHONGCL_CLAMP_SHORTCUT
+/* One channel of I from the partial sums, operation for operation as at the end of shade_phong. */
+INLINE float16 partial_intensity(float16 kd, float16 sum_d, float16 ks, float16 sum_s, float16 ka, float ambient,
+                                 float16 sum_a, float16 e) {
+    return fma(kd, sum_d, ks * sum_s) + fma(ka, ambient + sum_a, e);
+}
+
+/* The least channel of the lit lanes' partial I: +Inf without a lit lane, -1 where a channel is
+ * NaN (which fmin would pass over; the host's bounds keep lit lanes from NaN, and this keeps
+ * such a lane from ever counting as saturated). */
+INLINE float least_lit_intensity(float16 r, float16 g, float16 b, int16 lit) {
+    const float16 lane = select(fmin(fmin(r, g), b), (float16)(-1.0f), isnan(r + g + b));
+    return min16(select((float16)INFINITY, lane, lit));
+}
+
+#ifdef PHONGCL_GRAY_SPECULAR
+#define SUM_S_G sum.s_r
+#define SUM_S_B sum.s_r
+#else
+#define SUM_S_G sum.s_g
+#define SUM_S_B sum.s_b
+#endif
+#define LEAST_LIT_INTENSITY()                                                                     \
+    least_lit_intensity(partial_intensity(kd_r, sum.d_r, ks_r, sum.s_r, ka_r, folded_ambient.x, sum.a_r, e_r), \
+                        partial_intensity(kd_g, sum.d_g, ks_g, SUM_S_G, ka_g, folded_ambient.y, sum.a_g, e_g), \
+                        partial_intensity(kd_b, sum.d_b, ks_b, SUM_S_B, ka_b, folded_ambient.z, sum.a_b, e_b), lit)
+
+/* Before the next light, once `summed` lights (over all the loops) reach next_check; never
+ * after the last light, where it would save nothing. A check costs some 30 vector
+ * instructions, a mispredicted branch and a chain of dependent operations, about two lights'
+ * worth, so it is not repeated blindly: a channel that grows linearly, I = C + g*n with C >= 0, is I_n at n lights
+ * and reaches 1 no sooner than at n/I_n lights (n/I_n <= (1 - C)/g whenever I_n <= 1). Past
+ * the last light, no more checks; else the next one waits for it, at least
+ * PHONGCL_CLAMP_CHECK_LIGHTS more lights and at most four times as many, since real sums grow
+ * unevenly (a near light adds far more than a far one) and the least lane at a check is often
+ * one that has had few so far. The spacing only decides when to look; whether to stop is the
+ * check's alone. bench/NOTES.md ("The clamp shortcut") measures other spacings against this. */
+#define NEXT_CHECK(summed, least)                                                                 \
+    next_check_after((summed), (least) >= 0.0f ? convert_uint_sat((float)(summed) / (least)) : 0u, light_total)
+INLINE uint next_check_after(uint summed, uint linear_estimate, uint light_total) {
+    if (linear_estimate >= light_total) return UINT_MAX;
+    return min(summed + 4u * PHONGCL_CLAMP_CHECK_LIGHTS, max(summed + PHONGCL_CLAMP_CHECK_LIGHTS, linear_estimate));
+}
+#define STOP_IF_SATURATED(summed)                                                                 \
+    if ((summed) >= next_check) {                                                                 \
+        const float least = LEAST_LIT_INTENSITY();                                                \
+        if (least >= 1.0f) goto lights_summed;                                                    \
+        next_check = NEXT_CHECK((summed), least);                                                 \
+    }
+#else
+#define STOP_IF_SATURATED(summed)
+#endif
+
 /* Sums `count` lights of one kind starting at `first`, two per iteration so that their
- * independent chains overlap (see the top of this file). */
+ * independent chains overlap (see the top of this file); `before` lights of other kinds came
+ * first. */
 #define LIGHTS_PER_ITERATION 2u
 /* The same over a tile's list of light indices (PHONGCL_LIGHT_LISTS): one index load per
  * light more, in the dense loop's order and pairing. */
-#define SUM_LISTED_LIGHTS(term_of, list, count, ambient_varies)                               \
+#define SUM_LISTED_LIGHTS(term_of, list, count, before, ambient_varies)                       \
     {                                                                                         \
         uint m = 0;                                                                           \
         for (; m + 2u <= (count); m += 2u) {                                                  \
+            STOP_IF_SATURATED((before) + m)                                                   \
             LIGHT_SPACE const PhongclLight* la = lights + (list)[m];                          \
             LIGHT_SPACE const PhongclLight* lb = lights + (list)[m + 1u];                     \
             const LightTerm a = term_of(&s, la), b = term_of(&s, lb);                         \
@@ -523,22 +611,25 @@ INLINE void add_light(Sums* sum, const Surface* s, const Shininess* q, LIGHT_SPA
             add_light(&sum, &s, &q, lb, &b, (ambient_varies));                                \
         }                                                                                     \
         for (; m < (count); ++m) {                                                            \
+            STOP_IF_SATURATED((before) + m)                                                   \
             LIGHT_SPACE const PhongclLight* la = lights + (list)[m];                          \
             const LightTerm a = term_of(&s, la);                                              \
             add_light(&sum, &s, &q, la, &a, (ambient_varies));                                \
         }                                                                                     \
     }
 
-#define SUM_LIGHTS(term_of, first, count, ambient_varies)                                     \
+#define SUM_LIGHTS(term_of, first, count, before, ambient_varies)                             \
     {                                                                                         \
         LIGHT_SPACE const PhongclLight* light = (first);                                      \
         uint m = 0;                                                                           \
         for (; LIGHTS_PER_ITERATION == 2u && m + 2u <= (count); m += 2u, light += 2) {        \
+            STOP_IF_SATURATED((before) + m)                                                   \
             const LightTerm a = term_of(&s, light), b = term_of(&s, light + 1);               \
             add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
             add_light(&sum, &s, &q, light + 1, &b, (ambient_varies));                         \
         }                                                                                     \
         for (; m < (count); ++m, ++light) {                                                   \
+            STOP_IF_SATURATED((before) + m)                                                   \
             const LightTerm a = term_of(&s, light);                                           \
             add_light(&sum, &s, &q, light, &a, (ambient_varies));                             \
         }                                                                                     \
@@ -704,29 +795,41 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
 #else
 #define POINT_AMBIENT_VARIES 0  /* ambient folded by the host */
 #endif
+#ifdef PHONGCL_CLAMP_SHORTCUT
+    uint next_check = PHONGCL_CLAMP_CHECK_LIGHTS;
+#endif
 #ifdef PHONGCL_LIGHT_LISTS
     /* Only the lights the host kept for this work-item's tile (host/shading/light_culling.h). */
     const uint4 range = tile_ranges[tile_of(base, parameters.tiles)];
     __global const uint* listed = tile_lights + range.x;
+#ifdef PHONGCL_CLAMP_SHORTCUT
+    const uint light_total = range.y + range.z + range.w;
+#endif
 #ifdef PHONGCL_DIRECTIONAL
-    SUM_LISTED_LIGHTS(directional_term, listed, range.y, 0)
+    SUM_LISTED_LIGHTS(directional_term, listed, range.y, 0u, 0)
 #endif
 #ifdef PHONGCL_POINT
-    SUM_LISTED_LIGHTS(point_term, listed + range.y, range.z, POINT_AMBIENT_VARIES)
+    SUM_LISTED_LIGHTS(point_term, listed + range.y, range.z, range.y, POINT_AMBIENT_VARIES)
 #endif
 #ifdef PHONGCL_SPOT
-    SUM_LISTED_LIGHTS(spot_term, listed + range.y + range.z, range.w, 1)
+    SUM_LISTED_LIGHTS(spot_term, listed + range.y + range.z, range.w, range.y + range.z, 1)
 #endif
 #else
+#ifdef PHONGCL_CLAMP_SHORTCUT
+    const uint light_total = directional_count + point_count + spot_count;
+#endif
 #ifdef PHONGCL_DIRECTIONAL
-    SUM_LIGHTS(directional_term, lights, directional_count, 0)
+    SUM_LIGHTS(directional_term, lights, directional_count, 0u, 0)
 #endif
 #ifdef PHONGCL_POINT
-    SUM_LIGHTS(point_term, lights + directional_count, point_count, POINT_AMBIENT_VARIES)
+    SUM_LIGHTS(point_term, lights + directional_count, point_count, directional_count, POINT_AMBIENT_VARIES)
 #endif
 #ifdef PHONGCL_SPOT
-    SUM_LIGHTS(spot_term, lights + directional_count + point_count, spot_count, 1)
+    SUM_LIGHTS(spot_term, lights + directional_count + point_count, spot_count, directional_count + point_count, 1)
 #endif
+#endif
+#ifdef PHONGCL_CLAMP_SHORTCUT
+lights_summed:;
 #endif
 
 #ifdef PHONGCL_GRAY_SPECULAR
@@ -778,18 +881,6 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
  * shade_phong normalizes them (the same expression under the same build options, so the
  * same floats), and its materials' largest coefficients and smallest shininess. It lives
  * in this file so that it is built, and reads the G-buffer, exactly as the shading does. */
-INLINE float min16(float16 v) {
-    const float8 a = fmin(v.lo, v.hi);
-    const float4 b = fmin(a.lo, a.hi);
-    const float2 c = fmin(b.lo, b.hi);
-    return fmin(c.x, c.y);
-}
-INLINE float max16(float16 v) { return -min16(-v); }
-
-/* Running extremes of the values a tile's bounds are made of, lane by lane: each lane keeps
- * its own minimum and maximum over the groups of 16 pixels it is given, and the 16 lanes are
- * reduced once, at the end. min and max round nothing, so the order of the groups changes
- * no value. */
 /* A box of vectors, lane by lane. */
 typedef struct {
     float16 lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
@@ -811,6 +902,10 @@ INLINE void widen_box(LaneBox* b, float16 x, float16 y, float16 z, int16 lit) {
     b->hi_z = fmax(b->hi_z, select(-inf, z, lit));
 }
 
+/* Running extremes of the values a tile's bounds are made of, lane by lane: each lane keeps
+ * its own minimum and maximum over the groups of 16 pixels it is given, and the 16 lanes are
+ * reduced once, at the end. min and max round nothing, so the order of the groups changes
+ * no value. */
 typedef struct {
     LaneBox positions, normals, mirrors;  /* P, the unit N, M = 2(N.V)N - V */
     float16 offset_lo, offset_hi;         /* N.P */
