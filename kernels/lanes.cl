@@ -132,8 +132,9 @@ INLINE void store_rgba8(__global uint* plane, uint base, uint count, float16 r, 
 /* The one argument list of every shading kernel (shade_phong.cl, shade_per_pixel.cl): the
  * G-buffer planes (a plane the G-buffer does not hold is NULL, and its program reads none:
  * PHONGCL_NO_POSITIONS, PHONGCL_COVERAGE_MASK), the lights, materials and power tables, the scalars, the outputs (an
- * output the request leaves out is NULL and never written), and the tiles' light lists
- * (read only under PHONGCL_LIGHT_LISTS; placeholders otherwise). */
+ * output the request leaves out is NULL and never written), and the tiles' light lists and
+ * the midpoints of what their dropped lights add (read only under PHONGCL_LIGHT_LISTS and
+ * PHONGCL_DROPPED_MIDPOINT; placeholders otherwise). */
 #define SHADING_KERNEL_PARAMETERS                                                                         \
     GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLANE pos_z,                                        \
     GBUFFER_PLANE normal_x, GBUFFER_PLANE normal_y, GBUFFER_PLANE normal_z,                               \
@@ -144,7 +145,7 @@ INLINE void store_rgba8(__global uint* plane, uint base, uint count, float16 r, 
     __global float* out_r, __global float* out_g, __global float* out_b,                                  \
     __global float* unclamped_r, __global float* unclamped_g, __global float* unclamped_b,                \
     __global uint* out_rgba8,                                                                             \
-    __global const uint4* tile_ranges, __global const uint* tile_lights
+    __global const uint4* tile_ranges, __global const uint* tile_lights, __global const float4* tile_midpoints
 
 /* The launch's scalars (PhongclShadingParameters) under the names the kernels use. */
 #define SHADING_KERNEL_SCALARS                                                                            \

@@ -92,7 +92,7 @@ enum PhongclShadingArgument {
     PHONGCL_ARG_OUT_R, PHONGCL_ARG_OUT_G, PHONGCL_ARG_OUT_B,
     PHONGCL_ARG_UNCLAMPED_R, PHONGCL_ARG_UNCLAMPED_G, PHONGCL_ARG_UNCLAMPED_B,
     PHONGCL_ARG_OUT_RGBA8,
-    PHONGCL_ARG_TILE_RANGES, PHONGCL_ARG_TILE_LIGHTS,
+    PHONGCL_ARG_TILE_RANGES, PHONGCL_ARG_TILE_LIGHTS, PHONGCL_ARG_TILE_MIDPOINTS,
     PHONGCL_ARG_COUNT
 };
 
@@ -106,7 +106,10 @@ enum PhongclShadingArgument {
 /* Light culling (host/shading/light_culling.h). A work-item belongs to the tile of its first
  * pixel; under PHONGCL_LIGHT_LISTS it sums only its tile's lights: tile_ranges[tile] =
  * (start, directional, point, spot counts) into tile_lights, which holds indices into the
- * lights array, ascending within each kind, so the sums keep the dense kernel's order. */
+ * lights array, ascending within each kind, so the sums keep the dense kernel's order.
+ * Under PHONGCL_DROPPED_MIDPOINT (an error budget above 0) tile_midpoints[tile].xyz is half of
+ * the summed bounds S of the lights the tile dropped, per channel: what they add at a lit pixel
+ * lies in [0, S], so adding S/2 leaves an error of at most S/2 (light_culling.h). */
 /* 32: measured against 16, 48 and 64 on the benchmark's many-light scenes, a 32-pixel tile
  * keeps more lights than a 16-pixel one but costs a quarter of the bounds and selections,
  * which pays more (bench/NOTES.md, "Binning by whole tiles, and the tile size"). */

@@ -53,12 +53,15 @@
  *   PHONGCL_CLAMP_SHORTCUT                             stop summing lights once every lit
  *                                                      pixel of the work-item has saturated
  *                                                      (see "The clamp shortcut" below)
+ *   PHONGCL_DROPPED_MIDPOINT                           with the lists and a budget above 0: a
+ *                                                      lit pixel gets half its tile's dropped
+ *                                                      bounds (tile_midpoints)
  *
  * The memory spaces, the lane loads and stores and the argument list come from
  * kernels/lanes.cl, prepended by the host. bench/NOTES.md ("Each optimization") records
  * what three removed switches measured: library pow for integer powers (15x slower), no
  * unroll hint on the power loops (1.55x), one light per iteration (1.06x). The same file
- * holds light culling's bounds kernel, bound_work_items, at its end.
+ * holds light culling's bounds kernels, bound_tiles and bound_work_items, at its end.
  */
 
 #define PREFETCH_ITEMS 8u  /* 512 bytes ahead in each plane */
@@ -800,7 +803,8 @@ __kernel void shade_phong(SHADING_KERNEL_PARAMETERS) {
 #endif
 #ifdef PHONGCL_LIGHT_LISTS
     /* Only the lights the host kept for this work-item's tile (host/shading/light_culling.h). */
-    const uint4 range = tile_ranges[tile_of(base, parameters.tiles)];
+    const uint tile = tile_of(base, parameters.tiles);
+    const uint4 range = tile_ranges[tile];
     __global const uint* listed = tile_lights + range.x;
 #ifdef PHONGCL_CLAMP_SHORTCUT
     const uint light_total = range.y + range.z + range.w;
@@ -840,9 +844,21 @@ lights_summed:;
     const float16 ambient_r = select((float16)global_ambient.x, folded_ambient.x + sum.a_r, lit);
     const float16 ambient_g = select((float16)global_ambient.y, folded_ambient.y + sum.a_g, lit);
     const float16 ambient_b = select((float16)global_ambient.z, folded_ambient.z + sum.a_b, lit);
-    const float16 intensity_r = select((float16)0.0f, fma(kd_r, sum.d_r, ks_r * sum.s_r), lit) + fma(ka_r, ambient_r, e_r);
-    const float16 intensity_g = select((float16)0.0f, fma(kd_g, sum.d_g, ks_g * sum.s_g), lit) + fma(ka_g, ambient_g, e_g);
-    const float16 intensity_b = select((float16)0.0f, fma(kd_b, sum.d_b, ks_b * sum.s_b), lit) + fma(ka_b, ambient_b, e_b);
+#if defined(PHONGCL_LIGHT_LISTS) && defined(PHONGCL_DROPPED_MIDPOINT)
+    /* What the tile's dropped lights add here lies in [0, S]; S/2 in its place leaves at most
+     * S/2 <= E (lit lanes only: the others get nothing from any light). */
+    const float4 midpoint = tile_midpoints[tile];
+    const float16 lit_r = fma(kd_r, sum.d_r, fma(ks_r, sum.s_r, midpoint.x));
+    const float16 lit_g = fma(kd_g, sum.d_g, fma(ks_g, sum.s_g, midpoint.y));
+    const float16 lit_b = fma(kd_b, sum.d_b, fma(ks_b, sum.s_b, midpoint.z));
+#else
+    const float16 lit_r = fma(kd_r, sum.d_r, ks_r * sum.s_r);
+    const float16 lit_g = fma(kd_g, sum.d_g, ks_g * sum.s_g);
+    const float16 lit_b = fma(kd_b, sum.d_b, ks_b * sum.s_b);
+#endif
+    const float16 intensity_r = select((float16)0.0f, lit_r, lit) + fma(ka_r, ambient_r, e_r);
+    const float16 intensity_g = select((float16)0.0f, lit_g, lit) + fma(ka_g, ambient_g, e_g);
+    const float16 intensity_b = select((float16)0.0f, lit_b, lit) + fma(ka_b, ambient_b, e_b);
 
 #ifdef PHONGCL_WRITE_UNCLAMPED
     store_rgb(unclamped_r, unclamped_g, unclamped_b, base, count,

@@ -46,7 +46,7 @@ cl::Buffer wrap_output(cl::Context& context, AlignedVector<T>& plane) {
 void set_shading_arguments(cl::Kernel& kernel, std::vector<cl::Buffer>& gbuffer_planes, cl::Buffer& lights,
                            cl::Buffer& materials, cl::Buffer& power_tables,
                            const PhongclShadingParameters& parameters, std::vector<cl::Buffer>& outputs,
-                           cl::Buffer& tile_ranges, cl::Buffer& tile_lights) {
+                           cl::Buffer& tile_ranges, cl::Buffer& tile_lights, cl::Buffer& tile_midpoints) {
     for (cl_uint k = 0; k < 7; ++k) kernel.setArg(PHONGCL_ARG_POS_X + k, gbuffer_planes[k]);
     kernel.setArg(PHONGCL_ARG_LIGHTS, lights);
     kernel.setArg(PHONGCL_ARG_MATERIALS, materials);
@@ -55,6 +55,7 @@ void set_shading_arguments(cl::Kernel& kernel, std::vector<cl::Buffer>& gbuffer_
     for (cl_uint k = 0; k < 7; ++k) kernel.setArg(PHONGCL_ARG_OUT_R + k, outputs[k]);
     kernel.setArg(PHONGCL_ARG_TILE_RANGES, tile_ranges);
     kernel.setArg(PHONGCL_ARG_TILE_LIGHTS, tile_lights);
+    kernel.setArg(PHONGCL_ARG_TILE_MIDPOINTS, tile_midpoints);
 }
 
 // Culling pays only with many positional lights, and only when something can be cut: a
@@ -140,6 +141,13 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     if (try_culling && !gbuffer.planes.positions)
         throw InternalError("ClShader: light culling's bounds read positions the G-buffer does not hold");
     const std::string list_options = plan.build_options + " -DPHONGCL_LIGHT_LISTS";
+    // What a tile's dropped lights add at a lit pixel lies in [0, S], S their summed bounds;
+    // the kernel adds S/2 there (PHONGCL_DROPPED_MIDPOINT), which leaves an error of at most
+    // S/2, so lights may be dropped while S stays within twice the budget. At E = 0 only
+    // lights that add exactly nothing go, and nothing is added.
+    const double dropped_limit = 2.0 * options_.error_budget;
+    const bool add_midpoints = options_.error_budget > 0.0;
+    const std::string culled_options = list_options + (add_midpoints ? " -DPHONGCL_DROPPED_MIDPOINT" : "");
     last_build_options_ = try_culling ? list_options : plan.build_options;
     runtime_.program(plan.file, last_build_options_);
     CullingModel model;
@@ -158,7 +166,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
             !(outlook_of_frame(CullingOutlook{}, light_count, options_.count_bands).least_kept_fraction >
               kDenseAboveKeptFraction))
             cull_lights(array, {}, make_tile_grid(std::max(1, gbuffer.width), 0, options_.tile_size), model,
-                        options_.error_budget, nullptr, kDenseAboveKeptFraction, nullptr, options_.count_bands);
+                        dropped_limit, nullptr, kDenseAboveKeptFraction, nullptr, options_.count_bands);
         return;
     }
 
@@ -203,13 +211,14 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
 
     std::vector<cl_uint4> ranges = {cl_uint4{{0, 0, 0, 0}}};
     std::vector<cl_uint> listed = {0};
+    std::vector<cl_float4> midpoints = {cl_float4{{0, 0, 0, 0}}};
     bool culled = false;
     const auto binning_start = std::chrono::steady_clock::now();
     if (try_culling && options_.culling == LightCulling::automatic) {
         // Before any bound: a few pixels tell whether every tile must keep most lights anyway
         // (over the whole frame when this is a band of it).
         const CullingOutlook outlook = outlook_of_frame(
-            look_ahead(gbuffer, array, plan.materials, model, options_.error_budget), light_count, options_.count_bands);
+            look_ahead(gbuffer, array, plan.materials, model, dropped_limit), light_count, options_.count_bands);
         last_culling_.tried = true;
         last_culling_.sampled_pixels = outlook.sampled_pixels;
         last_culling_.least_kept_fraction = outlook.least_kept_fraction;
@@ -267,7 +276,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;
         if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_);
         if (bounder_) bounder_->reset_total();
-        TileLightLists lists = cull_lights(array, tiles, grid, model, options_.error_budget, culling_pool_.get(), give_up,
+        TileLightLists lists = cull_lights(array, tiles, grid, model, dropped_limit, culling_pool_.get(), give_up,
                                            options_.binning == CullingBinning::device ? bounder_.get() : nullptr,
                                            options_.count_bands);
 
@@ -276,6 +285,11 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         if (culled) {
             ranges = std::move(lists.ranges);
             listed = std::move(lists.indices);
+            if (add_midpoints) {
+                midpoints.resize(lists.dropped.size());
+                for (std::size_t t = 0; t < midpoints.size(); ++t)
+                    for (int c = 0; c < 4; ++c) midpoints[t].s[c] = 0.5f * lists.dropped[t].s[c];  // exact
+            }
             parameters.tiles = cl_uint4{{cl_uint(grid.width), grid.tile_size, grid.tile_size, grid.tiles_x}};
         }
         last_culling_.tried = true;
@@ -285,17 +299,18 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         last_culling_.mean_kept = lists.gave_up ? double(plan.point_count + plan.spot_count + plan.directional_count)
                                                 : lists.mean_kept;
         last_culling_.mean_kept_fraction = lists.gave_up ? 1.0 : lists.mean_kept_fraction;
-        last_culling_.largest_dropped_bound = lists.largest_dropped_bound;
+        last_culling_.largest_dropped_bound = 0.5 * lists.largest_dropped_bound;
         last_culling_.lit_tiles = lists.lit_tiles;
         last_culling_.binning_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - binning_start).count();
     }
-    last_build_options_ = culled ? list_options : plan.build_options;
+    last_build_options_ = culled ? culled_options : plan.build_options;
     cl::Kernel kernel(runtime_.program(plan.file, last_build_options_), plan.kernel_name.c_str());
     cl::Buffer tile_ranges = copy_to_device(context, ranges);
     cl::Buffer tile_lights = copy_to_device(context, listed);
+    cl::Buffer tile_midpoints = copy_to_device(context, midpoints);
     set_shading_arguments(kernel, inputs_wrapped, lights, materials, power_tables, parameters, outputs, tile_ranges,
-                          tile_lights);
+                          tile_lights, tile_midpoints);
 
     cl::Event done;
     queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(global), cl::NDRange(group), nullptr, &done);

@@ -427,7 +427,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     for (std::size_t t = 0; t < grid.tile_count(); ++t) prepared[t] = prepare_tile(tiles[t]);
     fine_layout.pass.tiles = &prepared;
     std::vector<std::vector<cl_uint>> kept(grid.tile_count());
-    std::vector<double> dropped_sum(grid.tile_count(), 0.0);
+    std::vector<glm::dvec3> dropped_sum(grid.tile_count(), glm::dvec3(0.0));
     auto coarse_of = [&](std::size_t t) {
         return std::size_t((t / grid.tiles_x) / kCoarseFactor) * coarse_x + (t % grid.tiles_x) / kCoarseFactor;
     };
@@ -446,7 +446,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
                 glm::dvec3 spent = coarse_spent[c];
                 select_within_budget({&here, bounds, fine_layout.first_block[t], &fine_layout.pass.sets[c]}, spent,
                                      error_budget, kept[t]);
-                dropped_sum[t] = largest_channel(spent);
+                dropped_sum[t] = spent;
             }
         });
     };
@@ -492,6 +492,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     cull_fine_tiles(lit_tiles);
 
     out.ranges.resize(grid.tile_count());
+    out.dropped.resize(grid.tile_count());
     std::size_t total = 0;
     for (const std::vector<cl_uint>& k : kept) total += k.size();
     out.indices.reserve(total);
@@ -503,7 +504,9 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
         }
         out.ranges[t] = range;
         if (tiles[t].lit) ++out.lit_tiles;
-        out.largest_dropped_bound = std::max(out.largest_dropped_bound, dropped_sum[t]);
+        const glm::dvec3& d = dropped_sum[t];
+        out.dropped[t] = cl_float4{{rounded_up(d.x), rounded_up(d.y), rounded_up(d.z), 0.0f}};
+        out.largest_dropped_bound = std::max(out.largest_dropped_bound, largest_channel(d));
     }
     // The share as the mean over lit tiles, then over lights, in this order on every band.
     auto kept_fraction = [&](std::uint64_t kept_lights, std::uint64_t tiles_lit) {

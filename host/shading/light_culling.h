@@ -120,7 +120,10 @@ struct TileLightLists {
     // The same share over the whole frame when this was one band of it (cull_lights's
     // counter): what decides whether the frame is shaded culled. Else mean_kept_fraction.
     double frame_mean_kept_fraction = 0.0;
-    // The largest sum of dropped bounds in any channel of any tile: at most the budget.
+    // Per tile, the sum of its dropped lights' bounds in each channel (rounded up; w 0): what
+    // they add at any lit pixel of the tile lies between 0 and it.
+    std::vector<cl_float4> dropped;
+    // The largest of those sums in any channel of any tile: at most the budget.
     double largest_dropped_bound = 0.0;
     // The coarse tiles kept more than give_up_fraction of the lights: culling would not pay,
     // and no lists were made.
