@@ -46,6 +46,16 @@ glm::vec3 random_surface_point(Rng& rng) {
 
 }  // namespace
 
+ShadingInputs white_diffuse_inputs() {
+    ShadingInputs inputs;
+    inputs.light_model.ambient = glm::vec3(0.0f);
+    Material m;
+    m.ambient = glm::vec3(0.0f);
+    m.diffuse = glm::vec3(1.0f);
+    inputs.materials = {m};
+    return inputs;
+}
+
 GBuffer gbuffer_of(const std::vector<Sample>& samples) {
     GBuffer g(int(samples.size()), 1);
     for (std::size_t i = 0; i < samples.size(); ++i) {

@@ -25,6 +25,10 @@ struct Sample {
 };
 GBuffer gbuffer_of(const std::vector<Sample>& samples);
 
+// Inputs that make sums easy to work out by hand: no global ambient and one material that is
+// diffuse only, kd = 1; no lights yet.
+ShadingInputs white_diffuse_inputs();
+
 // A seed for a randomized test: PHONGCL_TEST_SEED when set (to replay a failure), else a
 // fresh one. Callers report it with INFO so every failure prints how to replay it.
 std::uint64_t random_seed();

@@ -40,12 +40,7 @@ Light directional(float diffuse) {
 // `count` white directional lights of `diffuse` each, facing a pixel whose normal is +z, on a
 // material with kd = 1: the sum after n of them is n·diffuse, exactly when diffuse is 2^-k.
 ShadingInputs head_on(int count, float diffuse) {
-    ShadingInputs inputs;
-    inputs.light_model.ambient = glm::vec3(0.0f);
-    Material m;
-    m.ambient = glm::vec3(0.0f);
-    m.diffuse = glm::vec3(1.0f);
-    inputs.materials = {m};
+    ShadingInputs inputs = white_diffuse_inputs();
     for (int k = 0; k < count; ++k) inputs.lights.push_back(directional(diffuse));
     return inputs;
 }

@@ -12,12 +12,7 @@ using namespace phongcl::test;
 namespace {
 
 ShadingInputs one_light_inputs() {
-    ShadingInputs inputs;
-    inputs.light_model.ambient = glm::vec3(0.0f);
-    Material m;
-    m.ambient = glm::vec3(0.0f);
-    m.diffuse = glm::vec3(1.0f);
-    inputs.materials = {m};
+    ShadingInputs inputs = white_diffuse_inputs();
     Light light;
     light.position = {0, 0, 1, 0};
     light.diffuse = {2.0f, 0.5f, 0.25f};
