@@ -318,64 +318,69 @@ double stopped_share(const GBuffer& g, const ShadedImage& dense, const ShadedIma
 
 }  // namespace
 
+namespace {
+
+struct BitForBitCase {
+    KernelVariant variant;
+    SpecularModel model;
+    bool local_viewer, gray_specular;
+};
+
+// One case of the bit-for-bit check: where the sums stop on a bright sphere (some work-items
+// stop, some do not), then the image with the shortcut against the same shader without it,
+// dense and with light lists at E = 0 and E > 0.
+void check_bit_for_bit(const BitForBitCase& c, Rng& rng) {
+    const ShadeRequest clamped{true, false, true};
+    INFO(kernel_variant_name(c.variant) << (c.model == SpecularModel::blinn ? ", Blinn" : ", Phong")
+                                        << (c.local_viewer ? ", local viewer" : "")
+                                        << (c.gray_specular ? ", gray highlights" : ""));
+    const ShadingInputs inputs = bright_inputs(rng, c.model, c.local_viewer, c.gray_specular);
+    const GBuffer g = sphere_gbuffer(97, 61, rng, std::uint32_t(inputs.materials.size()));  // 97: items straddle rows
+    {
+        // Where the sums stopped: the shortcut forced on beside the unclamped output.
+        ClShaderOptions dense = options_for_variant(c.variant), forced = dense;
+        forced.extra_build_options = std::string("-D") + kShortcut;
+        ClShader probe(test_runtime(), dense), stopping(test_runtime(), forced);
+        ShadedImage sums, stopped_sums;
+        const ShadeRequest unclamped{false, true, false};
+        probe.shade(g, inputs, unclamped, sums);
+        stopping.shade(g, inputs, unclamped, stopped_sums);
+        const double share = stopped_share(g, sums, stopped_sums);
+        INFO("saturated pixels " << saturated_share(g, sums) << ", work-items stopped " << share);
+        CHECK(share > 0.1);
+        CHECK(share < 0.9);
+    }
+    // Dense, then light lists at E = 0 and E > 0, each against the same shader with the
+    // option taken back out.
+    const std::pair<LightCulling, double> modes[] = {
+        {LightCulling::off, 0.0}, {LightCulling::always, 0.0}, {LightCulling::always, 1.0 / 255.0}};
+    for (const auto& [culling, budget] : modes) {
+        INFO((culling == LightCulling::off ? "dense" : "light lists") << ", E = " << budget);
+        ClShaderOptions with = with_extra("", culling, budget), without = with;
+        without.clamp_shortcut = false;
+        with.variant = without.variant = c.variant;
+        ClShader shortcut(test_runtime(), with), full(test_runtime(), without);
+        ShadedImage a, b;
+        shortcut.shade(g, inputs, clamped, a);
+        full.shade(g, inputs, clamped, b);
+        REQUIRE(defines(shortcut.last_build_options(), kShortcut));
+        REQUIRE_FALSE(defines(full.last_build_options(), kShortcut));
+        if (culling == LightCulling::always) {
+            REQUIRE(shortcut.last_culling().culled);
+            CHECK(shortcut.last_culling().mean_kept_fraction == full.last_culling().mean_kept_fraction);
+        }
+        CHECK(bit_identical(a, b));
+    }
+}
+
+}  // namespace
+
 TEST_CASE("With the clamp shortcut the image is the dense image bit for bit", "[clamp-shortcut][opencl]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
     Rng rng(seed);
     const ShadeRequest clamped{true, false, true};
-    struct Case {
-        KernelVariant variant;
-        SpecularModel model;
-        bool local_viewer, gray_specular;
-    };
-    const Case cases[] = {
-        {KernelVariant::exact, SpecularModel::phong, false, false},
-        {KernelVariant::exact, SpecularModel::blinn, true, true},
-        {KernelVariant::fast_math, SpecularModel::phong, false, true},
-        {KernelVariant::power_exp2_log2, SpecularModel::phong, true, false},
-    };
-    for (const Case& c : cases) {
-        INFO(kernel_variant_name(c.variant) << (c.model == SpecularModel::blinn ? ", Blinn" : ", Phong")
-                                            << (c.local_viewer ? ", local viewer" : "")
-                                            << (c.gray_specular ? ", gray highlights" : ""));
-        const ShadingInputs inputs = bright_inputs(rng, c.model, c.local_viewer, c.gray_specular);
-        const GBuffer g = sphere_gbuffer(97, 61, rng, std::uint32_t(inputs.materials.size()));  // 97: items straddle rows
-        {
-            // Where the sums stopped: the shortcut forced on beside the unclamped output.
-            ClShaderOptions dense = options_for_variant(c.variant), forced = dense;
-            forced.extra_build_options = std::string("-D") + kShortcut;
-            ClShader probe(test_runtime(), dense), stopping(test_runtime(), forced);
-            ShadedImage sums, stopped_sums;
-            const ShadeRequest unclamped{false, true, false};
-            probe.shade(g, inputs, unclamped, sums);
-            stopping.shade(g, inputs, unclamped, stopped_sums);
-            const double share = stopped_share(g, sums, stopped_sums);
-            INFO("saturated pixels " << saturated_share(g, sums) << ", work-items stopped " << share);
-            CHECK(share > 0.1);
-            CHECK(share < 0.9);
-        }
-        // Dense, then light lists at E = 0 and E > 0, each against the same shader with the
-        // option taken back out.
-        const std::pair<LightCulling, double> modes[] = {
-            {LightCulling::off, 0.0}, {LightCulling::always, 0.0}, {LightCulling::always, 1.0 / 255.0}};
-        for (const auto& [culling, budget] : modes) {
-            INFO((culling == LightCulling::off ? "dense" : "light lists") << ", E = " << budget);
-            ClShaderOptions with = with_extra("", culling, budget), without = with;
-            without.clamp_shortcut = false;
-            with.variant = without.variant = c.variant;
-            ClShader shortcut(test_runtime(), with), full(test_runtime(), without);
-            ShadedImage a, b;
-            shortcut.shade(g, inputs, clamped, a);
-            full.shade(g, inputs, clamped, b);
-            REQUIRE(defines(shortcut.last_build_options(), kShortcut));
-            REQUIRE_FALSE(defines(full.last_build_options(), kShortcut));
-            if (culling == LightCulling::always) {
-                REQUIRE(shortcut.last_culling().culled);
-                CHECK(shortcut.last_culling().mean_kept_fraction == full.last_culling().mean_kept_fraction);
-            }
-            CHECK(bit_identical(a, b));
-        }
-    }
+    check_bit_for_bit({KernelVariant::exact, SpecularModel::phong, false, false}, rng);
     // G-buffers full of NaN, Inf, zeros and denormals: the unusable lanes must not hold a
     // work-item back, nor change.
     const ShadingInputs inputs = bright_inputs(rng, SpecularModel::phong, false, false);
@@ -407,4 +412,19 @@ TEST_CASE("Where a sum overflows after the check, the shortcut would change the 
     CHECK_FALSE(defines(planned.last_build_options(), kShortcut));
     CHECK(b.red[0] == 1.0f);  // stopped at the check, before the overflow
     CHECK(a.red != b.red);
+}
+
+// The other variants, Blinn, the local viewer and gray highlights: each builds six programs,
+// so the sweep runs with the slow set.
+TEST_CASE("With the clamp shortcut the image is the dense image bit for bit in every variant",
+          "[clamp-shortcut][opencl][slow]") {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    const BitForBitCase cases[] = {
+        {KernelVariant::exact, SpecularModel::blinn, true, true},
+        {KernelVariant::fast_math, SpecularModel::phong, false, true},
+        {KernelVariant::power_exp2_log2, SpecularModel::phong, true, false},
+    };
+    for (const BitForBitCase& c : cases) check_bit_for_bit(c, rng);
 }
