@@ -91,7 +91,9 @@ std::vector<std::uint8_t> ill_conditioned_pixels(const GBuffer& gbuffer, const S
             // highlight where N.L can cross 0 (f switches).
             const double q = m.shininess;
             double highlight = 0.0, d_highlight = 0.0;
-            if (n_dot_l + d_n_dot_l > 0.0 && s + d_s > 0.0) {
+            if (n_dot_l + d_n_dot_l > 0.0 && q == 0.0) {
+                highlight = 1.0;  // max(s, 0)^0 is 1 at every s, facing away from the highlight too
+            } else if (n_dot_l + d_n_dot_l > 0.0 && s + d_s > 0.0) {
                 if (s - d_s > 0.0) {
                     const double slope_base = power(s, q - 1.0);
                     highlight = slope_base * s;

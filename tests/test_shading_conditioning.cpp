@@ -40,6 +40,18 @@ TEST_CASE("A light grazing the surface is ill-conditioned where the highlight wo
     CHECK_FALSE(flagged(inputs, {0, 0, -2}, {1, 0, 1}));
 }
 
+TEST_CASE("At shininess 0 the highlight switches with N.L even where R.V or N.H is far below 0", "[shading]") {
+    // L = normalize(1,0,1) and V = (0,0,1): a normal about perpendicular to L turns R and H
+    // away from V (s near -0.7 for Phong, -0.4 for Blinn), yet max(s, 0)^0 = 1, so the whole
+    // highlight still comes and goes with the sign of N.L.
+    for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn}) {
+        const ShadingInputs inputs = one_light({1, 0, 1, 0}, model);
+        CHECK(flagged(inputs, {0, 0, -2}, {-1, 0, 1.0000004f}));  // N.L about 2e-7
+        CHECK(flagged(inputs, {0, 0, -2}, {-1, 0, 0.9999996f}));  // just below 0
+        CHECK_FALSE(flagged(inputs, {0, 0, -2}, {-1, 0, 1.01f}));
+    }
+}
+
 TEST_CASE("Blinn's L near -V is ill-conditioned, Phong's is not", "[shading]") {
     // The light (almost) straight behind the point as the eye sees it, V = (0,0,1): it lights
     // a normal facing away from the viewer. Exactly behind, H is undefined; 0.02 rad off,
