@@ -6,9 +6,10 @@
 //
 //   phongcl_bench_culling [--scene floor|bunny] [--lights L] [--budget E] [--frames N] [--size WxH]
 //                         [--tile-size T] [--dense]   (also time the dense kernel once, for the ratio)
-//                         [--versus work-items|host-binning]  (and a second shader with that
-//                         option, its frames alternating with the first's, for a ratio
-//                         within one run on a busy machine)
+//                         [--versus work-items|host-binning|kept-gbuffer]  (and a second shader
+//                         with that option, its frames alternating with the first's, for a
+//                         ratio within one run on a busy machine; kept-gbuffer: told that the
+//                         G-buffer is the last frame's, as a sequence whose camera stays)
 #include "bench/many_lights.h"
 #include "bench/statistics.h"
 #include "cl/runtime.h"
@@ -106,8 +107,8 @@ int main(int argc, char** argv) {
         other_options.tile_records = TileRecords::work_items;
     else if (versus == "host-binning")
         other_options.binning = CullingBinning::host;
-    else if (!versus.empty()) {
-        std::fprintf(stderr, "phongcl_bench_culling: --versus wants work-items or host-binning, not '%s'\n",
+    else if (versus != "kept-gbuffer" && !versus.empty()) {
+        std::fprintf(stderr, "phongcl_bench_culling: --versus wants work-items, host-binning or kept-gbuffer, not '%s'\n",
                      versus.c_str());
         return 2;
     }
@@ -119,7 +120,9 @@ int main(int argc, char** argv) {
         for (int which = 0; which < (versus.empty() ? 1 : 2); ++which) {
             ClShader& s = which == 0 ? shader : other;
             const auto start = std::chrono::steady_clock::now();
-            s.shade(scene->gbuffer(), inputs, request, image);
+            ShadeRequest r = request;
+            r.same_gbuffer = which == 1 && versus == "kept-gbuffer" && f > 0;
+            s.shade(scene->gbuffer(), inputs, r, image);
             const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             if (f > 0) (which == 0 ? times : other_times).add(s, w);  // the first builds the programs
         }

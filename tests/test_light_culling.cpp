@@ -590,3 +590,81 @@ TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records mer
                 CHECK(bit_identical(a, b));
             }
 }
+
+TEST_CASE("a frame told its G-buffer is the last one's keeps the tiles' bounds, and only then", "[culling][opencl]") {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    GBuffer g = floor_gbuffer(96, 64, rng);
+    const ShadingInputs first = pools_inputs(60, rng, true);
+    ShadingInputs moved = pools_inputs(60, rng, true);  // the next frame's lights, elsewhere
+    moved.materials = first.materials;
+    ShadeRequest again = kEverything;
+    again.same_gbuffer = true;
+    ClShader shader(test_runtime(), culled(kHalfStep));
+    ShadedImage image, fresh_image;
+    // What a shader that never saw the earlier frames makes of `inputs` on `gbuffer`.
+    auto fresh = [&](const GBuffer& gbuffer, const ShadingInputs& inputs) {
+        ClShader other(test_runtime(), culled(kHalfStep));
+        other.shade(gbuffer, inputs, kEverything, fresh_image);
+        REQUIRE(other.last_culling().culled);
+        REQUIRE_FALSE(other.last_culling().tile_bounds_kept);
+        return other.last_tile_bounds();
+    };
+    auto same_bounds = [](const std::vector<TileBounds>& a, const std::vector<TileBounds>& b) {
+        if (a.size() != b.size()) return false;
+        for (std::size_t t = 0; t < a.size(); ++t)
+            if (!same_tile_bounds(a[t], b[t])) return false;
+        return true;
+    };
+
+    shader.shade(g, first, again, image);  // nothing kept yet: bounded as usual
+    CHECK_FALSE(shader.last_culling().tile_bounds_kept);
+    CHECK(shader.last_culling().tile_bounds_seconds > 0.0);
+
+    // Only the lights moved: the bounds are kept and the image is the fresh one bit for bit.
+    shader.shade(g, moved, again, image);
+    CHECK(shader.last_culling().tile_bounds_kept);
+    CHECK(shader.last_culling().tile_bounds_seconds == 0.0);
+    std::vector<TileBounds> expected = fresh(g, moved);
+    CHECK(same_bounds(shader.last_tile_bounds(), expected));
+    CHECK(bit_identical(image, fresh_image));
+
+    // New materials: the bounds hold their coefficients, so they are made again.
+    ShadingInputs dimmer = moved;
+    dimmer.materials[0].diffuse *= 0.5f;
+    shader.shade(g, dimmer, again, image);
+    CHECK_FALSE(shader.last_culling().tile_bounds_kept);
+    expected = fresh(g, dimmer);
+    CHECK(same_bounds(shader.last_tile_bounds(), expected));
+    CHECK(bit_identical(image, fresh_image));
+
+    // Another G-buffer object, told the same: not kept.
+    const GBuffer copy = g;
+    shader.shade(copy, dimmer, again, image);
+    CHECK_FALSE(shader.last_culling().tile_bounds_kept);
+
+    // A G-buffer changed in place, then shaded by a call that bounds nothing (automatic
+    // culling, directional lights only) without saying so: the next call that says so must
+    // not find the old bounds. Pools over a floor four times as wide, which automatic culls.
+    GBuffer wide = floor_gbuffer(256, 128, rng, 4.0f);
+    const ShadingInputs pools = pools_inputs(256, rng, false, 4.0f);
+    ShadingInputs suns = pools_inputs(0, rng);
+    for (int k = 0; k < 4; ++k) {
+        Light l;
+        l.position = {0.1f * float(k), 1.0f, 0.0f, 0.0f};
+        suns.lights.push_back(l);
+    }
+    ClShader automatic(test_runtime(), culled(kHalfStep, LightCulling::automatic));
+    automatic.shade(wide, pools, kEverything, image);
+    REQUIRE(automatic.last_culling().culled);
+    for (std::size_t i = 0; i < wide.pixel_count(); ++i) wide.pos_y[i] += 0.25f;  // the floor, higher
+    automatic.shade(wide, suns, kEverything, image);
+    CHECK_FALSE(automatic.last_culling().tried);
+    automatic.shade(wide, pools, again, image);
+    REQUIRE(automatic.last_culling().culled);
+    CHECK_FALSE(automatic.last_culling().tile_bounds_kept);
+    expected = fresh(wide, pools);
+    CHECK(same_bounds(automatic.last_tile_bounds(), expected));
+    CHECK(bit_identical(image, fresh_image));
+}

@@ -111,7 +111,10 @@ FrameStageTimes FrameSequence::render(int frame, ShadedImage& image) {
             view_ = transform_to_view(still, meshes_, table_.object_materials, table_.object_back_materials);
         }
         if (keep_gbuffer) {
-            pipeline_.shade_gbuffer(pipeline_.gbuffer(), *shader_, inputs, request_, image);
+            // The shader may keep what it derived from the G-buffer alone (culling's tile bounds).
+            ShadeRequest again = request_;
+            again.same_gbuffer = true;
+            pipeline_.shade_gbuffer(pipeline_.gbuffer(), *shader_, inputs, again, image);
         } else {
             RasterOptions raster;
             raster.threads = options_.raster_threads;

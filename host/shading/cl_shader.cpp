@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <thread>
 #include <limits>
 #include <stdexcept>
@@ -115,6 +116,13 @@ GBufferPlanes ClShader::gbuffer_planes(const ShadingInputs& inputs) const {
     return gbuffer_planes_for(inputs, options_);
 }
 
+bool ClShader::TileBoundsSource::operator==(const TileBoundsSource& other) const {
+    return gbuffer == other.gbuffer && width == other.width && height == other.height &&
+           program_options == other.program_options && tile_size == other.tile_size &&
+           materials.size() == other.materials.size() &&
+           std::memcmp(materials.data(), other.materials.data(), materials.size() * sizeof(PhongclMaterial)) == 0;
+}
+
 void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const ShadeRequest& request,
                      ShadedImage& out) {
     out.allocate(gbuffer.width, gbuffer.height, request);
@@ -122,6 +130,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     last_packing_seconds_ = 0.0;
     last_culling_ = CullingReport{};
     last_tile_bounds_.clear();
+    if (!request.same_gbuffer) kept_tile_bounds_ = KeptTileBounds{};  // its G-buffer may have changed
     const std::size_t pixels = gbuffer.pixel_count();
     if (pixels > std::numeric_limits<cl_uint>::max() - 64)
         throw InternalError("ClShader: a G-buffer of more than 2^32 - 64 pixels is not supported");
@@ -241,37 +250,48 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         // shading does (half ones included) under the same options.
         // One record a tile where each work-item lies in one tile's row (bound_tiles), else
         // one a work-item, merged here. Kept between frames: fresh pages cost a tenth of the
-        // bounds kernel.
-        const bool whole_tiles = options_.tile_records == TileRecords::whole_tiles && tiles_are_whole_items(grid);
-        const std::size_t records = whole_tiles ? grid.tile_count() : items;
-        if (item_records_.size() < records) item_records_.resize(records);
-        cl::Buffer bounds_buffer = wrap_output(context, item_records_);
-        cl::Kernel bounds(runtime_.program(plan.file, list_options), whole_tiles ? "bound_tiles" : "bound_work_items");
-        for (cl_uint k = 0; k < 7; ++k) bounds.setArg(PHONGCL_BOUNDS_ARG_POS_X + k, inputs_wrapped[k]);
-        bounds.setArg(PHONGCL_BOUNDS_ARG_MATERIALS, materials);
-        bounds.setArg(PHONGCL_BOUNDS_ARG_PARAMETERS, sizeof(parameters), &parameters);
-        bounds.setArg(PHONGCL_BOUNDS_ARG_OUT, bounds_buffer);
-        std::size_t bounds_global = global, bounds_group = group;
-        if (whole_tiles) {
-            const cl_uint4 tile_grid{{cl_uint(grid.width), cl_uint(grid.height), grid.tile_size, grid.tiles_x}};
-            bounds.setArg(PHONGCL_BOUNDS_ARG_TILE_GRID, tile_grid);
-            bounds.setArg(PHONGCL_BOUNDS_ARG_TILE_COUNT, cl_uint(grid.tile_count()));
-            bounds_group = kTileBoundsGroup;
-            bounds_global = (grid.tile_count() + bounds_group - 1) / bounds_group * bounds_group;
-        }
-        cl::Event bounded;
-        queue.enqueueNDRangeKernel(bounds, cl::NullRange, cl::NDRange(bounds_global), cl::NDRange(bounds_group), nullptr,
-                                   &bounded);
-        void* mapped =
-            queue.enqueueMapBuffer(bounds_buffer, CL_TRUE, CL_MAP_READ, 0, records * sizeof(PhongclItemBounds));
-        queue.enqueueUnmapMemObject(bounds_buffer, mapped);
-        queue.finish();
-        last_culling_.tile_bounds_seconds = double(bounded.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
-                                                   bounded.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-9;
-
+        // bounds kernel. The bounds themselves are kept too when the caller says the
+        // G-buffer is the last call's and nothing else they read changed.
+        TileBoundsSource source{&gbuffer, gbuffer.width, gbuffer.height, list_options, grid.tile_size, plan.materials};
+        const bool keep_tile_bounds = request.same_gbuffer && source == kept_tile_bounds_.source;
+        last_culling_.tile_bounds_kept = keep_tile_bounds;
+        last_culling_.tile_bounds_seconds = 0.0;
         if (!culling_pool_) culling_pool_ = std::make_unique<WorkerPool>(int(std::thread::hardware_concurrency()) - 1);
-        last_tile_bounds_ = whole_tiles ? tile_bounds_of_records(item_records_.data(), grid)
-                                        : merge_item_bounds(item_records_.data(), items, grid, culling_pool_.get());
+        if (!keep_tile_bounds) {
+            kept_tile_bounds_ = KeptTileBounds{};  // until the new ones are made
+            const bool whole_tiles = options_.tile_records == TileRecords::whole_tiles && tiles_are_whole_items(grid);
+            const std::size_t records = whole_tiles ? grid.tile_count() : items;
+            if (item_records_.size() < records) item_records_.resize(records);
+            cl::Buffer bounds_buffer = wrap_output(context, item_records_);
+            cl::Kernel bounds(runtime_.program(plan.file, list_options), whole_tiles ? "bound_tiles" : "bound_work_items");
+            for (cl_uint k = 0; k < 7; ++k) bounds.setArg(PHONGCL_BOUNDS_ARG_POS_X + k, inputs_wrapped[k]);
+            bounds.setArg(PHONGCL_BOUNDS_ARG_MATERIALS, materials);
+            bounds.setArg(PHONGCL_BOUNDS_ARG_PARAMETERS, sizeof(parameters), &parameters);
+            bounds.setArg(PHONGCL_BOUNDS_ARG_OUT, bounds_buffer);
+            std::size_t bounds_global = global, bounds_group = group;
+            if (whole_tiles) {
+                const cl_uint4 tile_grid{{cl_uint(grid.width), cl_uint(grid.height), grid.tile_size, grid.tiles_x}};
+                bounds.setArg(PHONGCL_BOUNDS_ARG_TILE_GRID, tile_grid);
+                bounds.setArg(PHONGCL_BOUNDS_ARG_TILE_COUNT, cl_uint(grid.tile_count()));
+                bounds_group = kTileBoundsGroup;
+                bounds_global = (grid.tile_count() + bounds_group - 1) / bounds_group * bounds_group;
+            }
+            cl::Event bounded;
+            queue.enqueueNDRangeKernel(bounds, cl::NullRange, cl::NDRange(bounds_global), cl::NDRange(bounds_group), nullptr,
+                                       &bounded);
+            void* mapped =
+                queue.enqueueMapBuffer(bounds_buffer, CL_TRUE, CL_MAP_READ, 0, records * sizeof(PhongclItemBounds));
+            queue.enqueueUnmapMemObject(bounds_buffer, mapped);
+            queue.finish();
+            last_culling_.tile_bounds_seconds = double(bounded.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
+                                                       bounded.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-9;
+
+            last_tile_bounds_ = whole_tiles ? tile_bounds_of_records(item_records_.data(), grid)
+                                            : merge_item_bounds(item_records_.data(), items, grid, culling_pool_.get());
+            kept_tile_bounds_ = KeptTileBounds{std::move(source), last_tile_bounds_};
+        } else {
+            last_tile_bounds_ = kept_tile_bounds_.bounds;
+        }
         const std::vector<TileBounds>& tiles = last_tile_bounds_;
         const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;
         if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_);

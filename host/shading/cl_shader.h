@@ -24,6 +24,9 @@ struct CullingReport {
     // Of which: bound_work_items's device time (the tiles' bounds), and bound_tile_lights's
     // (the lights' bounds over them; 0 when the host evaluates those).
     double tile_bounds_seconds = 0.0, light_bounds_seconds = 0.0;
+    // The tiles' bounds were the last call's, kept (ShadeRequest::same_gbuffer): no bounds
+    // kernel ran, and tile_bounds_seconds is 0.
+    bool tile_bounds_kept = false;
     double mean_kept = 0.0;        // lights a lit tile kept, on average
     double mean_kept_fraction = 0.0;
     // The largest error dropping lights may add at a pixel (half the largest sum of a tile's
@@ -80,6 +83,22 @@ private:
 
     CullingReport last_culling_;
     std::vector<TileBounds> last_tile_bounds_;
+    // The last tiles' bounds made, and what from besides the G-buffer's values: they serve
+    // again (ShadeRequest::same_gbuffer) only for the same G-buffer object and size, bounds
+    // program, tile grid and materials.
+    struct TileBoundsSource {
+        const GBuffer* gbuffer = nullptr;
+        int width = 0, height = 0;
+        std::string program_options;
+        unsigned tile_size = 0;
+        std::vector<PhongclMaterial> materials;
+        bool operator==(const TileBoundsSource& other) const;
+    };
+    struct KeptTileBounds {
+        TileBoundsSource source;
+        std::vector<TileBounds> bounds;
+    };
+    KeptTileBounds kept_tile_bounds_;
     AlignedVector<PhongclItemBounds> item_records_;  // bound_work_items's records, reused between frames
     std::unique_ptr<HalfGBufferPacker> packer_;  // made on the first half_gbuffer shade()
     std::unique_ptr<WorkerPool> culling_pool_;   // made on the first culled shade()

@@ -14,6 +14,9 @@ struct ShadeRequest {
     bool color = true;       // float, clamped to [0,1] then depth-cued: EXR output, accuracy tests
     bool unclamped = false;  // float, the sum before the clamp (no depth cue): HDR output, studies
     bool rgba8 = true;       // 8-bit, round(255·color): PNG output
+    // The G-buffer is the one the shader's last call read, unchanged (a frame of a sequence
+    // whose camera did not move): the shader may reuse what it derived from it alone.
+    bool same_gbuffer = false;
 };
 
 // Planar like the G-buffer, so the kernels store 16 pixels of one channel with one vstore16.
