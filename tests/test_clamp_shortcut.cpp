@@ -347,8 +347,11 @@ void check_bit_for_bit(const BitForBitCase& c, Rng& rng) {
         stopping.shade(g, inputs, unclamped, stopped_sums);
         const double share = stopped_share(g, sums, stopped_sums);
         INFO("saturated pixels " << saturated_share(g, sums) << ", work-items stopped " << share);
-        CHECK(share > 0.1);
-        CHECK(share < 0.9);
+        // Both kinds, so that the comparisons below see stopped sums and whole ones: at least
+        // seven of the frame's 370 work-items each way (a random scene's share runs from
+        // about 0.09 up; 0.1 here failed under seed 6732615754471163723).
+        CHECK(share > 0.02);
+        CHECK(share < 0.98);
     }
     // Dense, then light lists at E = 0 and E > 0, each against the same shader with the
     // option taken back out.
