@@ -27,6 +27,11 @@
 #define CULL_SCALE (1.0f + 2e-4f)
 #define CULL_TINY 1e-30f
 #define CULL_NEAR_RADII 4.0f
+/* The lower bound's margins, the other way: the farthest distance grown, N·L less an absolute
+ * margin (its float rounding is absolute near 0), the result scaled down. */
+#define CULL_GROW (1.0f + 1e-5f)
+#define CULL_LOWER_COS_MARGIN 2e-5f
+#define CULL_LOWER_SCALE (1.0f - 2e-4f)
 
 /* x^e for x in [0, 1] and whole e in [0, 1024] per lane, by squaring. */
 float16 cull_whole_power(float16 x, float16 e) {
@@ -170,4 +175,31 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
     out[p].r = r;
     out[p].g = g;
     out[p].b = bl;
+
+    /* light_lower_bound: for point lights, the diffuse term with the attenuation at the box's
+     * farthest point and N·L from the light's least height over the pixels' tangent planes,
+     * a·(p_L − c) − |N − a| |p_L| + (a·c − max N·P), over that distance; never above the
+     * upper bound. kd_min.w is −Inf where the normals spread over every direction. */
+    float16 lower_r = zero, lower_g = zero, lower_b = zero;
+    if (t.kd_min.w > -INFINITY) {
+        const float16 fx = fmax(fabs(b->x - t.lo.x), fabs(b->x - t.hi.x));
+        const float16 fy = fmax(fabs(b->y - t.lo.y), fabs(b->y - t.hi.y));
+        const float16 fz = fmax(fabs(b->z - t.lo.z), fabs(b->z - t.hi.z));
+        const float16 d_max = sqrt(fx * fx + fy * fy + fz * fz) * CULL_GROW;
+        const float16 spread_term = t.normals_more.y * b->distance;
+        const float16 height = t.normals.x * vx + t.normals.y * vy + t.normals.z * vz - spread_term + t.kd_min.w -
+                               t.center.w - CULL_OFFSET_SLACK * (distance + spread_term);
+        const float16 lower_cos = min(height / d_max, 1.0f) - CULL_LOWER_COS_MARGIN;
+        const float16 far_denominator = b->kc + b->kl * d_max + b->kq * d_max * d_max;
+        const float16 far_weight = select((float16)(PHONGCL_ATTENUATION_MAX),
+                                          min(1.0f / far_denominator, PHONGCL_ATTENUATION_MAX), far_denominator > 0.0f);
+        const int16 counts = (b->spot_exponent < 0.0f) & (height > 0.0f) & (lower_cos > 0.0f) & (d_max > 0.0f);
+        const float16 w = select(zero, lower_cos * far_weight * CULL_LOWER_SCALE, counts);
+        lower_r = min(b->diffuse_r * t.kd_min.x * w, r);
+        lower_g = min(b->diffuse_g * t.kd_min.y * w, g);
+        lower_b = min(b->diffuse_b * t.kd_min.z * w, bl);
+    }
+    out[p].lower_r = lower_r;
+    out[p].lower_g = lower_g;
+    out[p].lower_b = lower_b;
 }

@@ -107,9 +107,10 @@ enum PhongclShadingArgument {
  * pixel; under PHONGCL_LIGHT_LISTS it sums only its tile's lights: tile_ranges[tile] =
  * (start, directional, point, spot counts) into tile_lights, which holds indices into the
  * lights array, ascending within each kind, so the sums keep the dense kernel's order.
- * Under PHONGCL_DROPPED_MIDPOINT (an error budget above 0) tile_midpoints[tile].xyz is half of
- * the summed bounds S of the lights the tile dropped, per channel: what they add at a lit pixel
- * lies in [0, S], so adding S/2 leaves an error of at most S/2 (light_culling.h). */
+ * Under PHONGCL_DROPPED_MIDPOINT (an error budget above 0) tile_midpoints[tile].xyz is the
+ * middle of the range [A, B] that what the tile's dropped lights add at a lit pixel lies in,
+ * per channel (A and B the sums of their lower and upper bounds): adding it leaves an error of
+ * at most (B − A)/2 (light_culling.h). */
 /* 32: measured against 16, 48 and 64 on the benchmark's many-light scenes, a 32-pixel tile
  * keeps more lights than a 16-pixel one but costs a quarter of the bounds and selections,
  * which pays more (bench/NOTES.md, "Binning by whole tiles, and the tile size"). */
@@ -127,6 +128,7 @@ typedef struct {
     phongcl_float4 specular_max;  /* rgb: ks; w: the smallest shininess of a material with ks != 0 (Inf if none) */
     phongcl_float4 mirror_min;    /* xyz of M = 2(N·V)N − V, the view mirrored (R·V = L·M); w: the least M·P */
     phongcl_float4 mirror_max;    /* xyz */
+    phongcl_float4 diffuse_min;   /* rgb: the least kd of the pixels' materials (a lower bound's) */
 } PhongclItemBounds;
 
 enum PhongclBoundsArgument {
@@ -152,6 +154,7 @@ typedef struct {
     phongcl_float4 ka;             /* rgb: the largest of the pixels' materials; w: the floor of their smallest shininess */
     phongcl_float4 kd;             /* rgb; w: 1 when the cones are worked out for lights at any distance (spread normals or mirrors) */
     phongcl_float4 ks;             /* rgb; w: unused */
+    phongcl_float4 kd_min;         /* rgb: the least kd; w: axis·c − max N·P (the normal cone's axis), rounded down */
 } PhongclCullTile;
 
 /* Sixteen positional lights, one per lane; lanes past the set's end have zero colours. */
@@ -166,9 +169,11 @@ typedef struct {
     phongcl_float16 specular_r, specular_g, specular_b;
 } PhongclLightBlock;
 
-/* One bound per lane and channel: what bound_tile_lights writes per (tile, block). */
+/* Per lane and channel, what bound_tile_lights writes per (tile, block): an upper bound of what
+ * the light adds at any lit pixel of the tile, and a lower bound (0 where none is worked out). */
 typedef struct {
     phongcl_float16 r, g, b;
+    phongcl_float16 lower_r, lower_g, lower_b;
 } PhongclBlockBounds;
 
 /* The approximate powers of the highlight, x^q for x in [0, 1] (host/shading/power_approximation.h

@@ -927,6 +927,7 @@ typedef struct {
     float16 offset_lo, offset_hi;         /* N.P */
     float16 m_offset_lo;                  /* M.P */
     float4 ka, kd, ks;  /* the largest coefficients; ks.w the least shininess with a highlight */
+    float4 kd_min;      /* the least diffuse coefficients */
     uint previous_material;
     int any_lit;
 } BoundsAccumulator;
@@ -938,6 +939,7 @@ INLINE void start_bounds(BoundsAccumulator* a) {
     a->offset_lo = a->m_offset_lo = INFINITY;
     a->offset_hi = -INFINITY;
     a->ka = a->kd = (float4)(0.0f);
+    a->kd_min = (float4)(INFINITY);
     a->ks = (float4)(0.0f, 0.0f, 0.0f, INFINITY);
     a->previous_material = 0xFFFFFFFFu;
     a->any_lit = 0;
@@ -1006,6 +1008,7 @@ INLINE void add_to_bounds(BoundsAccumulator* a, GBUFFER_PLANE pos_x, GBUFFER_PLA
         MATERIAL_SPACE const PhongclMaterial* m = materials + material;
         a->ka = fmax(a->ka, m->ambient);
         a->kd = fmax(a->kd, m->diffuse);
+        a->kd_min = fmin(a->kd_min, m->diffuse);
         /* Only a material with a highlight bounds the shininess: a matte one's q = 0 would
          * otherwise make every tile's highlight bound 1. */
         const int shiny = any(m->specular.xyz != (float3)(0.0f));
@@ -1031,6 +1034,7 @@ INLINE PhongclItemBounds finish_bounds(const BoundsAccumulator* a) {
     out.ambient_max = a->ka;
     out.diffuse_max = a->kd;
     out.specular_max = a->ks;
+    out.diffuse_min = (float4)(a->kd_min.xyz, 0.0f);
     return out;
 }
 

@@ -47,11 +47,12 @@ TileBounds tile_of_patch(Rng& rng, const glm::dvec3& center, double size, double
         one.lit = true;
         one.position_min = one.position_max = glm::dvec3(p);
         one.normal_min = one.normal_max = glm::dvec3(n);
-        one.plane_offset_min = double(glm::dot(n, p));
+        one.plane_offset_min = one.plane_offset_max = double(glm::dot(n, p));
         one.mirror_min = one.mirror_max = glm::dvec3(m);
         one.mirror_offset_min = double(glm::dot(m, p));
         one.ambient_max = glm::dvec3(0.2, 0.1, 0.0);
         one.diffuse_max = glm::dvec3(0.8, 0.5, 0.3);
+        one.diffuse_min = glm::dvec3(0.4, 0.5, 0.1);
         one.specular_max = glm::dvec3(0.5, 0.5, 0.5);
         one.shininess_min = k % 2 ? 32.0 : 96.078431;
         t.merge(one);
@@ -83,7 +84,8 @@ PhongclLight random_light(Rng& rng, const glm::dvec3& center, double distance, b
 }
 
 struct Pair {
-    glm::dvec3 device, host;
+    glm::dvec3 device, host;              // upper bounds
+    glm::dvec3 device_lower, host_lower;  // lower bounds
 };
 
 // Every light of `lights` bounded over every tile, on the device and by light_bound.
@@ -106,8 +108,12 @@ std::vector<Pair> bound_both(const std::vector<PreparedTile>& tiles, const std::
             const std::size_t i = std::size_t(block.s[2]) * 16 + j;
             if (i >= lights.size()) break;
             Pair p;
-            for (int c = 0; c < 3; ++c) p.device[c] = out[(k * 3 + std::size_t(c)) * 16 + j];
+            for (int c = 0; c < 3; ++c) {
+                p.device[c] = out[(k * 6 + std::size_t(c)) * 16 + j];
+                p.device_lower[c] = out[(k * 6 + 3 + std::size_t(c)) * 16 + j];
+            }
             p.host = light_bound(lights[i], array.kind_of(i), tiles[block.s[0]], model);
+            p.host_lower = light_lower_bound(lights[i], array.kind_of(i), tiles[block.s[0]]);
             pairs.push_back(p);
         }
     }
@@ -152,15 +158,22 @@ TEST_CASE("the device's float bounds never fall below the double bound, are zero
         INFO("model " << m);
         const std::vector<Pair> pairs = bound_both(tiles, lights, unsigned(points.size()), model);
         REQUIRE(pairs.size() == tiles.size() * lights.size());
-        std::vector<double> ratios;
+        std::vector<double> ratios, lower_ratios;
         std::size_t zeros = 0;
         for (const Pair& p : pairs) {
             for (int c = 0; c < 3; ++c) {
-                INFO("channel " << c << ": device " << p.device[c] << ", double " << p.host[c]);
+                INFO("channel " << c << ": device " << p.device[c] << ", double " << p.host[c] << "; lower, device "
+                                << p.device_lower[c] << ", double " << p.host_lower[c]);
                 REQUIRE(std::isfinite(p.device[c]));
                 // Above the double bound, up to the float rounding of the result itself.
                 REQUIRE(p.device[c] >= p.host[c] * (1.0 - 1e-6));
+                // The lower bound below the double one, and never above the upper bound.
+                REQUIRE(p.device_lower[c] >= 0.0);
+                REQUIRE(p.device_lower[c] <= p.host_lower[c] * (1.0 + 1e-6));
+                REQUIRE(p.device_lower[c] <= p.device[c]);
             }
+            const double hl = std::max({p.host_lower.x, p.host_lower.y, p.host_lower.z});
+            if (hl > 1e-20) lower_ratios.push_back(std::max({p.device_lower.x, p.device_lower.y, p.device_lower.z}) / hl);
             const bool device_zero = p.device == glm::dvec3(0.0), host_zero = p.host == glm::dvec3(0.0);
             // Zero means no contribution: the device may never call zero what double does not.
             if (device_zero) REQUIRE(host_zero);
@@ -179,6 +192,11 @@ TEST_CASE("the device's float bounds never fall below the double bound, are zero
         CHECK(ratios[ratios.size() / 2] < 1.001);
         CHECK(ratios[ratios.size() * 9 / 10] < 1.01);
         CHECK(ratios[ratios.size() * 99 / 100] < 2.0);
+        // Point lights over flat and gently curved tiles have lower bounds, and the device's
+        // come within its margins of the double ones.
+        CHECK(lower_ratios.size() > pairs.size() / 20);
+        std::sort(lower_ratios.begin(), lower_ratios.end());
+        CHECK(lower_ratios[lower_ratios.size() / 2] > 0.999);
     }
 }
 
@@ -199,12 +217,12 @@ TEST_CASE("the device bounds lanes past a set's end as zero and reads each block
     for (std::size_t j = 0; j < 16; ++j) {
         INFO("lane " << j);
         const glm::dvec3 first = light_bound(lights[j], LightLoop::point, tiles[0], CullingModel{});
-        CHECK(double(out[(1 * 3 + 0) * 16 + j]) == Approx(first.x).epsilon(1e-3));
+        CHECK(double(out[(1 * 6 + 0) * 16 + j]) == Approx(first.x).epsilon(1e-3));
         if (j < 5) {
             const glm::dvec3 second = light_bound(lights[16 + j], LightLoop::point, tiles[0], CullingModel{});
-            CHECK(double(out[(0 * 3 + 2) * 16 + j]) == Approx(second.z).epsilon(1e-3));
+            CHECK(double(out[(0 * 6 + 2) * 16 + j]) == Approx(second.z).epsilon(1e-3));
         } else {
-            for (int c = 0; c < 3; ++c) CHECK(out[(0 * 3 + std::size_t(c)) * 16 + j] == 0.0f);
+            for (int c = 0; c < 6; ++c) CHECK(out[(0 * 6 + std::size_t(c)) * 16 + j] == 0.0f);
         }
     }
 }

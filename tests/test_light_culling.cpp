@@ -215,25 +215,31 @@ TEST_CASE("light_bound holds at every sampled point for random lights and tiles"
     INFO(replay_hint(seed));
     Rng rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int lower_positive = 0;
     for (int trial = 0; trial < 400; ++trial) {
-        // A tile: a patch of a tilted plane, normals spread around its own by up to 0.3 per component.
+        // A tile: a patch of a tilted plane, normals spread around its own by up to 0.3 per
+        // component, or (one trial in four) all the plane's own: a flat tile, where the light's
+        // lower bound is above 0 more often.
         const glm::dvec3 center(3 * u(rng), 3 * u(rng), -5 + 2 * u(rng));
         const glm::dvec3 normal = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)) + glm::dvec3(0, 0, 0.1));
         std::vector<glm::dvec3> points, normals;
         TileBounds t;
         for (int k = 0; k < 40; ++k) {
             points.push_back(center + 0.2 * glm::dvec3(u(rng), u(rng), u(rng)));
-            normals.push_back(glm::normalize(normal + 0.3 * glm::dvec3(u(rng), u(rng), u(rng))));
+            const double spread = trial % 4 == 3 ? 0.0 : 0.3;
+            points.back() = trial % 4 == 3 ? points.back() - glm::dot(points.back() - center, normal) * normal
+                                           : points.back();
+            normals.push_back(glm::normalize(normal + spread * glm::dvec3(u(rng), u(rng), u(rng))));
             TileBounds one;
             one.lit = true;
             one.position_min = one.position_max = points.back();
             one.normal_min = one.normal_max = normals.back();
-            one.plane_offset_min = glm::dot(normals.back(), points.back());
+            one.plane_offset_min = one.plane_offset_max = glm::dot(normals.back(), points.back());
             const glm::dvec3 v = trial % 2 == 1 ? glm::normalize(-points.back()) : glm::dvec3(0, 0, 1);
             const glm::dvec3 mirror = 2.0 * glm::dot(normals.back(), v) * normals.back() - v;
             one.mirror_min = one.mirror_max = mirror;
             one.mirror_offset_min = glm::dot(mirror, points.back());
-            one.diffuse_max = one.specular_max = glm::dvec3(1.0);
+            one.diffuse_max = one.specular_max = one.diffuse_min = glm::dvec3(1.0);
             one.shininess_min = 8.0;
             t.merge(one);
         }
@@ -244,6 +250,8 @@ TEST_CASE("light_bound holds at every sampled point for random lights and tiles"
         model.local_viewer = local;
         const glm::dvec3 p(light.position.s[0], light.position.s[1], light.position.s[2]);
         const double bound = light_bound(light, LightLoop::point, t, model).r;
+        const double lower = light_lower_bound(light, LightLoop::point, prepare_tile(t)).r;
+        lower_positive += lower > 0.0;
         for (std::size_t k = 0; k < points.size(); ++k) {
             const glm::dvec3 l = glm::normalize(p - points[k]);
             const double d = glm::length(p - points[k]);
@@ -253,10 +261,12 @@ TEST_CASE("light_bound holds at every sampled point for random lights and tiles"
             const glm::dvec3 r = 2.0 * n_dot_l * normals[k] - l;
             const double highlight = n_dot_l > 0.0 ? std::pow(std::max(glm::dot(r, v), 0.0), 8.0) : 0.0;
             const double contribution = att * (std::max(n_dot_l, 0.0) + highlight);
-            INFO("trial " << trial << " point " << k);
+            INFO("trial " << trial << " point " << k << ", lower bound " << lower);
             REQUIRE(contribution <= bound);
+            REQUIRE(lower <= contribution);
         }
     }
+    CHECK(lower_positive > 40);  // the lower bound is tested where it says something
 }
 
 TEST_CASE("cull_lights drops the smallest bounds while their sum fits the budget, and no more", "[culling]") {
@@ -346,9 +356,11 @@ TEST_CASE("the culled kernel is within the budget of the double reference on poo
 TEST_CASE("thousands of weak lights over one tile, each far under any per-light threshold, use the budget and no more",
           "[culling][opencl]") {
     // A 16x16 patch of floor and 3000 lights 30 to 40 above it, each adding about 1.1e-4:
-    // together 0.33, so a per-light cut at Mesa's 1e-3 would lose every one of them. The
-    // bounds are tight here (the lights are far), so the error must come close to the budget:
-    // a bound half as large would drop twice as many lights and break it.
+    // together 0.33, so a per-light cut at Mesa's 1e-3 would lose every one of them. The lights
+    // are far, so each one's range [lower, upper] over the tile is narrow: the tile drops them
+    // all and the midpoint of their summed ranges stands in for the 0.33 they add. An upper
+    // bound half as large, a lower bound twice as large, or the midpoint left out would each
+    // miss by far more than the budget.
     Rng rng(7);
     GBuffer g(16, 16);
     for (int i = 0; i < 256; ++i)
@@ -378,8 +390,58 @@ TEST_CASE("thousands of weak lights over one tile, each far under any per-light 
     const double error = largest_color_difference(reference, image);
     INFO("error " << error << ", lights kept " << shader.last_culling().mean_kept);
     CHECK(error <= kHalfStep + kTolerance10000Lights);
-    CHECK(error >= 0.9 * kHalfStep - kTolerance10000Lights);
-    CHECK(shader.last_culling().mean_kept < 3000.0);
+    CHECK(shader.last_culling().mean_kept < 300.0);
+    CHECK(shader.last_culling().largest_dropped_bound <= kHalfStep);
+    double least = 1.0;  // what the dropped lights add, at the least lit pixel
+    for (float r : reference.red) least = std::min(least, double(r));
+    CHECK(least > 100.0 * kHalfStep);
+}
+
+TEST_CASE("a tile adds the middle of its dropped lights' range, which pixels at both of its ends hold to the budget",
+          "[culling][opencl]") {
+    // 6000 lights high above and beyond one corner of a 16x16 patch of floor: at that corner
+    // each adds nearly its upper bound over the tile, at the opposite one nearly its lower
+    // bound, and their ranges' widths add up to more than the budget allows, so the tile keeps
+    // some. Adding the range's middle leaves at most half its width at either corner; adding
+    // either end of it would miss by the whole width, near twice the budget, at one of them.
+    Rng rng(11);
+    GBuffer g(16, 16);
+    for (int i = 0; i < 256; ++i)
+        g.set(std::size_t(i), {-0.1f + 0.2f * float(i % 16) / 15.0f, -1.0f, -5.1f + 0.2f * float(i / 16) / 15.0f},
+              {0, 1, 0}, 0);
+    ShadingInputs inputs;
+    Material m;
+    m.diffuse = glm::vec3(1.0f);
+    m.ambient = glm::vec3(0.0f);
+    inputs.materials = {m};
+    inputs.light_model.ambient = glm::vec3(0.0f);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int k = 0; k < 6000; ++k) {
+        Light l;
+        l.position = {-0.1f - 3.0f - 2.0f * u(rng), 29.0f + 2.0f * u(rng), -5.1f - 3.0f - 2.0f * u(rng), 1.0f};
+        l.quadratic_attenuation = 1.0f;
+        l.diffuse = glm::vec3(0.13f);
+        l.specular = glm::vec3(0.0f);
+        inputs.lights.push_back(l);
+    }
+    ClShader shader(test_runtime(), culled(kHalfStep));
+    ShadedImage reference, image;
+    ReferenceShader().shade(g, inputs, kEverything, reference);
+    shader.shade(g, inputs, kEverything, image);
+    REQUIRE(shader.last_culling().culled);
+    INFO("lights kept " << shader.last_culling().mean_kept << ", half the dropped range "
+                        << shader.last_culling().largest_dropped_bound);
+    CHECK(shader.last_culling().mean_kept > 0.0);  // the budget ran out
+    CHECK(shader.last_culling().mean_kept < 5900.0);
+    CHECK(shader.last_culling().largest_dropped_bound > 0.9 * kHalfStep);
+    const std::size_t near_corner = 0, far_corner = 255;
+    for (std::size_t i : {near_corner, far_corner}) {
+        INFO("pixel " << i << ": reference " << reference.red[i] << ", culled " << image.red[i]);
+        CHECK(std::fabs(double(reference.red[i]) - double(image.red[i])) <= kHalfStep + kTolerance10000Lights);
+    }
+    // Either end of the range: the near corner sees the upper end, the far one the lower end.
+    CHECK(double(reference.red[near_corner]) - double(image.red[near_corner]) > 0.3 * kHalfStep);
+    CHECK(double(image.red[far_corner]) - double(reference.red[far_corner]) > 0.3 * kHalfStep);
 }
 
 TEST_CASE("lights exactly on a tile's box, and a tile half background, stay within the budget", "[culling][opencl]") {

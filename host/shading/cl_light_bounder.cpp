@@ -58,6 +58,11 @@ PhongclCullTile pack_cull_tile(const PreparedTile& t) {
     p.ka = f4(up(t.ka.x), up(t.ka.y), up(t.ka.z), float(t.whole_shininess));
     p.kd = f4(up(t.kd.x), up(t.kd.y), up(t.kd.z), t.spread ? 1.0f : 0.0f);
     p.ks = f4(up(t.ks.x), up(t.ks.y), up(t.ks.z), 0.0f);
+    // The lower bound's constant, as K above: a·p_L − max N·P = a·(p_L − c) + (a·c − max N·P).
+    const glm::dvec3 a(p.normals.s[0], p.normals.s[1], p.normals.s[2]), m(p.center.s[0], p.center.s[1], p.center.s[2]);
+    const double k_low = glm::dot(a, m) - t.plane_offset_max;
+    p.kd_min = f4(down(t.kd_min.x), down(t.kd_min.y), down(t.kd_min.z),
+                  t.normals.full ? -kInfinity : down(k_low - 1e-12 * std::abs(k_low)));
     return p;
 }
 

@@ -306,9 +306,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
             ranges = std::move(lists.ranges);
             listed = std::move(lists.indices);
             if (add_midpoints) {
-                midpoints.resize(lists.dropped.size());
-                for (std::size_t t = 0; t < midpoints.size(); ++t)
-                    for (int c = 0; c < 4; ++c) midpoints[t].s[c] = 0.5f * lists.dropped[t].s[c];  // exact
+                midpoints = std::move(lists.dropped_midpoint);
             }
             parameters.tiles = cl_uint4{{cl_uint(grid.width), grid.tile_size, grid.tile_size, grid.tiles_x}};
         }

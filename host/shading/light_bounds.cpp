@@ -13,6 +13,7 @@ namespace {
 // cone is widened by this angle and every bound scaled up by kBoundScale. Both dwarf float
 // rounding (about 1e-7 relative) and cost nothing measurable in culled lights.
 constexpr double kAngleSlack = 1e-5;
+constexpr double kLowerCosMargin = 1e-5;
 constexpr double kBoundScale = 1.0 + 1e-5;
 
 glm::dvec3 to_d(const phongcl_float4& v) { return {v.s[0], v.s[1], v.s[2]}; }
@@ -96,6 +97,8 @@ void TileBounds::merge(const TileBounds& other) {
     specular_max = glm::max(specular_max, other.specular_max);
     shininess_min = std::min(shininess_min, other.shininess_min);
     plane_offset_min = std::min(plane_offset_min, other.plane_offset_min);
+    plane_offset_max = std::max(plane_offset_max, other.plane_offset_max);
+    diffuse_min = glm::min(diffuse_min, other.diffuse_min);
     mirror_min = glm::min(mirror_min, other.mirror_min);
     mirror_max = glm::max(mirror_max, other.mirror_max);
     mirror_offset_min = std::min(mirror_offset_min, other.mirror_offset_min);
@@ -150,11 +153,13 @@ PreparedTile prepare_tile(const TileBounds& t) {
     p.normals = with_slack(cone_of_box(t.normal_min, t.normal_max));
     p.normal_chord = chord_of(p.normals);
     p.plane_offset_min = t.plane_offset_min;
+    p.plane_offset_max = t.plane_offset_max;
     p.mirrors = with_slack(cone_of_box(t.mirror_min, t.mirror_max));
     p.mirror_chord = chord_of(p.mirrors);
     p.mirror_offset_min = t.mirror_offset_min;
     p.ka = t.ambient_max;
     p.kd = t.diffuse_max;
+    p.kd_min = t.diffuse_min;
     p.ks = t.specular_max;
     p.whole_shininess = unsigned(std::clamp(std::floor(t.shininess_min), 0.0, 1024.0));
     p.spread = p.normal_chord > kWideChord || p.mirror_chord > kWideChord;
@@ -221,6 +226,25 @@ glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const Prepared
         bound += to_d(light.diffuse) * tile.kd * n_dot_l + to_d(light.specular) * tile.ks * highlight;
     }
     return bound * weight * kBoundScale;
+}
+
+glm::dvec3 light_lower_bound(const PhongclLight& light, LightLoop kind, const PreparedTile& tile) {
+    if (!tile.lit || kind != LightLoop::point || tile.normals.full) return glm::dvec3(0.0);
+    const glm::dvec3 p = to_d(light.position);
+    // The farthest point of the box, and the least N·(p_L − P): N·p_L ≥ a·p_L − |N − a| |p_L|
+    // and N·P ≤ max N·P.
+    const double d_max = glm::length(glm::max(glm::abs(p - tile.lo), glm::abs(p - tile.hi)));
+    const double height =
+        glm::dot(tile.normals.axis, p) - tile.normal_chord * glm::length(p) - tile.plane_offset_max - tile.offset_slack;
+    if (!(height > 0.0) || !(d_max > 0.0)) return glm::dvec3(0.0);
+    // Less a margin for the kernel's float N·L, whose rounding is absolute near 0.
+    const double n_dot_l = std::min(1.0, height / d_max) - kLowerCosMargin;
+    if (!(n_dot_l > 0.0)) return glm::dvec3(0.0);
+    const double kc = light.attenuation.s[0], kl = light.attenuation.s[1], kq = light.attenuation.s[2];
+    const double denominator = kc + kl * d_max + kq * d_max * d_max;
+    const double attenuation = denominator > 0.0 ? std::min(1.0 / denominator, double(PHONGCL_ATTENUATION_MAX))
+                                                 : double(PHONGCL_ATTENUATION_MAX);
+    return to_d(light.diffuse) * tile.kd_min * (n_dot_l * attenuation / kBoundScale);
 }
 
 glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const TileBounds& tile, const CullingModel& model) {

@@ -20,9 +20,11 @@ struct TileBounds {
     glm::dvec3 position_min{0.0}, position_max{0.0};
     glm::dvec3 normal_min{0.0}, normal_max{0.0};  // of the unit normals
     double plane_offset_min = 0.0;                // the least N·P over the pixels (N unit, P position)
+    double plane_offset_max = 0.0;                // the largest N·P
     glm::dvec3 mirror_min{0.0}, mirror_max{0.0};  // of M = 2(N·V)N − V, the view mirrored about N
     double mirror_offset_min = 0.0;               // the least M·P
     glm::dvec3 ambient_max{0.0}, diffuse_max{0.0}, specular_max{0.0};
+    glm::dvec3 diffuse_min{0.0};
     double shininess_min = 0.0;
 
     void merge(const TileBounds& other);
@@ -63,11 +65,12 @@ struct PreparedTile {
     double offset_slack = 0.0;  // on N·P and M·P, which the kernel rounds in float
     Cone normals;               // with slack
     double normal_chord = 2.0;  // |N − a| for every N of the cone
-    double plane_offset_min = 0.0;
+    double plane_offset_min = 0.0, plane_offset_max = 0.0;
     Cone mirrors;               // of M, with slack
     double mirror_chord = 2.0;
     double mirror_offset_min = 0.0;
     glm::dvec3 ka{0.0}, kd{0.0}, ks{0.0};
+    glm::dvec3 kd_min{0.0};
     unsigned whole_shininess = 0;  // floor of the smallest shininess: x^q ≤ x^floor(q) on [0, 1]
     // The cones are worked out for lights at any distance, not only near ones: the tile's
     // normals or mirrored views spread, so the offset bounds say little.
@@ -84,5 +87,14 @@ constexpr double kNearRadii = 4.0;
 // unclamped sum at any lit pixel of the tile: 0 exactly when it adds nothing there.
 glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const PreparedTile& tile, const CullingModel& model);
 glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const TileBounds& tile, const CullingModel& model);
+
+// A lower bound, per channel, of what `light` adds at every lit pixel of the tile: for a point
+// light its diffuse term alone, with the attenuation at the box's farthest point, N·L from the
+// light's least height over the pixels' tangent planes over that distance, and the tile's
+// least kd (the ambient and the highlight are ≥ 0 and left out); 0 for the other kinds and
+// where that height is not positive. For a far light it comes within about 3·(tile size) /
+// (distance) of light_bound, so dropped lights can be charged to the budget by the width of
+// their range rather than by their upper bound (light_culling.h).
+glm::dvec3 light_lower_bound(const PhongclLight& light, LightLoop kind, const PreparedTile& tile);
 
 }  // namespace phongcl

@@ -19,6 +19,8 @@ namespace {
 
 // Lights per block of a bounding pass: one per lane of the float kernel.
 constexpr std::size_t kBlock = 16;
+// A block's bounds as a pass returns them: three channels of upper bounds, then three of lower.
+constexpr std::size_t kFloatsPerBlock = 6 * kBlock;
 
 glm::dvec3 to_d(const phongcl_float4& v) { return {v.s[0], v.s[1], v.s[2]}; }
 
@@ -30,6 +32,10 @@ double largest_channel(const glm::dvec3& v) { return std::max(v.x, std::max(v.y,
 float rounded_up(double v) {
     const float f = float(v);
     return double(f) < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+float rounded_down(double v) {
+    const float f = float(v);
+    return double(f) > v ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
 }
 
 }  // namespace
@@ -78,6 +84,8 @@ TileBounds tile_bounds_of_record(const PhongclItemBounds& b) {
     t.specular_max = to_d(b.specular_max);
     t.shininess_min = b.specular_max.s[3];
     t.plane_offset_min = b.normal_min.s[3];
+    t.plane_offset_max = b.normal_max.s[3];
+    t.diffuse_min = to_d(b.diffuse_min);
     t.mirror_min = to_d(b.mirror_min);
     t.mirror_max = to_d(b.mirror_max);
     t.mirror_offset_min = b.mirror_min.s[3];
@@ -123,6 +131,7 @@ std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::s
             keep_max(m.normal_max, b.normal_max);
             keep_max(m.ambient_max, b.ambient_max);
             keep_max(m.diffuse_max, b.diffuse_max);
+            keep_min(m.diffuse_min, b.diffuse_min);
             m.specular_max.s[3] = std::min(m.specular_max.s[3], b.specular_max.s[3]);  // the least shininess
             for (int i = 0; i < 3; ++i) m.specular_max.s[i] = std::max(m.specular_max.s[i], b.specular_max.s[i]);
             keep_min(m.mirror_min, b.mirror_min);
@@ -160,10 +169,9 @@ int binary_exponent(double x) {
 }
 
 // A tile's candidates: a few lights bounded here (directional ones, in index order, all
-// before the rest) and a set whose bounds a pass evaluated, from its block `first_block`.
-// Position k counts `here` first, then the set; for_each calls f(k, bound, key) for each in
-// order (key, the largest channel, is the order in which lights are dropped; 0 for a light
-// that adds nothing).
+// before the rest, with no lower bound) and a set whose bounds a pass evaluated, from its
+// block `first_block` (kFloatsPerBlock floats a block: the upper bounds' three channels, then
+// the lower bounds'). Position k counts `here` first, then the set.
 struct Candidates {
     const std::vector<Bounded>* here = nullptr;
     const float* pass = nullptr;
@@ -172,44 +180,33 @@ struct Candidates {
 
     std::size_t size() const { return here->size() + set->size(); }
     cl_uint index(std::size_t k) const { return k < here->size() ? (*here)[k].index : (*set)[k - here->size()]; }
-    glm::dvec3 bound(std::size_t k) const {
-        if (k < here->size()) return (*here)[k].bound;
+    // What candidate k adds lies in [lower, lower + width].
+    void range(std::size_t k, glm::dvec3& width, glm::dvec3& lower) const {
+        if (k < here->size()) {
+            width = (*here)[k].bound;
+            lower = glm::dvec3(0.0);
+            return;
+        }
         k -= here->size();
-        const float* block = pass + (first_block + k / kBlock) * 3 * kBlock + k % kBlock;
-        return glm::dvec3(block[0], block[kBlock], block[2 * kBlock]);
-    }
-
-    template <class F>
-    void for_each(F&& f) const {
-        for (std::size_t k = 0; k < here->size(); ++k) {
-            const glm::dvec3& b = (*here)[k].bound;
-            f(k, b, std::max(b.x, std::max(b.y, b.z)));
-        }
-        const std::size_t offset = here->size(), n = set->size();
-        for (std::size_t start = 0; start < n; start += kBlock) {
-            const float* block = pass + (first_block + start / kBlock) * 3 * kBlock;
-            const std::size_t lanes = std::min(kBlock, n - start);
-            for (std::size_t j = 0; j < lanes; ++j) {
-                const float r = block[j], g = block[kBlock + j], b = block[2 * kBlock + j];
-                f(offset + start + j, glm::dvec3(r, g, b), double(std::max(r, std::max(g, b))));
-            }
-        }
+        const float* block = pass + (first_block + k / kBlock) * kFloatsPerBlock + k % kBlock;
+        lower = glm::dvec3(block[3 * kBlock], block[4 * kBlock], block[5 * kBlock]);
+        width = glm::dvec3(block[0], block[kBlock], block[2 * kBlock]) - lower;
     }
 };
 
-// The lights of `candidates` kept once those of smallest bound are dropped while their sum,
-// added to `spent`, stays within `budget` in every channel (the dropped sum is added to
-// `spent`), in index order. The same lights as sorting by bound and dropping a prefix, in
-// linear time: bounds are bucketed by powers of two below the budget, whole buckets go from
-// the smallest up, and only the bucket where the budget runs out is sorted. The bounds are
-// read once; each candidate's bucket is kept for the passes after.
+// The lights of `candidates` kept once those of narrowest range are dropped while the sum of
+// their ranges' widths, added to `spent`, stays within `budget` in every channel (the dropped
+// widths are added to `spent`, their lower bounds to `spent_lower`), in index order. The same
+// lights as sorting by width and dropping a prefix, in linear time: widths are bucketed by
+// powers of two below the budget, whole buckets go from the narrowest up, and only the bucket
+// where the budget runs out is sorted. The bounds are read once; each candidate's bucket is
+// kept for the passes after. A light whose upper bound is 0 adds nothing and always goes.
 //
 // This runs for every (tile, candidate) pair of the binning, so its first loop is written for
 // speed: the buckets are 16-bit (a char-typed store may alias anything, and made the compiler
-// reload every pointer after each one), the pass's floats are read block by block, and a
-// float's bucket comes from its own exponent bits (the same as its double's for the normal
-// floats; any subnormal lands in the last bucket either way).
-void select_within_budget(const Candidates& candidates, glm::dvec3& spent, double budget, std::vector<cl_uint>& kept) {
+// reload every pointer after each one), and the pass's floats are read block by block.
+void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::dvec3& spent_lower, double budget,
+                          std::vector<cl_uint>& kept) {
     kept.clear();
     using Code = std::int16_t;
     constexpr Code kNothing = -2, kAlwaysKept = -1;  // a zero bound; one over the budget
@@ -217,59 +214,74 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, doubl
     thread_local std::vector<Code> codes_storage;
     codes_storage.resize(candidates.size());
     Code* const codes = codes_storage.data();
+    const std::vector<Bounded>& here = *candidates.here;
+    const std::size_t offset = here.size(), n = candidates.set->size();
     if (budget <= 0.0) {
-        candidates.for_each([&](std::size_t k, const glm::dvec3&, double key) {
-            if (key > 0.0) kept.push_back(candidates.index(k));
-        });
+        for (std::size_t k = 0; k < offset; ++k) {
+            const glm::dvec3& b = here[k].bound;
+            if (std::max(b.x, std::max(b.y, b.z)) > 0.0) kept.push_back(here[k].index);
+        }
+        const float* block = candidates.pass + candidates.first_block * kFloatsPerBlock;
+        for (std::size_t start = 0; start < n; start += kBlock, block += kFloatsPerBlock)
+            for (std::size_t j = 0; j < std::min(kBlock, n - start); ++j)
+                if (std::max(block[j], std::max(block[kBlock + j], block[2 * kBlock + j])) > 0.0f)
+                    kept.push_back((*candidates.set)[start + j]);
         return;
     }
     constexpr int kBuckets = 64;
     const int top = binary_exponent(budget);
     // Two sets of sums, for even and odd candidates: neighbours often share a bucket, and one
     // set would chain every add on the last one's store. Added together before use.
-    std::array<glm::dvec3, kBuckets> sums[2] = {};
+    std::array<glm::dvec3, kBuckets> widths[2] = {}, lowers[2] = {};
     std::array<std::uint32_t, kBuckets> counts{};
-    auto add = [&](std::size_t k, const glm::dvec3& bound, double key, int exponent) {
-        if (!(key > 0.0)) {
+    auto add = [&](std::size_t k, bool adds, const glm::dvec3& width, const glm::dvec3& lower, double key,
+                   int exponent) {
+        if (!adds) {
             codes[k] = kNothing;
         } else if (key > budget) {
             codes[k] = kAlwaysKept;  // never dropped
         } else {
-            const int b = std::min(kBuckets - 1, top - exponent);
+            const int b = key > 0.0 ? std::min(kBuckets - 1, top - exponent) : kBuckets - 1;
             codes[k] = Code(b);
-            sums[k & 1][std::size_t(b)] += bound;
+            widths[k & 1][std::size_t(b)] += width;
+            lowers[k & 1][std::size_t(b)] += lower;
             ++counts[std::size_t(b)];
         }
     };
-    const std::vector<Bounded>& here = *candidates.here;
-    for (std::size_t k = 0; k < here.size(); ++k) {
+    for (std::size_t k = 0; k < offset; ++k) {
         const glm::dvec3& b = here[k].bound;
         const double key = std::max(b.x, std::max(b.y, b.z));
-        add(k, b, key, key > 0.0 ? binary_exponent(key) : 0);
+        add(k, key > 0.0, b, glm::dvec3(0.0), key, key > 0.0 ? binary_exponent(key) : 0);
     }
-    const std::size_t offset = here.size(), n = candidates.set->size();
-    const float* block = candidates.pass + candidates.first_block * 3 * kBlock;
-    for (std::size_t start = 0; start < n; start += kBlock, block += 3 * kBlock) {
+    const float* block = candidates.pass + candidates.first_block * kFloatsPerBlock;
+    for (std::size_t start = 0; start < n; start += kBlock, block += kFloatsPerBlock) {
         const std::size_t lanes = std::min(kBlock, n - start);
         for (std::size_t j = 0; j < lanes; ++j) {
             const float r = block[j], g = block[kBlock + j], b = block[2 * kBlock + j];
-            const float key = std::max(r, std::max(g, b));
-            std::uint32_t bits;
-            std::memcpy(&bits, &key, sizeof bits);
-            add(offset + start + j, glm::dvec3(r, g, b), double(key), int((bits >> 23) & 0xFF) - 127);
+            const float lr = block[3 * kBlock + j], lg = block[4 * kBlock + j], lb = block[5 * kBlock + j];
+            // In double: the difference of two floats there is exact but where the lower
+            // bound is negligible against the upper one.
+            const glm::dvec3 width(double(r) - double(lr), double(g) - double(lg), double(b) - double(lb));
+            const double key = std::max(width.x, std::max(width.y, width.z));
+            add(offset + start + j, std::max(r, std::max(g, b)) > 0.0f, width, glm::dvec3(lr, lg, lb), key,
+                key > 0.0 ? binary_exponent(key) : 0);
         }
     }
-    for (int b = 0; b < kBuckets; ++b) sums[0][std::size_t(b)] += sums[1][std::size_t(b)];
+    for (int b = 0; b < kBuckets; ++b) {
+        widths[0][std::size_t(b)] += widths[1][std::size_t(b)];
+        lowers[0][std::size_t(b)] += lowers[1][std::size_t(b)];
+    }
     auto fits = [&](const glm::dvec3& next) { return next.x <= budget && next.y <= budget && next.z <= budget; };
     int whole = kBuckets;  // buckets [whole, kBuckets) are dropped entirely
-    while (whole > 0 && fits(spent + sums[0][std::size_t(whole - 1)])) {
+    while (whole > 0 && fits(spent + widths[0][std::size_t(whole - 1)])) {
         --whole;
-        spent += sums[0][std::size_t(whole)];
+        spent += widths[0][std::size_t(whole)];
+        spent_lower += lowers[0][std::size_t(whole)];
     }
     // The bucket where the budget runs out, in index order, and which of its lights go.
     struct Boundary {
         double key;
-        glm::dvec3 bound;
+        glm::dvec3 width, lower;
         std::size_t order;
     };
     thread_local std::vector<Boundary> boundary;
@@ -280,14 +292,16 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, doubl
     if (edge >= 0 && counts[std::size_t(edge)] > 0) {
         for (std::size_t k = 0; k < count; ++k)
             if (codes[k] == edge) {
-                const glm::dvec3 bound = candidates.bound(k);
-                boundary.push_back({std::max(bound.x, std::max(bound.y, bound.z)), bound, boundary.size()});
+                glm::dvec3 width, lower;
+                candidates.range(k, width, lower);
+                boundary.push_back({std::max(width.x, std::max(width.y, width.z)), width, lower, boundary.size()});
             }
         std::sort(boundary.begin(), boundary.end(), [](const Boundary& x, const Boundary& y) { return x.key < y.key; });
         dropped.assign(boundary.size(), 0);
         for (const Boundary& b : boundary) {
-            if (!fits(spent + b.bound)) break;
-            spent += b.bound;
+            if (!fits(spent + b.width)) break;
+            spent += b.width;
+            spent_lower += b.lower;
             dropped[b.order] = 1;
         }
     }
@@ -317,7 +331,7 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, doubl
 
 const float* HostLightBounder::bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model) {
     std::vector<float>& out = out_;
-    out.assign(pass.blocks.size() * 3 * kBlock, 0.0f);
+    out.assign(pass.blocks.size() * kFloatsPerBlock, 0.0f);
     const std::vector<PhongclLight>& all = *lights.lights;
     constexpr std::size_t kChunk = 64;  // blocks per task
     auto bound_chunk = [&](std::size_t chunk, int) {
@@ -328,8 +342,13 @@ const float* HostLightBounder::bound(const BoundingPass& pass, const LightArray&
             for (std::size_t j = 0; j < kBlock; ++j) {
                 const std::size_t k = std::size_t(block.s[2]) * kBlock + j;
                 if (k >= set.size()) break;
-                const glm::dvec3 v = light_bound(all[set[k]], lights.kind_of(set[k]), tile, model);
-                for (int c = 0; c < 3; ++c) out[(b * 3 + std::size_t(c)) * kBlock + j] = rounded_up(v[c]);
+                const LightLoop kind = lights.kind_of(set[k]);
+                const glm::dvec3 v = light_bound(all[set[k]], kind, tile, model);
+                const glm::dvec3 w = glm::min(light_lower_bound(all[set[k]], kind, tile), v);
+                for (int c = 0; c < 3; ++c) {
+                    out[(b * 6 + std::size_t(c)) * kBlock + j] = rounded_up(v[c]);
+                    out[(b * 6 + 3 + std::size_t(c)) * kBlock + j] = rounded_down(w[c]);
+                }
             }
         }
     };
@@ -411,14 +430,15 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     std::vector<std::vector<cl_uint>> directional_survivors(coarse_count);
     PassLayout fine_layout;  // its sets are the coarse tiles' positional survivors
     fine_layout.pass.sets.resize(coarse_count);
-    std::vector<glm::dvec3> coarse_spent(coarse_count, glm::dvec3(0.0));
+    // Per coarse tile, what its dropped lights add lies in [lower, lower + width] (summed).
+    std::vector<glm::dvec3> coarse_spent(coarse_count, glm::dvec3(0.0)), coarse_lower(coarse_count, glm::dvec3(0.0));
     run(coarse_count, [&](std::size_t c, int) {
         if (!coarse[c].lit) return;
         std::vector<Bounded> here;
         bound_directional(every_directional, coarse[c], here);
         std::vector<cl_uint> kept;
         select_within_budget({&here, bounds, coarse_layout.first_block[c], &every_positional}, coarse_spent[c],
-                             0.5 * error_budget, kept);
+                             coarse_lower[c], 0.5 * error_budget, kept);
         for (cl_uint i : kept) (i < lights.directional ? directional_survivors[c] : fine_layout.pass.sets[c]).push_back(i);
     });
 
@@ -427,7 +447,8 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     for (std::size_t t = 0; t < grid.tile_count(); ++t) prepared[t] = prepare_tile(tiles[t]);
     fine_layout.pass.tiles = &prepared;
     std::vector<std::vector<cl_uint>> kept(grid.tile_count());
-    std::vector<glm::dvec3> dropped_sum(grid.tile_count(), glm::dvec3(0.0));
+    std::vector<glm::dvec3> dropped_sum(grid.tile_count(), glm::dvec3(0.0)),
+        dropped_lower(grid.tile_count(), glm::dvec3(0.0));
     auto coarse_of = [&](std::size_t t) {
         return std::size_t((t / grid.tiles_x) / kCoarseFactor) * coarse_x + (t % grid.tiles_x) / kCoarseFactor;
     };
@@ -443,10 +464,11 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
                 const std::size_t t = which[k], c = coarse_of(t);
                 here.clear();
                 bound_directional(directional_survivors[c], prepared[t], here);
-                glm::dvec3 spent = coarse_spent[c];
+                glm::dvec3 spent = coarse_spent[c], spent_lower = coarse_lower[c];
                 select_within_budget({&here, bounds, fine_layout.first_block[t], &fine_layout.pass.sets[c]}, spent,
-                                     error_budget, kept[t]);
+                                     spent_lower, error_budget, kept[t]);
                 dropped_sum[t] = spent;
+                dropped_lower[t] = spent_lower;
             }
         });
     };
@@ -493,6 +515,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
 
     out.ranges.resize(grid.tile_count());
     out.dropped.resize(grid.tile_count());
+    out.dropped_midpoint.resize(grid.tile_count());
     std::size_t total = 0;
     for (const std::vector<cl_uint>& k : kept) total += k.size();
     out.indices.reserve(total);
@@ -506,6 +529,8 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
         if (tiles[t].lit) ++out.lit_tiles;
         const glm::dvec3& d = dropped_sum[t];
         out.dropped[t] = cl_float4{{rounded_up(d.x), rounded_up(d.y), rounded_up(d.z), 0.0f}};
+        const glm::dvec3& l = dropped_lower[t];
+        out.dropped_midpoint[t] = cl_float4{{float(l.x + 0.5 * d.x), float(l.y + 0.5 * d.y), float(l.z + 0.5 * d.z), 0.0f}};
         out.largest_dropped_bound = std::max(out.largest_dropped_bound, largest_channel(d));
     }
     // The share as the mean over lit tiles, then over lights, in this order on every band.

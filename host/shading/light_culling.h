@@ -120,10 +120,14 @@ struct TileLightLists {
     // The same share over the whole frame when this was one band of it (cull_lights's
     // counter): what decides whether the frame is shaded culled. Else mean_kept_fraction.
     double frame_mean_kept_fraction = 0.0;
-    // Per tile, the sum of its dropped lights' bounds in each channel (rounded up; w 0): what
-    // they add at any lit pixel of the tile lies between 0 and it.
+    // Per tile, the width of the range its dropped lights' sum lies in, in each channel (the
+    // sum of their upper bounds less that of their lower bounds, rounded up; w 0): what they
+    // add at any lit pixel of the tile lies in [A, A + width], A the lower bounds' sum.
     std::vector<cl_float4> dropped;
-    // The largest of those sums in any channel of any tile: at most the budget.
+    // Per tile, the middle of that range, A + width/2 (w 0): what the kernel adds for them, which
+    // leaves an error of at most width/2.
+    std::vector<cl_float4> dropped_midpoint;
+    // The largest of those widths in any channel of any tile: at most the budget.
     double largest_dropped_bound = 0.0;
     // The coarse tiles kept more than give_up_fraction of the lights: culling would not pay,
     // and no lists were made.
