@@ -6,6 +6,8 @@
 //
 //   phongcl_bench_culling [--scene floor|bunny] [--lights L] [--budget E] [--frames N] [--size WxH]
 //                         [--tile-size T] [--dense]   (also time the dense kernel once, for the ratio)
+//                         [--automatic]  (automatic culling, whose look ahead may pick the dense
+//                         kernel, instead of always)
 //                         [--versus work-items|host-binning|kept-gbuffer]  (and a second shader
 //                         with that option, its frames alternating with the first's, for a
 //                         ratio within one run on a busy machine; kept-gbuffer: told that the
@@ -32,6 +34,7 @@ double median_of(std::vector<double> v) { return bench::summarize(std::move(v)).
 
 struct StageTimes {
     std::vector<double> wall, binning, tile_bounds, light_bounds, host_binning, shading, kept;
+    int culled = 0;
 
     void add(const ClShader& shader, double wall_seconds) {
         const CullingReport& r = shader.last_culling();
@@ -42,6 +45,7 @@ struct StageTimes {
         host_binning.push_back(r.binning_seconds - r.tile_bounds_seconds - r.light_bounds_seconds);
         shading.push_back(shader.last_kernel_seconds());
         kept.push_back(r.mean_kept);
+        culled += r.culled;
     }
     void print(const char* title) const {
         const double b = median_of(binning), s = median_of(shading);
@@ -53,6 +57,7 @@ struct StageTimes {
         std::printf("  shading          %9.3f\n", 1e3 * s);
         std::printf("  shade() wall     %9.3f\n", 1e3 * median_of(wall));
         std::printf("  lights kept a tile %.2f\n", median_of(kept));
+        std::printf("  frames culled      %d of %zu\n", culled, wall.size());
     }
 };
 
@@ -63,7 +68,7 @@ int main(int argc, char** argv) {
     int light_count = 4096;
     double budget = 1.0 / 510.0;
     int frames = 9;
-    bool dense = false;
+    bool dense = false, automatic = false;
     unsigned tile_size = PHONGCL_TILE_SIZE;
     std::string versus;
     bench::FrameSize size{1920, 1080};
@@ -81,6 +86,7 @@ int main(int argc, char** argv) {
         else if (a == "--budget") budget = std::stod(next());
         else if (a == "--frames") frames = std::stoi(next());
         else if (a == "--dense") dense = true;
+        else if (a == "--automatic") automatic = true;
         else if (a == "--tile-size") tile_size = unsigned(std::stoul(next()));
         else if (a == "--versus") versus = next();
         else if (a == "--size") {
@@ -98,7 +104,7 @@ int main(int argc, char** argv) {
     const ShadingInputs inputs = scene->inputs(light_count);
     ClRuntime runtime;
     ClShaderOptions options;
-    options.culling = LightCulling::always;
+    options.culling = automatic ? LightCulling::automatic : LightCulling::always;
     options.error_budget = budget;
     options.tile_size = tile_size;
     ClShader shader(runtime, options);

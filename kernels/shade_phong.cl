@@ -845,8 +845,9 @@ lights_summed:;
     const float16 ambient_g = select((float16)global_ambient.y, folded_ambient.y + sum.a_g, lit);
     const float16 ambient_b = select((float16)global_ambient.z, folded_ambient.z + sum.a_b, lit);
 #if defined(PHONGCL_LIGHT_LISTS) && defined(PHONGCL_DROPPED_MIDPOINT)
-    /* What the tile's dropped lights add here lies in [0, S]; S/2 in its place leaves at most
-     * S/2 <= E (lit lanes only: the others get nothing from any light). */
+    /* What the tile's dropped lights add here lies in a range of width W <= 2E; its middle in
+     * their place leaves at most W/2 <= E (lit lanes only: the others get nothing from any
+     * light). */
     const float4 midpoint = tile_midpoints[tile];
     const float16 lit_r = fma(kd_r, sum.d_r, fma(ks_r, sum.s_r, midpoint.x));
     const float16 lit_g = fma(kd_g, sum.d_g, fma(ks_g, sum.s_g, midpoint.y));

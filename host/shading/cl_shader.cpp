@@ -150,10 +150,10 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     if (try_culling && !gbuffer.planes.positions)
         throw InternalError("ClShader: light culling's bounds read positions the G-buffer does not hold");
     const std::string list_options = plan.build_options + " -DPHONGCL_LIGHT_LISTS";
-    // What a tile's dropped lights add at a lit pixel lies in [0, S], S their summed bounds;
-    // the kernel adds S/2 there (PHONGCL_DROPPED_MIDPOINT), which leaves an error of at most
-    // S/2, so lights may be dropped while S stays within twice the budget. At E = 0 only
-    // lights that add exactly nothing go, and nothing is added.
+    // What a tile's dropped lights add at a lit pixel lies in a range of width W, the sum of
+    // their bounds' widths; the kernel adds its middle there (PHONGCL_DROPPED_MIDPOINT), which
+    // leaves an error of at most W/2, so lights may be dropped while W stays within twice the
+    // budget. At E = 0 only lights that add exactly nothing go, and nothing is added.
     const double dropped_limit = 2.0 * options_.error_budget;
     const bool add_midpoints = options_.error_budget > 0.0;
     const std::string culled_options = list_options + (add_midpoints ? " -DPHONGCL_DROPPED_MIDPOINT" : "");

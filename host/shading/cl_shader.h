@@ -29,8 +29,8 @@ struct CullingReport {
     bool tile_bounds_kept = false;
     double mean_kept = 0.0;        // lights a lit tile kept, on average
     double mean_kept_fraction = 0.0;
-    // The largest error dropping lights may add at a pixel (half the largest sum of a tile's
-    // dropped bounds, which the kernel's midpoint leaves): at most the error budget.
+    // The largest error dropping lights may add at a pixel (half the largest width of a tile's
+    // dropped range, which the kernel's midpoint leaves): at most the error budget.
     double largest_dropped_bound = 0.0;
     std::size_t lit_tiles = 0;
     // The look ahead of automatic culling (culling_outlook.h), before any bound: the lit pixels

@@ -8,7 +8,11 @@
 // dropped bounds sum to at most the budget E in every channel, so the tile drops at most the
 // k lights whose contributions at p, smallest first, still sum to E. A sample of pixels spread
 // over the frame thus gives, for each of their tiles, the least share of the lights it must
-// keep; where that share is large, culling cannot pay and no bound is needed.
+// keep; where that share is large, culling cannot pay and no bound is needed. Since the
+// lower bounds (light_lower_bound) a tile is charged only the width of a light's range, so it
+// may drop more than that count says: the look ahead then errs toward the dense kernel,
+// which costs time, never accuracy (the benchmark's floor from 1,024 to 16,384 lights and its
+// bunny to 4,096 are still culled; the bunny at 16,384 keeps over half and goes dense).
 #pragma once
 
 #include "gbuffer/gbuffer.h"

@@ -4,20 +4,25 @@
 // Here the error of the whole pixel is bounded, not that of one light:
 //  1. the kernel bound_work_items records, per work-item of 16 pixels, the box of its lit
 //     pixels' eye-space positions, the box of their unit normals and of their mirrored view
-//     directions, their tangent planes' offsets, and their materials' largest coefficients;
-//     the host merges them into tiles (TileBounds);
+//     directions, their tangent planes' offsets, and their materials' largest coefficients
+//     and least kd; the host merges them into tiles (TileBounds);
 //  2. light_bound() gives, per RGB channel, an upper bound of what one light can add to any
 //     lit pixel of a tile: attenuation at the box's nearest point, N·L over the normal cone
 //     and the directions from the box to the light (so a light above a floor far away falls
 //     off as 1/d³), the spot cone (exactly zero outside it), the highlight over the cone of
 //     mirrored view directions, and the light's ambient where the kernel sums it per pixel;
-//  3. cull_lights() drops, per tile, lights in increasing order of their bound while the
-//     dropped bounds sum to at most the budget E in every channel. Every term of the
-//     equation is ≥ 0 and the clamp to [0, 1] and the depth cue (s0 ≤ 1) can only shrink a
-//     difference, so every channel of every pixel is within E of the dense sum: a guarantee,
-//     not an estimate. With E = 0 only lights whose bound is exactly 0 go (outside a spot
-//     cone, behind every surface of the tile with no ambient), and the kept lights are
-//     summed in the dense order, so the image is the dense image bit for bit.
+//     light_lower_bound() one of what a point light adds at least (its diffuse term at the
+//     box's farthest point), 0 for the other kinds;
+//  3. cull_lights() drops, per tile, lights in increasing order of the width of that range
+//     while the dropped widths sum to at most the budget it is given (2E) in every channel:
+//     what the dropped lights add at a lit pixel then lies in [A, A + W], A and W the sums of
+//     their lower bounds and widths, and the kernel adds the middle, A + W/2. Every term of
+//     the equation is ≥ 0 and the clamp to [0, 1] and the depth cue (s0 ≤ 1) can only shrink
+//     a difference, so every channel of every pixel is within W/2 ≤ E of the dense sum: a
+//     guarantee, not an estimate. With E = 0 only lights whose bound is exactly 0 go (outside
+//     a spot cone, behind every surface of the tile with no ambient), nothing is added, and
+//     the kept lights are summed in the dense order, so the image is the dense image bit for
+//     bit.
 // Tiles are grouped by 4×4 into coarse tiles, culled first with half the budget, so a fine
 // tile only bounds the lights its coarse tile kept.
 #pragma once
