@@ -17,7 +17,10 @@
  *    doubles the relative error: 1024·2^-24 ≈ 6e-5 at the largest exponent);
  *  - a bound the double version would give as positive but that underflowed here becomes
  *    CULL_TINY, so "exactly 0" means the same in both: a light outside its spot cone or
- *    behind every surface. */
+ *    behind every surface;
+ *  - whether a light is near enough for the cones (CULL_NEAR_RADII) is decided here in float,
+ *    and the double version takes them a little farther out (PreparedTile::near_distance), so
+ *    where the two decide differently it is the double bound that is the smaller. */
 
 #define CULL_SHRINK (1.0f - 1e-5f)
 #define CULL_OFFSET_SLACK 1e-6f

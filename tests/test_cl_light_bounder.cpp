@@ -200,6 +200,57 @@ TEST_CASE("the device's float bounds never fall below the double bound, are zero
     }
 }
 
+TEST_CASE("lights at the distance where the cones are worked out too get a device bound above the double one",
+          "[culling][opencl]") {
+    // Within kNearRadii tile radii the bound also takes the cones of directions to the light,
+    // the least of two upper bounds. The kernel decides that in float, from a box rounded
+    // outward and a shrunk distance: where it takes the cones and the double version does not,
+    // its bound could fall below the double one. Small tiles far from the eye, whose offset
+    // bounds carry the largest slack, with point lights at that distance to a few 1e-5.
+    Rng rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<PreparedTile> tiles;
+    std::vector<PhongclLight> lights;
+    std::vector<std::size_t> tile_of_light;
+    for (int t = 0; t < 12; ++t) {
+        const glm::dvec3 center = (20.0 + 40.0 * u(rng)) * glm::normalize(glm::dvec3(u(rng) - 0.5, u(rng) - 0.5, -1.0));
+        const PreparedTile tile =
+            prepare_tile(tile_of_patch(rng, center, std::pow(10.0, -3.0 + u(rng)), t % 2 ? 0.02 : 0.0));
+        tiles.push_back(tile);
+        for (int k = 0; k < 160; ++k) {
+            // Along a ray from the box's center, the distance to the box grows with the step:
+            // bisect for the step at which it is the threshold, nudged by up to 3e-5.
+            const glm::dvec3 direction = random_unit(rng);
+            const double target = kNearRadii * tile.radius * (1.0 + 3e-5 * (2.0 * u(rng) - 1.0));
+            auto box_distance = [&](double step) {
+                const glm::dvec3 p = tile.center + step * direction;
+                return glm::length(glm::clamp(p, tile.lo, tile.hi) - p);
+            };
+            double lo = 0.0, hi = 10.0 * target + 2.0 * tile.radius;
+            for (int i = 0; i < 80; ++i) (box_distance(0.5 * (lo + hi)) < target ? lo : hi) = 0.5 * (lo + hi);
+            PhongclLight light = random_light(rng, tile.center, 1.0, false);
+            const glm::dvec3 p = tile.center + hi * direction;
+            light.position = f4(p.x, p.y, p.z, 1.0);
+            lights.push_back(light);
+            tile_of_light.push_back(std::size_t(t));
+        }
+    }
+    const std::vector<Pair> pairs = bound_both(tiles, lights, unsigned(lights.size()), CullingModel{});
+    std::size_t checked = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const std::size_t tile = k / lights.size(), light = k % lights.size();
+        if (tile_of_light[light] != tile) continue;
+        const Pair& p = pairs[k];
+        for (int c = 0; c < 3; ++c) {
+            INFO("tile " << tile << ", light " << light << ", channel " << c << ": device " << p.device[c]
+                         << ", double " << p.host[c]);
+            CHECK(p.device[c] >= p.host[c] * (1.0 - 1e-6));
+        }
+        checked += p.host != glm::dvec3(0.0);
+    }
+    CHECK(checked > 12 * 160 / 2);
+}
+
 TEST_CASE("the device bounds lanes past a set's end as zero and reads each block of its set", "[culling][opencl]") {
     // 21 lights: one full block and one of 5; above a flat tile, each bound is known in double.
     Rng rng(7);

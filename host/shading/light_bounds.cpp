@@ -150,6 +150,9 @@ PreparedTile prepare_tile(const TileBounds& t) {
     p.center = 0.5 * (p.lo + p.hi);
     p.radius = 0.5 * glm::length(p.hi - p.lo);
     p.offset_slack = 1e-5 * std::max(glm::length(glm::abs(p.lo)), glm::length(glm::abs(p.hi)));
+    // The kernel's distance and radius are off by a few float roundings of the coordinates
+    // (about 2e-6 of them in all) and its shrink of 1e-5: 1% and offset_slack cover both.
+    p.near_distance = kNearRadii * p.radius * 1.01 + p.offset_slack;
     p.normals = with_slack(cone_of_box(t.normal_min, t.normal_max));
     p.normal_chord = chord_of(p.normals);
     p.plane_offset_min = t.plane_offset_min;
@@ -191,7 +194,7 @@ glm::dvec3 light_bound(const PhongclLight& light, LightLoop kind, const Prepared
                                                light_position, light_distance, d_min);
         // Near the tile, or over a curved one (its N or M spread wide, so the offsets bound
         // little), the cones are worked out too.
-        const bool near = d_min < kNearRadii * tile.radius || tile.spread;
+        const bool near = d_min < tile.near_distance || tile.spread;
         if (kind == LightLoop::spot || near) {
             const Cone to_light = directions_between(tile.center, tile.radius, light_position, false);
             if (kind == LightLoop::spot) {

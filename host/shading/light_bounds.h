@@ -62,6 +62,9 @@ struct PreparedTile {
     bool lit = false;
     glm::dvec3 lo{0.0}, hi{0.0}, center{0.0};
     double radius = 0.0;
+    // Lights nearer than this also get the cones' bound (see kNearRadii): a little beyond
+    // kNearRadii radii, so that wherever the float kernel takes them, this does too.
+    double near_distance = 0.0;
     double offset_slack = 0.0;  // on N·P and M·P, which the kernel rounds in float
     Cone normals;               // with slack
     double normal_chord = 2.0;  // |N − a| for every N of the cone
@@ -81,6 +84,10 @@ PreparedTile prepare_tile(const TileBounds& tile);
 
 // Below this distance, in tile radii, the cones of L from the tile are wide enough that the
 // offset bounds are weak, and both are worked out (each is an upper bound: the least wins).
+// The kernel decides it in float, from a shrunk distance to a box rounded outward and a
+// radius rounded up, so it may take the cones a hair beyond this distance; the double
+// version takes them out to PreparedTile::near_distance, which covers that, and so is never
+// the larger of the two where they choose differently.
 constexpr double kNearRadii = 4.0;
 
 // An upper bound, per channel, of what `light` (packed as the kernel reads it) adds to the
