@@ -5,6 +5,7 @@
 #include "shading/light_bounds.h"
 #include "shading_test_support.h"
 #include "support/test_runtime.h"
+#include "support/worker_pool.h"
 
 #include <catch2/catch.hpp>
 #include <glm/gtc/constants.hpp>
@@ -275,5 +276,71 @@ TEST_CASE("the device bounds lanes past a set's end as zero and reads each block
         } else {
             for (int c = 0; c < 6; ++c) CHECK(out[(0 * 6 + std::size_t(c)) * 16 + j] == 0.0f);
         }
+    }
+}
+
+TEST_CASE("a pass whose sets share lights bounds each set's own lights, packed alone or on a pool", "[culling][opencl]") {
+    // Three tiles and 45 lights, points and spots; three sets that share most lights in
+    // different orders, as a coarse pass's survivors do. A lane's bound depends on its light
+    // and tile alone, so every lane must equal the bound of its light bounded by itself.
+    Rng rng(11);
+    std::vector<PreparedTile> tiles;
+    for (int t = 0; t < 3; ++t)
+        tiles.push_back(prepare_tile(tile_of_patch(rng, glm::dvec3(t - 1.0, 0.5 * t, -6.0), 0.2, 0.3 * t)));
+    std::vector<PhongclLight> lights;
+    for (int k = 0; k < 45; ++k) lights.push_back(random_light(rng, glm::dvec3(0, 0, -6), 0.5 + 0.2 * k, k >= 30));
+    const LightArray array{&lights, 0, 30, 15};
+    const CullingModel model;
+
+    BoundingPass pass;
+    pass.tiles = &tiles;
+    pass.sets.resize(3);
+    for (cl_uint i = 0; i < 45; ++i) {
+        pass.sets[0].push_back(i);
+        if (i % 3 != 0) pass.sets[1].push_back(i);
+        if (i >= 10) pass.sets[2].push_back(i);
+    }
+    std::reverse(pass.sets[2].begin(), pass.sets[2].end());
+    for (cl_uint t = 0; t < 3; ++t)
+        for (cl_uint s = 0; s < 3; ++s)
+            for (cl_uint b = 0; b * 16 < pass.sets[s].size(); ++b) pass.blocks.push_back(cl_uint4{{t, s, b, 0}});
+
+    // Each light alone over each tile: lane 0 of a set of one.
+    BoundingPass alone;
+    alone.tiles = &tiles;
+    for (cl_uint i = 0; i < 45; ++i) alone.sets.push_back({i});
+    for (cl_uint t = 0; t < 3; ++t)
+        for (cl_uint i = 0; i < 45; ++i) alone.blocks.push_back(cl_uint4{{t, i, 0, 0}});
+    ClLightBounder serial(test_runtime());
+    const float* one = serial.bound(alone, array, model);
+    const std::vector<float> expected(one, one + alone.blocks.size() * 6 * 16);
+
+    WorkerPool pool(2);
+    ClLightBounder pooled(test_runtime(), &pool);
+    for (ClLightBounder* bounder : {&serial, &pooled}) {
+        const float* out = bounder->bound(pass, array, model);
+        std::size_t lanes_checked = 0, nonzero = 0;
+        for (std::size_t k = 0; k < pass.blocks.size(); ++k) {
+            const cl_uint4 block = pass.blocks[k];
+            const std::vector<cl_uint>& set = pass.sets[block.s[1]];
+            for (std::size_t j = 0; j < 16; ++j) {
+                const std::size_t position = std::size_t(block.s[2]) * 16 + j;
+                for (std::size_t c = 0; c < 6; ++c) {
+                    const float got = out[(k * 6 + c) * 16 + j];
+                    if (position >= set.size()) {
+                        CHECK(got == 0.0f);
+                        continue;
+                    }
+                    const std::size_t reference = std::size_t(block.s[0]) * 45 + set[position];
+                    INFO("pooled " << (bounder == &pooled) << ", tile " << block.s[0] << ", light " << set[position]
+                                   << ", channel " << c);
+                    CHECK(got == expected[(reference * 6 + c) * 16]);
+                    nonzero += got > 0.0f;
+                }
+                lanes_checked += position < set.size();
+            }
+        }
+        CHECK(lanes_checked == 3 * (45 + 30 + 35));
+        CHECK(nonzero > lanes_checked);  // most lights add something somewhere
     }
 }

@@ -2,9 +2,12 @@
 #include "shading/cl_light_bounder.h"
 
 #include "errors.h"
+#include "support/worker_pool.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace phongcl {
@@ -66,80 +69,138 @@ PhongclCullTile pack_cull_tile(const PreparedTile& t) {
     return p;
 }
 
+namespace {
+
+// A light as one lane of a block, field by field in PhongclLightBlock's order: packed once per
+// pass, then copied into every block of every set it is in (a coarse tile's survivors repeat
+// most lights across sets: 135 sets of about 3,000 each for the bunny among 4,096 lights).
+constexpr std::size_t kLightFields = sizeof(PhongclLightBlock) / sizeof(phongcl_float16);
+static_assert(sizeof(PhongclLightBlock) == kLightFields * sizeof(phongcl_float16), "a block is float16 fields only");
+using LightLane = std::array<float, kLightFields>;
+phongcl_float16 PhongclLightBlock::* const kFields[kLightFields] = {
+    &PhongclLightBlock::x,         &PhongclLightBlock::y,         &PhongclLightBlock::z,
+    &PhongclLightBlock::distance,  &PhongclLightBlock::kc,        &PhongclLightBlock::kl,
+    &PhongclLightBlock::kq,        &PhongclLightBlock::spot_x,    &PhongclLightBlock::spot_y,
+    &PhongclLightBlock::spot_z,    &PhongclLightBlock::spot_cos,  &PhongclLightBlock::spot_exponent,
+    &PhongclLightBlock::ambient_r, &PhongclLightBlock::ambient_g, &PhongclLightBlock::ambient_b,
+    &PhongclLightBlock::diffuse_r, &PhongclLightBlock::diffuse_g, &PhongclLightBlock::diffuse_b,
+    &PhongclLightBlock::specular_r, &PhongclLightBlock::specular_g, &PhongclLightBlock::specular_b};
+
+// A lane past a set's end: zero colours, so a zero bound.
+LightLane empty_lane() {
+    LightLane lane{};
+    lane[4] = 1.0f;    // kc
+    lane[11] = -1.0f;  // spot_exponent: a point light
+    return lane;
+}
+
+LightLane lane_of(const PhongclLight& l, LightLoop kind, const CullingModel& model) {
+    if (kind == LightLoop::directional) throw InternalError("ClLightBounder: directional lights are bounded on the host");
+    const bool spot = kind == LightLoop::spot;
+    const bool ambient = spot || model.point_ambient_in_loop;
+    const double x = l.position.s[0], y = l.position.s[1], z = l.position.s[2];
+    return {l.position.s[0],
+            l.position.s[1],
+            l.position.s[2],
+            up(std::sqrt(x * x + y * y + z * z)),
+            l.attenuation.s[0],
+            l.attenuation.s[1],
+            l.attenuation.s[2],
+            spot ? l.spot.s[0] : 0.0f,
+            spot ? l.spot.s[1] : 0.0f,
+            spot ? l.spot.s[2] : 0.0f,
+            spot ? l.spot.s[3] : 0.0f,
+            spot ? float(std::min(std::floor(double(l.attenuation.s[3])), 1024.0)) : -1.0f,
+            ambient ? l.ambient.s[0] : 0.0f,
+            ambient ? l.ambient.s[1] : 0.0f,
+            ambient ? l.ambient.s[2] : 0.0f,
+            l.diffuse.s[0],
+            l.diffuse.s[1],
+            l.diffuse.s[2],
+            l.specular.s[0],
+            l.specular.s[1],
+            l.specular.s[2]};
+}
+
+template <class T>
+cl::Buffer wrap_input(cl::Context& context, AlignedVector<T>& v) {
+    return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR, v.size() * sizeof(T), v.data());
+}
+
+}  // namespace
+
 const float* ClLightBounder::bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model) {
     const std::vector<PhongclLight>& all = *lights.lights;
-    // Every set's lights, 16 to a block, lane by lane.
-    blocks_.clear();
-    std::vector<std::size_t> first_block(pass.sets.size(), 0);
-    for (std::size_t s = 0; s < pass.sets.size(); ++s) {
-        first_block[s] = blocks_.size();
-        const std::vector<cl_uint>& set = pass.sets[s];
-        for (std::size_t start = 0; start < set.size(); start += kBlock) {
-            PhongclLightBlock b{};
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                b.kc.s[j] = 1.0f;
-                b.spot_exponent.s[j] = -1.0f;
-                if (start + j >= set.size()) continue;  // zero colours: a zero bound
-                const cl_uint index = set[start + j];
-                const LightLoop kind = lights.kind_of(index);
-                if (kind == LightLoop::directional)
-                    throw InternalError("ClLightBounder: directional lights are bounded on the host");
-                const PhongclLight& l = all[index];
-                b.x.s[j] = l.position.s[0];
-                b.y.s[j] = l.position.s[1];
-                b.z.s[j] = l.position.s[2];
-                b.distance.s[j] = up(std::sqrt(double(l.position.s[0]) * l.position.s[0] +
-                                               double(l.position.s[1]) * l.position.s[1] +
-                                               double(l.position.s[2]) * l.position.s[2]));
-                b.kc.s[j] = l.attenuation.s[0];
-                b.kl.s[j] = l.attenuation.s[1];
-                b.kq.s[j] = l.attenuation.s[2];
-                const bool spot = kind == LightLoop::spot;
-                if (spot) {
-                    b.spot_x.s[j] = l.spot.s[0];
-                    b.spot_y.s[j] = l.spot.s[1];
-                    b.spot_z.s[j] = l.spot.s[2];
-                    b.spot_cos.s[j] = l.spot.s[3];
-                    b.spot_exponent.s[j] = float(std::min(std::floor(double(l.attenuation.s[3])), 1024.0));
-                }
-                const bool ambient = spot || model.point_ambient_in_loop;
-                b.ambient_r.s[j] = ambient ? l.ambient.s[0] : 0.0f;
-                b.ambient_g.s[j] = ambient ? l.ambient.s[1] : 0.0f;
-                b.ambient_b.s[j] = ambient ? l.ambient.s[2] : 0.0f;
-                b.diffuse_r.s[j] = l.diffuse.s[0];
-                b.diffuse_g.s[j] = l.diffuse.s[1];
-                b.diffuse_b.s[j] = l.diffuse.s[2];
-                b.specular_r.s[j] = l.specular.s[0];
-                b.specular_g.s[j] = l.specular.s[1];
-                b.specular_b.s[j] = l.specular.s[2];
+    auto run = [&](std::size_t count, const std::function<void(std::size_t, int)>& work) {
+        if (pool_)
+            pool_->run(count, work);
+        else
+            for (std::size_t c = 0; c < count; ++c) work(c, 0);
+    };
+    constexpr std::size_t kChunk = 64;  // lights, blocks or tiles per task
+    auto chunks = [](std::size_t n) { return (n + kChunk - 1) / kChunk; };
+
+    // Each light a set names, as a lane, once.
+    lane_of_light_.assign(all.size(), -1);
+    lanes_.clear();
+    for (const std::vector<cl_uint>& set : pass.sets)
+        for (cl_uint index : set)
+            if (lane_of_light_[index] < 0) {
+                lane_of_light_[index] = int(lanes_.size());
+                lanes_.push_back(index);
             }
-            blocks_.push_back(b);
+    packed_lanes_.resize(lanes_.size());
+    run(chunks(lanes_.size()), [&](std::size_t chunk, int) {
+        for (std::size_t k = chunk * kChunk; k < std::min(lanes_.size(), (chunk + 1) * kChunk); ++k)
+            packed_lanes_[k] = lane_of(all[lanes_[k]], lights.kind_of(lanes_[k]), model);
+    });
+
+    // Every set's lights, 16 to a block, lane by lane.
+    std::vector<std::size_t> first_block(pass.sets.size() + 1, 0);
+    for (std::size_t s = 0; s < pass.sets.size(); ++s)
+        first_block[s + 1] = first_block[s] + (pass.sets[s].size() + kBlock - 1) / kBlock;
+    blocks_.resize(first_block.back());
+    const LightLane empty = empty_lane();
+    run(chunks(blocks_.size()), [&](std::size_t chunk, int) {
+        for (std::size_t k = chunk * kChunk; k < std::min(blocks_.size(), (chunk + 1) * kChunk); ++k) {
+            const std::size_t s = std::size_t(std::upper_bound(first_block.begin(), first_block.end(), k) -
+                                              first_block.begin()) - 1;
+            const std::vector<cl_uint>& set = pass.sets[s];
+            const std::size_t start = (k - first_block[s]) * kBlock;
+            PhongclLightBlock& block = blocks_[k];
+            for (std::size_t j = 0; j < kBlock; ++j) {
+                const LightLane& lane =
+                    start + j < set.size() ? packed_lanes_[std::size_t(lane_of_light_[set[start + j]])] : empty;
+                for (std::size_t f = 0; f < kLightFields; ++f) (block.*kFields[f]).s[j] = lane[f];
+            }
         }
-    }
+    });
+
     // Every tile a pair names (most passes name most of them).
     const std::vector<PreparedTile>& prepared = *pass.tiles;
     tiles_.resize(prepared.size());
-    std::vector<char> packed(prepared.size(), 0);
+    named_tiles_.assign(prepared.size(), 0);
     pairs_.resize(pass.blocks.size());
     for (std::size_t k = 0; k < pass.blocks.size(); ++k) {
         const cl_uint4 block = pass.blocks[k];
-        if (!packed[block.s[0]]) {
-            tiles_[block.s[0]] = pack_cull_tile(prepared[block.s[0]]);
-            packed[block.s[0]] = 1;
-        }
+        named_tiles_[block.s[0]] = 1;
         pairs_[k] = block;
         pairs_[k].s[3] = cl_uint(first_block[block.s[1]] + block.s[2]);
     }
+    run(chunks(prepared.size()), [&](std::size_t chunk, int) {
+        for (std::size_t t = chunk * kChunk; t < std::min(prepared.size(), (chunk + 1) * kChunk); ++t)
+            if (named_tiles_[t]) tiles_[t] = pack_cull_tile(prepared[t]);
+    });
     last_kernel_seconds_ = 0.0;
     if (out_.size() < pairs_.size()) out_.resize(pairs_.size());
     if (pairs_.empty()) return reinterpret_cast<const float*>(out_.data());
 
     cl::Context& context = runtime_.context();
     cl::CommandQueue& queue = runtime_.queue();
-    auto input = [&](auto& v) {
-        return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(v[0]), v.data());
-    };
-    cl::Buffer tiles = input(tiles_), blocks = input(blocks_), pairs = input(pairs_);
+    // The host's arrays themselves, kept between passes and frames: a copy of each into fresh
+    // pages cost more than the packing (the bunny's fine pass packs 34 MB of blocks).
+    cl::Buffer tiles = wrap_input(context, tiles_), blocks = wrap_input(context, blocks_),
+               pairs = wrap_input(context, pairs_);
     cl::Buffer out(context, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, pairs_.size() * sizeof(PhongclBlockBounds),
                    out_.data());
     cl::Kernel kernel(runtime_.program("bound_tile_lights.cl", "-cl-std=CL1.2"), "bound_tile_lights");

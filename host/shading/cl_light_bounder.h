@@ -8,13 +8,15 @@
 #include "shading/light_culling.h"
 #include "support/aligned_vector.h"
 
+#include <array>
 #include <vector>
 
 namespace phongcl {
 
 class ClLightBounder : public LightBounder {
 public:
-    explicit ClLightBounder(ClRuntime& runtime) : runtime_(runtime) {}
+    // `pool` shares the packing of a pass among threads (may be null).
+    explicit ClLightBounder(ClRuntime& runtime, WorkerPool* pool = nullptr) : runtime_(runtime), pool_(pool) {}
     const float* bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model) override;
 
     // The device time of the last bound()'s kernel, and of every bound() since the last reset.
@@ -24,10 +26,17 @@ public:
 
 private:
     ClRuntime& runtime_;
-    std::vector<PhongclCullTile> tiles_;
-    std::vector<PhongclLightBlock> blocks_;
-    std::vector<cl_uint4> pairs_;
-    AlignedVector<PhongclBlockBounds> out_;  // kept between passes and frames
+    WorkerPool* pool_;
+    // The kernel's inputs and output, kept between passes and frames.
+    AlignedVector<PhongclCullTile> tiles_;
+    AlignedVector<PhongclLightBlock> blocks_;
+    AlignedVector<cl_uint4> pairs_;
+    AlignedVector<PhongclBlockBounds> out_;
+    // Scratch of one pass: the lights its sets name, each packed once as a block's lane.
+    std::vector<int> lane_of_light_;
+    std::vector<cl_uint> lanes_;
+    std::vector<std::array<float, sizeof(PhongclLightBlock) / sizeof(phongcl_float16)>> packed_lanes_;
+    std::vector<char> named_tiles_;
     double last_kernel_seconds_ = 0.0;
     double total_kernel_seconds_ = 0.0;
 };

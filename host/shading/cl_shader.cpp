@@ -294,7 +294,7 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         }
         const std::vector<TileBounds>& tiles = last_tile_bounds_;
         const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;
-        if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_);
+        if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_, culling_pool_.get());
         if (bounder_) bounder_->reset_total();
         TileLightLists lists = cull_lights(array, tiles, grid, model, dropped_limit, culling_pool_.get(), give_up,
                                            options_.binning == CullingBinning::device ? bounder_.get() : nullptr,
