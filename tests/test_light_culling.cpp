@@ -311,32 +311,42 @@ TEST_CASE("light_bound holds at every sampled point for random lights and tiles"
 
 TEST_CASE("cull_lights drops the smallest bounds while their sum fits the budget, and no more", "[culling]") {
     // One tile of floor; lights straight above it at rising heights: each bound is known.
+    // 40 lights an octave or more apart; then 3,000 within one octave, where the selection
+    // splits the power of two the budget runs out in by the bounds' leading bits.
     const TileGrid grid = make_tile_grid(16, 16);
     const std::vector<TileBounds> tiles = {floor_tile(0, 0, 0, -5, -5)};
-    std::vector<PhongclLight> lights;
-    for (int k = 0; k < 40; ++k) lights.push_back(packed_point({0, 1.0 + k, -5}, 1, 0, 1));
-    const LightArray array{&lights, 0, 40, 0};
-    std::vector<double> bounds;
-    for (const PhongclLight& l : lights) bounds.push_back(light_bound(l, LightLoop::point, tiles[0], CullingModel{}).r);
+    for (int count : {40, 3000}) {
+        std::vector<PhongclLight> lights;
+        for (int k = 0; k < count; ++k)
+            lights.push_back(packed_point({0, count == 40 ? 1.0 + k : 20.0 + 0.002 * k, -5}, 1, 0, 1));
+        const LightArray array{&lights, 0, cl_uint(count), 0};
+        std::vector<double> bounds;
+        for (const PhongclLight& l : lights) bounds.push_back(light_bound(l, LightLoop::point, tiles[0], CullingModel{}).r);
 
-    for (double budget : {0.0, 0.001, kHalfStep, 0.01, 0.05}) {
-        INFO("budget " << budget);
-        const TileLightLists lists = cull_lights(array, tiles, grid, CullingModel{}, budget, nullptr);
-        const cl_uint4 range = lists.ranges[0];
-        CHECK(range.s[1] == 0);
-        CHECK(range.s[3] == 0);
-        std::vector<bool> kept(lights.size(), false);
-        for (cl_uint k = 0; k < range.s[2]; ++k) kept[lists.indices[range.s[0] + k]] = true;
-        double dropped = 0.0, smallest_kept = INFINITY;
-        for (std::size_t k = 0; k < lights.size(); ++k) {
-            if (kept[k]) smallest_kept = std::min(smallest_kept, bounds[k]);
-            else dropped += bounds[k];
+        for (double budget : {0.0, 0.001, kHalfStep, 0.01, 0.05}) {
+            INFO(count << " lights, budget " << budget);
+            const TileLightLists lists = cull_lights(array, tiles, grid, CullingModel{}, budget, nullptr);
+            const cl_uint4 range = lists.ranges[0];
+            CHECK(range.s[1] == 0);
+            CHECK(range.s[3] == 0);
+            std::vector<bool> kept(lights.size(), false);
+            for (cl_uint k = 0; k < range.s[2]; ++k) kept[lists.indices[range.s[0] + k]] = true;
+            double dropped = 0.0, smallest_kept = INFINITY, largest_dropped = 0.0;
+            for (std::size_t k = 0; k < lights.size(); ++k) {
+                if (kept[k]) smallest_kept = std::min(smallest_kept, bounds[k]);
+                else {
+                    dropped += bounds[k];
+                    largest_dropped = std::max(largest_dropped, bounds[k]);
+                }
+            }
+            CHECK(dropped <= budget);                  // never more than the budget...
+            CHECK(dropped + smallest_kept > budget);   // ...and nothing more fits
+            CHECK(largest_dropped <= smallest_kept);   // the smallest go first
+            if (count == 3000 && budget >= 0.01) CHECK(range.s[2] < cl_uint(count) - 4);  // some go
+            CHECK(lists.largest_dropped_bound == Approx(dropped).margin(1e-12));
+            // Kept in ascending order, as the dense kernel sums them.
+            for (cl_uint k = 1; k < range.s[2]; ++k) CHECK(lists.indices[range.s[0] + k - 1] < lists.indices[range.s[0] + k]);
         }
-        CHECK(dropped <= budget);                  // never more than the budget...
-        CHECK(dropped + smallest_kept > budget);   // ...and nothing more fits
-        CHECK(lists.largest_dropped_bound == Approx(dropped).margin(1e-12));
-        // Kept in ascending order, as the dense kernel sums them.
-        for (cl_uint k = 1; k < range.s[2]; ++k) CHECK(lists.indices[range.s[0] + k - 1] < lists.indices[range.s[0] + k]);
     }
 }
 

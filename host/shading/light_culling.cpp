@@ -296,9 +296,41 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
                 candidates.range(k, width, lower);
                 boundary.push_back({std::max(width.x, std::max(width.y, width.z)), width, lower, boundary.size()});
             }
-        std::sort(boundary.begin(), boundary.end(), [](const Boundary& x, const Boundary& y) { return x.key < y.key; });
         dropped.assign(boundary.size(), 0);
-        for (const Boundary& b : boundary) {
+        // A large edge bucket (thousands of lights at 65,536 of them) is split once more by its
+        // keys' leading mantissa bits, which order keys of one power of two: the narrowest
+        // parts go whole while they fit, and only the part where the budget runs out is
+        // sorted. The same lights go as with the whole bucket sorted.
+        thread_local std::vector<Boundary> sorted;
+        sorted.clear();
+        constexpr std::size_t kSortedWhole = 64;
+        if (edge < kBuckets - 1 && boundary.size() > kSortedWhole) {  // the last bucket spans many powers
+            constexpr int kParts = 64;
+            auto part_of = [](double key) {
+                std::uint64_t bits;
+                std::memcpy(&bits, &key, sizeof bits);
+                return int((bits >> 46) & (kParts - 1));
+            };
+            std::array<glm::dvec3, kParts> part_widths{}, part_lowers{};
+            for (const Boundary& b : boundary) {
+                part_widths[std::size_t(part_of(b.key))] += b.width;
+                part_lowers[std::size_t(part_of(b.key))] += b.lower;
+            }
+            int part = 0;
+            for (; part < kParts && fits(spent + part_widths[std::size_t(part)]); ++part) {
+                spent += part_widths[std::size_t(part)];
+                spent_lower += part_lowers[std::size_t(part)];
+            }
+            for (const Boundary& b : boundary) {
+                const int p = part_of(b.key);
+                if (p < part) dropped[b.order] = 1;
+                else if (p == part) sorted.push_back(b);
+            }
+        } else {
+            sorted = boundary;
+        }
+        std::sort(sorted.begin(), sorted.end(), [](const Boundary& x, const Boundary& y) { return x.key < y.key; });
+        for (const Boundary& b : sorted) {
             if (!fits(spent + b.width)) break;
             spent += b.width;
             spent_lower += b.lower;
@@ -516,16 +548,26 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     out.ranges.resize(grid.tile_count());
     out.dropped.resize(grid.tile_count());
     out.dropped_midpoint.resize(grid.tile_count());
-    std::size_t total = 0;
-    for (const std::vector<cl_uint>& k : kept) total += k.size();
-    out.indices.reserve(total);
-    for (std::size_t t = 0; t < grid.tile_count(); ++t) {
-        cl_uint4 range{{cl_uint(out.indices.size()), 0, 0, 0}};
-        for (cl_uint i : kept[t]) {
-            ++range.s[1 + int(lights.kind_of(i))];
-            out.indices.push_back(i);
+    // The lists side by side, each copied in parallel (at 65,536 lights they hold millions of
+    // indices). A tile's kept lights are ascending and the kinds lie in ranges of indices, so
+    // its counts of each kind are two searches.
+    std::vector<std::size_t> list_start(grid.tile_count() + 1, 0);
+    for (std::size_t t = 0; t < grid.tile_count(); ++t) list_start[t + 1] = list_start[t] + kept[t].size();
+    const std::size_t total = list_start.back();
+    out.indices.resize(total);
+    const cl_uint first_point = lights.directional, first_spot = lights.directional + lights.point;
+    constexpr std::size_t kListChunk = 64;
+    run((grid.tile_count() + kListChunk - 1) / kListChunk, [&](std::size_t chunk, int) {
+        for (std::size_t t = chunk * kListChunk; t < std::min(grid.tile_count(), (chunk + 1) * kListChunk); ++t) {
+            const std::vector<cl_uint>& k = kept[t];
+            std::copy(k.begin(), k.end(), out.indices.begin() + std::ptrdiff_t(list_start[t]));
+            const auto points = std::lower_bound(k.begin(), k.end(), first_point);
+            const auto spots = std::lower_bound(points, k.end(), first_spot);
+            out.ranges[t] = cl_uint4{{cl_uint(list_start[t]), cl_uint(points - k.begin()), cl_uint(spots - points),
+                                      cl_uint(k.end() - spots)}};
         }
-        out.ranges[t] = range;
+    });
+    for (std::size_t t = 0; t < grid.tile_count(); ++t) {
         if (tiles[t].lit) ++out.lit_tiles;
         const glm::dvec3& d = dropped_sum[t];
         out.dropped[t] = cl_float4{{rounded_up(d.x), rounded_up(d.y), rounded_up(d.z), 0.0f}};
