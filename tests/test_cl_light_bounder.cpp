@@ -194,8 +194,11 @@ TEST_CASE("the device's float bounds never fall below the double bound, are zero
         CHECK(ratios[ratios.size() * 9 / 10] < 1.01);
         CHECK(ratios[ratios.size() * 99 / 100] < 2.0);
         // Point lights over flat and gently curved tiles have lower bounds, and the device's
-        // come within its margins of the double ones.
-        CHECK(lower_ratios.size() > pairs.size() / 20);
+        // come within its margins of the double ones. How many pairs have one depends on the
+        // random tiles: 367 to 1,562 of the 9,600 in 120 seeds (and 356 under seed
+        // 14191771700182447945, which a twentieth failed); a hundredth leaves the median its
+        // meaning without flaking.
+        CHECK(lower_ratios.size() > pairs.size() / 100);
         std::sort(lower_ratios.begin(), lower_ratios.end());
         CHECK(lower_ratios[lower_ratios.size() / 2] > 0.999);
     }
