@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
 #include <limits>
 
 namespace phongcl {
@@ -131,12 +130,7 @@ cl::Buffer wrap_input(cl::Context& context, AlignedVector<T>& v) {
 
 const float* ClLightBounder::bound(const BoundingPass& pass, const LightArray& lights, const CullingModel& model) {
     const std::vector<PhongclLight>& all = *lights.lights;
-    auto run = [&](std::size_t count, const std::function<void(std::size_t, int)>& work) {
-        if (pool_)
-            pool_->run(count, work);
-        else
-            for (std::size_t c = 0; c < count; ++c) work(c, 0);
-    };
+    auto run = [&](std::size_t count, const WorkerPool::Work& work) { run_chunks(pool_, count, work); };
     constexpr std::size_t kChunk = 64;  // lights, blocks or tiles per task
     auto chunks = [](std::size_t n) { return (n + kChunk - 1) / kChunk; };
 

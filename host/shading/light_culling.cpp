@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -140,10 +139,7 @@ std::vector<TileBounds> merge_item_bounds(const PhongclItemBounds* items, std::s
         for (std::size_t column = 0; column < grid.tiles_x; ++column)
             if (lit[column]) tiles[row_start + column] = tile_bounds_of_record(merged[column]);
     };
-    if (pool)
-        pool->run(grid.tiles_y, merge_row);
-    else
-        for (std::size_t r = 0; r < grid.tiles_y; ++r) merge_row(r, 0);
+    run_chunks(pool, grid.tiles_y, merge_row);
     return tiles;
 }
 
@@ -301,8 +297,8 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
         // keys' leading mantissa bits, which order keys of one power of two: the narrowest
         // parts go whole while they fit, and only the part where the budget runs out is
         // sorted. The same lights go as with the whole bucket sorted.
-        thread_local std::vector<Boundary> sorted;
-        sorted.clear();
+        thread_local std::vector<Boundary> part_sorted;
+        std::vector<Boundary>* sorted = &boundary;
         constexpr std::size_t kSortedWhole = 64;
         if (edge < kBuckets - 1 && boundary.size() > kSortedWhole) {  // the last bucket spans many powers
             constexpr int kParts = 64;
@@ -321,16 +317,16 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
                 spent += part_widths[std::size_t(part)];
                 spent_lower += part_lowers[std::size_t(part)];
             }
+            part_sorted.clear();
             for (const Boundary& b : boundary) {
                 const int p = part_of(b.key);
                 if (p < part) dropped[b.order] = 1;
-                else if (p == part) sorted.push_back(b);
+                else if (p == part) part_sorted.push_back(b);
             }
-        } else {
-            sorted = boundary;
+            sorted = &part_sorted;
         }
-        std::sort(sorted.begin(), sorted.end(), [](const Boundary& x, const Boundary& y) { return x.key < y.key; });
-        for (const Boundary& b : sorted) {
+        std::sort(sorted->begin(), sorted->end(), [](const Boundary& x, const Boundary& y) { return x.key < y.key; });
+        for (const Boundary& b : *sorted) {
             if (!fits(spent + b.width)) break;
             spent += b.width;
             spent_lower += b.lower;
@@ -385,10 +381,7 @@ const float* HostLightBounder::bound(const BoundingPass& pass, const LightArray&
         }
     };
     const std::size_t chunks = (pass.blocks.size() + kChunk - 1) / kChunk;
-    if (pool_)
-        pool_->run(chunks, bound_chunk);
-    else
-        for (std::size_t c = 0; c < chunks; ++c) bound_chunk(c, 0);
+    run_chunks(pool_, chunks, bound_chunk);
     return out.data();
 }
 
@@ -421,12 +414,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     const std::size_t light_count = std::size_t(lights.directional) + lights.point + lights.spot;
     const unsigned coarse_x = (grid.tiles_x + kCoarseFactor - 1) / kCoarseFactor;
     const unsigned coarse_y = (grid.tiles_y + kCoarseFactor - 1) / kCoarseFactor;
-    auto run = [&](std::size_t count, const std::function<void(std::size_t, int)>& work) {
-        if (pool)
-            pool->run(count, work);
-        else
-            for (std::size_t c = 0; c < count; ++c) work(c, 0);
-    };
+    auto run = [&](std::size_t count, const WorkerPool::Work& work) { run_chunks(pool, count, work); };
     // Directional lights are few and never worth a kernel: bounded here, ahead of the rest
     // (they come first in the array, so the entries stay in index order).
     auto bound_directional = [&](const std::vector<cl_uint>& which, const PreparedTile& tile,

@@ -55,4 +55,12 @@ private:
     bool stopping_ = false;
 };
 
+// WorkerPool::run on `pool`, or every chunk in order on the calling thread when there is none.
+inline void run_chunks(WorkerPool* pool, std::size_t count, const WorkerPool::Work& work) {
+    if (pool)
+        pool->run(count, work);
+    else
+        for (std::size_t c = 0; c < count; ++c) work(c, 0);
+}
+
 }  // namespace phongcl
