@@ -36,12 +36,14 @@
 #define CULL_LOWER_COS_MARGIN 2e-5f
 #define CULL_LOWER_SCALE (1.0f - 2e-4f)
 
-/* x^e for x in [0, 1] and whole e in [0, 1024] per lane, by squaring. */
+/* x^e for x in [0, 1] and whole e in [0, 1024] per lane, by squaring: as many squarings as
+ * the largest e has bits, none when every e is 0. The loop is one chain of dependent
+ * multiplies, so a fixed 11 of them made it a quarter of this kernel's time on blocks of
+ * point lights, whose lanes all pass 0 here. */
 float16 cull_whole_power(float16 x, float16 e) {
-    const int16 bits = convert_int16(e);
     float16 result = (float16)(1.0f);
-    for (int k = 0; k < 11; ++k) {
-        result = select(result, result * x, ((bits >> k) & 1) != 0);
+    for (int16 bits = convert_int16(e); any(bits != 0); bits >>= 1) {
+        result = select(result, result * x, (bits & 1) != 0);
         x = x * x;
     }
     return result;
@@ -120,8 +122,9 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
                                   CULL_COS_MARGIN,
                               1.0f);
         outside_cone = spot & (c < b->spot_cos);
+        const float16 spot_exponent = select((float16)(0.0f), b->spot_exponent, spot);  // point lanes: -1
         const float16 spot_factor =
-            select((float16)(1.0f), cull_whole_power(max(c, 0.0f), b->spot_exponent), spot & (b->spot_exponent != 0.0f));
+            select((float16)(1.0f), cull_whole_power(max(c, 0.0f), spot_exponent), spot & (spot_exponent != 0.0f));
         weight = select(weight, weight * spot_factor, spot);
         positive_weight &= ~spot | (c > 0.0f) | (b->spot_exponent == 0.0f);
 
