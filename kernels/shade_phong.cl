@@ -929,9 +929,15 @@ typedef struct {
     float16 m_offset_lo;                  /* M.P */
     float4 ka, kd, ks;  /* the largest coefficients; ks.w the least shininess with a highlight */
     float4 kd_min;      /* the least diffuse coefficients */
+    /* Where the scene has at most 32 materials: each lane's materials as bits, folded into
+     * the coefficients once, at the end. Else folded as they come, one group at a time. */
+    uint16 seen_materials;
     uint previous_material;
     int any_lit;
 } BoundsAccumulator;
+
+/* The scenes whose materials fit the bits of BoundsAccumulator.seen_materials. */
+#define BOUNDS_MATERIAL_BITS 32u
 
 INLINE void start_bounds(BoundsAccumulator* a) {
     empty_box(&a->positions);
@@ -942,8 +948,30 @@ INLINE void start_bounds(BoundsAccumulator* a) {
     a->ka = a->kd = (float4)(0.0f);
     a->kd_min = (float4)(INFINITY);
     a->ks = (float4)(0.0f, 0.0f, 0.0f, INFINITY);
+    a->seen_materials = (uint16)(0u);
     a->previous_material = 0xFFFFFFFFu;
     a->any_lit = 0;
+}
+
+/* Widens the coefficients by one material's. */
+INLINE void fold_material(BoundsAccumulator* a, MATERIAL_SPACE const PhongclMaterial* m) {
+    a->ka = fmax(a->ka, m->ambient);
+    a->kd = fmax(a->kd, m->diffuse);
+    a->kd_min = fmin(a->kd_min, m->diffuse);
+    /* Only a material with a highlight bounds the shininess: a matte one's q = 0 would
+     * otherwise make every tile's highlight bound 1. */
+    const int shiny = any(m->specular.xyz != (float3)(0.0f));
+    a->ks = (float4)(fmax(a->ks.xyz, m->specular.xyz), shiny ? fmin(a->ks.w, m->specular.w) : a->ks.w);
+}
+
+/* Folds the materials the lanes have seen as bits (none where they were folded as they came). */
+INLINE void fold_seen_materials(BoundsAccumulator* a, MATERIAL_SPACE const PhongclMaterial* materials) {
+    const uint8 s8 = a->seen_materials.lo | a->seen_materials.hi;
+    const uint4 s4 = s8.lo | s8.hi;
+    const uint2 s2 = s4.lo | s4.hi;
+    for (uint bits = s2.x | s2.y; bits != 0u; bits &= bits - 1u)
+        fold_material(a, materials + (31u - clz(bits & (0u - bits))));  /* the lowest bit's */
+    a->seen_materials = (uint16)(0u);
 }
 
 /* Adds the `count` pixels from `base`: their lit ones only, with the normals as shade_phong
@@ -992,8 +1020,14 @@ INLINE void add_to_bounds(BoundsAccumulator* a, GBUFFER_PLANE pos_x, GBUFFER_PLA
     widen_box(&a->mirrors, mx, my, mz, lit);
     a->m_offset_lo = fmin(a->m_offset_lo, select(inf, mirror_offset, lit));
 
-    /* Neighbouring pixels usually share one material: then one read (none when the last
-     * group's was the same), else one per lit lane. */
+    /* With few materials, a bit per lane: no reduction across lanes and no branch, where a
+     * per-group reduction took a third of bound_tiles's time on the benchmark's floor. */
+    if (material_count <= BOUNDS_MATERIAL_BITS) {
+        a->seen_materials |= select((uint16)(0u), (uint16)(1u) << min(index, material_count - 1u), lit);
+        return;
+    }
+    /* Else neighbouring pixels usually share one material: then one read (none when the
+     * last group's was the same), else one per lit lane. */
     const uint16 lit_index = select((uint16)0xFFFFFFFFu, min(index, material_count - 1u), lit);
     const uint8 m8 = min(lit_index.lo, lit_index.hi);
     const uint4 m4 = min(m8.lo, m8.hi);
@@ -1006,14 +1040,7 @@ INLINE void add_to_bounds(BoundsAccumulator* a, GBUFFER_PLANE pos_x, GBUFFER_PLA
         const uint material = uniform ? lowest : lane_index[k];
         if (material == 0xFFFFFFFFu || material == a->previous_material) continue;
         a->previous_material = material;
-        MATERIAL_SPACE const PhongclMaterial* m = materials + material;
-        a->ka = fmax(a->ka, m->ambient);
-        a->kd = fmax(a->kd, m->diffuse);
-        a->kd_min = fmin(a->kd_min, m->diffuse);
-        /* Only a material with a highlight bounds the shininess: a matte one's q = 0 would
-         * otherwise make every tile's highlight bound 1. */
-        const int shiny = any(m->specular.xyz != (float3)(0.0f));
-        a->ks = (float4)(fmax(a->ks.xyz, m->specular.xyz), shiny ? fmin(a->ks.w, m->specular.w) : a->ks.w);
+        fold_material(a, materials + material);
     }
 }
 
@@ -1053,6 +1080,7 @@ __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER
     start_bounds(&a);
     add_to_bounds(&a, pos_x, pos_y, pos_z, normal_x, normal_y, normal_z, material_index, materials, material_count,
                   base, min((uint)PIXELS_PER_ITEM, pixel_count - base));
+    fold_seen_materials(&a, materials);
     bounds[item] = finish_bounds(&a);
 }
 
@@ -1089,5 +1117,6 @@ __kernel void bound_tiles(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLAN
             add_to_bounds(&a, pos_x, pos_y, pos_z, normal_x, normal_y, normal_z, material_index, materials,
                           material_count, y * width + x, min((uint)PIXELS_PER_ITEM, x1 - x));
         }
+    fold_seen_materials(&a, materials);
     bounds[tile] = finish_bounds(&a);
 }

@@ -630,8 +630,13 @@ TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records mer
     Rng rng(seed);
     RandomSceneSpec spec;
     spec.light_count = 40;
+    // The kernels keep up to 32 materials as bits and fold more as they come: both ways.
+    const std::size_t material_count = GENERATE(5u, 40u);
+    spec.shininess.resize(material_count);
+    for (std::size_t m = 5; m < material_count; ++m) spec.shininess[m] = float(m);
+    INFO(material_count << " materials");
     // 96 × 72: six tiles across and a last row of tiles half as tall; 32-pixel tiles too.
-    GBuffer g = random_gbuffer(96, 72, rng, std::uint32_t(spec.shininess.size()));
+    GBuffer g = random_gbuffer(96, 72, rng, std::uint32_t(material_count));
     for (int y = 16; y < 32; ++y)  // one tile with no surface at all
         for (int x = 32; x < 48; ++x) g.material[std::size_t(y) * 96 + x] = PHONGCL_BACKGROUND;
     for (bool local_viewer : {false, true})
@@ -663,6 +668,32 @@ TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records mer
                 CHECK(differing == 0);
                 CHECK(lit == (tile_size == 16 ? tiles - 1 : tiles));  // only the emptied tile is unlit
                 CHECK(bit_identical(a, b));
+                // The coefficients are those of the materials the tile's lit pixels use (every
+                // surface pixel of random_gbuffer is lit): maxima, minima, least shininess.
+                const unsigned tiles_x = (96 + tile_size - 1) / tile_size;
+                std::size_t wrong_coefficients = 0;
+                for (std::size_t t = 0; t < tiles; ++t) {
+                    if (!from_tiles[t].lit) continue;
+                    glm::dvec3 ka(0.0), kd(0.0), ks(0.0), kd_min(INFINITY);
+                    double q_min = INFINITY;
+                    const int x0 = int(t % tiles_x * tile_size), y0 = int(t / tiles_x * tile_size);
+                    for (int y = y0; y < std::min(72, y0 + int(tile_size)); ++y)
+                        for (int x = x0; x < std::min(96, x0 + int(tile_size)); ++x) {
+                            const std::uint32_t m = g.material[std::size_t(y) * 96 + std::size_t(x)];
+                            if (m == PHONGCL_BACKGROUND) continue;
+                            const Material& material = inputs.materials[m];
+                            ka = glm::max(ka, glm::dvec3(material.ambient));
+                            kd = glm::max(kd, glm::dvec3(material.diffuse));
+                            kd_min = glm::min(kd_min, glm::dvec3(material.diffuse));
+                            ks = glm::max(ks, glm::dvec3(material.specular));
+                            if (material.specular != glm::vec3(0.0f)) q_min = std::min(q_min, double(material.shininess));
+                        }
+                    const TileBounds& bounds = from_tiles[t];
+                    wrong_coefficients += bounds.ambient_max != ka || bounds.diffuse_max != kd ||
+                                          bounds.diffuse_min != kd_min || bounds.specular_max != ks ||
+                                          bounds.shininess_min != q_min;
+                }
+                CHECK(wrong_coefficients == 0);
             }
 }
 
