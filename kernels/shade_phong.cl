@@ -908,15 +908,24 @@ INLINE void empty_box(LaneBox* b) {
     b->hi_x = b->hi_y = b->hi_z = -INFINITY;
 }
 
+/* The least and the largest of each lane's running value and its new one where `lit`: one
+ * masked compare and one blend each. A lit pixel's values are finite (lit_lanes), so there is
+ * no NaN for fmin and fmax to test for, which cost a third more instructions. */
+INLINE float16 lower_where(float16 running, float16 value, int16 lit) {
+    return select(running, value, lit & (value < running));
+}
+INLINE float16 higher_where(float16 running, float16 value, int16 lit) {
+    return select(running, value, lit & (value > running));
+}
+
 /* Widens each lane's box by its (x, y, z) where `lit`. */
 INLINE void widen_box(LaneBox* b, float16 x, float16 y, float16 z, int16 lit) {
-    const float16 inf = INFINITY;
-    b->lo_x = fmin(b->lo_x, select(inf, x, lit));
-    b->lo_y = fmin(b->lo_y, select(inf, y, lit));
-    b->lo_z = fmin(b->lo_z, select(inf, z, lit));
-    b->hi_x = fmax(b->hi_x, select(-inf, x, lit));
-    b->hi_y = fmax(b->hi_y, select(-inf, y, lit));
-    b->hi_z = fmax(b->hi_z, select(-inf, z, lit));
+    b->lo_x = lower_where(b->lo_x, x, lit);
+    b->lo_y = lower_where(b->lo_y, y, lit);
+    b->lo_z = lower_where(b->lo_z, z, lit);
+    b->hi_x = higher_where(b->hi_x, x, lit);
+    b->hi_y = higher_where(b->hi_y, y, lit);
+    b->hi_z = higher_where(b->hi_z, z, lit);
 }
 
 /* Running extremes of the values a tile's bounds are made of, lane by lane: each lane keeps
@@ -994,14 +1003,13 @@ INLINE void add_to_bounds(BoundsAccumulator* a, GBUFFER_PLANE pos_x, GBUFFER_PLA
 
     const float16 inv_n = rsqrt(fma(nx, nx, fma(ny, ny, nz * nz)));
     const float16 ux = nx * inv_n, uy = ny * inv_n, uz = nz * inv_n;
-    const float16 inf = INFINITY;
     widen_box(&a->positions, px, py, pz, lit);
     widen_box(&a->normals, ux, uy, uz, lit);
     /* N.P, the offset of each pixel's tangent plane: over a floor, however it is tilted,
      * N.(P_light - P) is the light's height, which an axis-aligned box cannot tell. */
     const float16 offset = fma(ux, px, fma(uy, py, uz * pz));
-    a->offset_lo = fmin(a->offset_lo, select(inf, offset, lit));
-    a->offset_hi = fmax(a->offset_hi, select(-inf, offset, lit));
+    a->offset_lo = lower_where(a->offset_lo, offset, lit);
+    a->offset_hi = higher_where(a->offset_hi, offset, lit);
 
     /* M = 2(N.V)N - V as shade_phong forms it (R.V = L.M), and M.P, which bound the
      * highlight of a far light as N and N.P bound its N.L. */
@@ -1018,7 +1026,7 @@ INLINE void add_to_bounds(BoundsAccumulator* a, GBUFFER_PLANE pos_x, GBUFFER_PLA
 #endif
     const float16 mirror_offset = fma(mx, px, fma(my, py, mz * pz));
     widen_box(&a->mirrors, mx, my, mz, lit);
-    a->m_offset_lo = fmin(a->m_offset_lo, select(inf, mirror_offset, lit));
+    a->m_offset_lo = lower_where(a->m_offset_lo, mirror_offset, lit);
 
     /* With few materials, a bit per lane: no reduction across lanes and no branch, where a
      * per-group reduction took a third of bound_tiles's time on the benchmark's floor. */

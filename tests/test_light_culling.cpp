@@ -355,7 +355,8 @@ TEST_CASE("with a budget of 0 the culled kernel gives the dense image bit for bi
     INFO(replay_hint(seed));
     Rng rng(seed);
     for (bool local_viewer : {false, true})
-        for (KernelVariant variant : {KernelVariant::exact, KernelVariant::power_exp2_log2, KernelVariant::half_gbuffer}) {
+        for (KernelVariant variant : {KernelVariant::exact, KernelVariant::fast_math, KernelVariant::power_exp2_log2,
+                                       KernelVariant::half_gbuffer}) {
             INFO(kernel_variant_name(variant) << (local_viewer ? ", local viewer" : ""));
             const GBuffer g = floor_gbuffer(97, 61, rng);  // 97: work-items straddle rows
             const ShadingInputs inputs = pools_inputs(300, rng, local_viewer);
@@ -640,7 +641,7 @@ TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records mer
     for (int y = 16; y < 32; ++y)  // one tile with no surface at all
         for (int x = 32; x < 48; ++x) g.material[std::size_t(y) * 96 + x] = PHONGCL_BACKGROUND;
     for (bool local_viewer : {false, true})
-        for (KernelVariant variant : {KernelVariant::exact, KernelVariant::half_gbuffer})
+        for (KernelVariant variant : {KernelVariant::exact, KernelVariant::fast_math, KernelVariant::half_gbuffer})
             for (unsigned tile_size : {16u, 32u}) {
                 INFO(kernel_variant_name(variant) << (local_viewer ? ", local viewer" : "") << ", tiles of "
                                                   << tile_size);
@@ -671,16 +672,20 @@ TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records mer
                 // The coefficients are those of the materials the tile's lit pixels use (every
                 // surface pixel of random_gbuffer is lit): maxima, minima, least shininess.
                 const unsigned tiles_x = (96 + tile_size - 1) / tile_size;
-                std::size_t wrong_coefficients = 0;
+                std::size_t wrong_coefficients = 0, wrong_boxes = 0;
                 for (std::size_t t = 0; t < tiles; ++t) {
                     if (!from_tiles[t].lit) continue;
-                    glm::dvec3 ka(0.0), kd(0.0), ks(0.0), kd_min(INFINITY);
+                    glm::dvec3 ka(0.0), kd(0.0), ks(0.0), kd_min(INFINITY), p_min(INFINITY), p_max(-INFINITY);
                     double q_min = INFINITY;
                     const int x0 = int(t % tiles_x * tile_size), y0 = int(t / tiles_x * tile_size);
                     for (int y = y0; y < std::min(72, y0 + int(tile_size)); ++y)
                         for (int x = x0; x < std::min(96, x0 + int(tile_size)); ++x) {
                             const std::uint32_t m = g.material[std::size_t(y) * 96 + std::size_t(x)];
                             if (m == PHONGCL_BACKGROUND) continue;
+                            const std::size_t i = std::size_t(y) * 96 + std::size_t(x);
+                            const glm::dvec3 p(g.pos_x[i], g.pos_y[i], g.pos_z[i]);
+                            p_min = glm::min(p_min, p);
+                            p_max = glm::max(p_max, p);
                             const Material& material = inputs.materials[m];
                             ka = glm::max(ka, glm::dvec3(material.ambient));
                             kd = glm::max(kd, glm::dvec3(material.diffuse));
@@ -692,8 +697,12 @@ TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records mer
                     wrong_coefficients += bounds.ambient_max != ka || bounds.diffuse_max != kd ||
                                           bounds.diffuse_min != kd_min || bounds.specular_max != ks ||
                                           bounds.shininess_min != q_min;
+                    // The box of the positions, as read (the half planes round them).
+                    if (variant != KernelVariant::half_gbuffer)
+                        wrong_boxes += bounds.position_min != p_min || bounds.position_max != p_max;
                 }
                 CHECK(wrong_coefficients == 0);
+                CHECK(wrong_boxes == 0);
             }
 }
 
