@@ -312,13 +312,20 @@ TEST_CASE("light_bound holds at every sampled point for random lights and tiles"
 TEST_CASE("cull_lights drops the smallest bounds while their sum fits the budget, and no more", "[culling]") {
     // One tile of floor; lights straight above it at rising heights: each bound is known.
     // 40 lights an octave or more apart; then 3,000 within one octave, where the selection
-    // splits the power of two the budget runs out in by the bounds' leading bits.
+    // splits the power of two the budget runs out in by the bounds' leading bits; then 2,000
+    // so far that all of them fit any budget here but 0, and 3 among them so near that none
+    // fits: every power of two goes whole and the few kept are found among many.
     const TileGrid grid = make_tile_grid(16, 16);
     const std::vector<TileBounds> tiles = {floor_tile(0, 0, 0, -5, -5)};
-    for (int count : {40, 3000}) {
+    for (int count : {40, 3000, 2000}) {
+        const bool far_and_near = count == 2000;
         std::vector<PhongclLight> lights;
-        for (int k = 0; k < count; ++k)
-            lights.push_back(packed_point({0, count == 40 ? 1.0 + k : 20.0 + 0.002 * k, -5}, 1, 0, 1));
+        for (int k = 0; k < count; ++k) {
+            // Within the octave the bounds rise with the index, so the lights that go come first.
+            double height = count == 40 ? 1.0 + k : 20.0 + 0.002 * (count - 1 - k);
+            if (far_and_near) height = k == 5 ? 0.5 : k == 1000 ? 1.0 : k == 1999 ? 2.0 : 3000.0 + k;
+            lights.push_back(packed_point({0, height, -5}, 1, 0, 1));
+        }
         const LightArray array{&lights, 0, cl_uint(count), 0};
         std::vector<double> bounds;
         for (const PhongclLight& l : lights) bounds.push_back(light_bound(l, LightLoop::point, tiles[0], CullingModel{}).r);
@@ -343,6 +350,7 @@ TEST_CASE("cull_lights drops the smallest bounds while their sum fits the budget
             CHECK(dropped + smallest_kept > budget);   // ...and nothing more fits
             CHECK(largest_dropped <= smallest_kept);   // the smallest go first
             if (count == 3000 && budget >= 0.01) CHECK(range.s[2] < cl_uint(count) - 4);  // some go
+            if (far_and_near) CHECK(range.s[2] == (budget > 0.0 ? 3u : cl_uint(count)));
             CHECK(lists.largest_dropped_bound == Approx(dropped).margin(1e-12));
             // Kept in ascending order, as the dense kernel sums them.
             for (cl_uint k = 1; k < range.s[2]; ++k) CHECK(lists.indices[range.s[0] + k - 1] < lists.indices[range.s[0] + k]);
