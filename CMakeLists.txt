@@ -13,11 +13,13 @@ option(PHONGCL_BUILD_BENCH "Build the benchmark program" ON)
 # AddressSanitizer and UBSan over every target, in a build folder of its own (build-asan; see
 # docs/robustness.md, "Sanitizers"). -fno-sanitize-recover=undefined makes an undefined-behaviour
 # report abort, so it fails its test instead of scrolling past; ASan stops at its first report
-# anyway. Frame pointers and -g give the reports whole stacks with lines.
+# anyway. Frame pointers and -g give the reports whole stacks with lines. _GLIBCXX_ASSERTIONS
+# checks every index of the standard containers against their size: ASan sees only what
+# lies past their storage, not an element past size() that is still within capacity().
 option(PHONGCL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(PHONGCL_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
-                        -fno-omit-frame-pointer -g)
+                        -fno-omit-frame-pointer -g -D_GLIBCXX_ASSERTIONS)
     add_link_options(-fsanitize=address,undefined)
 endif()
 
