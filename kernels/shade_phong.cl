@@ -980,7 +980,6 @@ INLINE void fold_seen_materials(BoundsAccumulator* a, MATERIAL_SPACE const Phong
     const uint2 s2 = s4.lo | s4.hi;
     for (uint bits = s2.x | s2.y; bits != 0u; bits &= bits - 1u)
         fold_material(a, materials + (31u - clz(bits & (0u - bits))));  /* the lowest bit's */
-    a->seen_materials = (uint16)(0u);
 }
 
 /* Adds the `count` pixels from `base`: their lit ones only, with the normals as shade_phong
@@ -1052,7 +1051,9 @@ INLINE void add_to_bounds(BoundsAccumulator* a, GBUFFER_PLANE pos_x, GBUFFER_PLA
     }
 }
 
-INLINE PhongclItemBounds finish_bounds(const BoundsAccumulator* a) {
+/* The record: the lanes reduced, the materials seen as bits folded in. */
+INLINE PhongclItemBounds finish_bounds(BoundsAccumulator* a, MATERIAL_SPACE const PhongclMaterial* materials) {
+    fold_seen_materials(a, materials);
     PhongclItemBounds out;
     if (!a->any_lit) {
         out.position_min = (float4)(0.0f);  /* w = 0: nothing here is lit */
@@ -1088,8 +1089,7 @@ __kernel void bound_work_items(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER
     start_bounds(&a);
     add_to_bounds(&a, pos_x, pos_y, pos_z, normal_x, normal_y, normal_z, material_index, materials, material_count,
                   base, min((uint)PIXELS_PER_ITEM, pixel_count - base));
-    fold_seen_materials(&a, materials);
-    bounds[item] = finish_bounds(&a);
+    bounds[item] = finish_bounds(&a, materials);
 }
 
 /* One record per tile, for a frame whose width and tile side are multiples of 16: then each
@@ -1125,6 +1125,5 @@ __kernel void bound_tiles(GBUFFER_PLANE pos_x, GBUFFER_PLANE pos_y, GBUFFER_PLAN
             add_to_bounds(&a, pos_x, pos_y, pos_z, normal_x, normal_y, normal_z, material_index, materials,
                           material_count, y * width + x, min((uint)PIXELS_PER_ITEM, x1 - x));
         }
-    fold_seen_materials(&a, materials);
-    bounds[tile] = finish_bounds(&a);
+    bounds[tile] = finish_bounds(&a, materials);
 }
