@@ -192,7 +192,7 @@ struct Candidates {
 
 // The lights of `candidates` kept once those of narrowest range are dropped while the sum of
 // their ranges' widths, added to `spent`, stays within `budget` in every channel (the dropped
-// widths are added to `spent`, their lower bounds to `spent_lower`), in index order. The same
+// widths are added to `spent`, their lower bounds to `spent_lower`), in the candidates' order. The same
 // lights as sorting by width and dropping a prefix, in linear time: widths are bucketed by
 // powers of two below the budget, whole buckets go from the narrowest up, and only the bucket
 // where the budget runs out is sorted. The bounds are read once; each candidate's bucket is
@@ -274,7 +274,7 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
         spent += widths[0][std::size_t(whole)];
         spent_lower += lowers[0][std::size_t(whole)];
     }
-    // The bucket where the budget runs out, in index order, and which of its lights go.
+    // The bucket where the budget runs out, in the candidates' order, and which of its lights go.
     struct Boundary {
         double key;
         glm::dvec3 width, lower;
@@ -333,7 +333,7 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
             dropped[b.order] = 1;
         }
     }
-    // The kept ones, in index order; for the pass's set without a branch on each, since
+    // The kept ones, in the candidates' order; for the pass's set without a branch on each, since
     // whether a light stays is no pattern a predictor learns.
     std::size_t next_boundary = 0;
     auto stays = [&](int code) {
@@ -353,6 +353,49 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
         m += stays(codes[offset + j]) ? 1 : 0;
     }
     kept.resize(before + m);
+}
+
+// The coarse pass's lights in an order that keeps each block of 16 together in space (a Morton
+// code of their positions, 10 bits an axis over the lights' cube): the light bounds kernel
+// works out the cones of directions for a whole block when any lane is near its tile, and
+// with the lights in index order, spread over the scene, nearly every block has one such lane.
+std::vector<cl_uint> in_space_order(const std::vector<PhongclLight>& all, std::vector<cl_uint> which) {
+    if (which.size() <= kBlock) return which;
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    for (cl_uint i : which) {
+        lo = glm::min(lo, to_d(all[i].position));
+        hi = glm::max(hi, to_d(all[i].position));
+    }
+    const double side = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    const double scale = side > 0.0 && std::isfinite(side) ? 1023.0 / side : 0.0;
+    auto spread = [](std::uint64_t v) {  // the bits of v, two zeros after each
+        v = (v | (v << 16)) & 0x030000FFu;
+        v = (v | (v << 8)) & 0x0300F00Fu;
+        v = (v | (v << 4)) & 0x030C30C3u;
+        return (v | (v << 2)) & 0x09249249u;
+    };
+    auto cell = [&](double x, double from) { return std::uint64_t(std::clamp((x - from) * scale, 0.0, 1023.0)); };
+    std::vector<std::uint64_t> keyed(which.size());  // the code above the index
+    for (std::size_t k = 0; k < which.size(); ++k) {
+        const glm::dvec3 p = to_d(all[which[k]].position);
+        const std::uint64_t code = spread(cell(p.x, lo.x)) | spread(cell(p.y, lo.y)) << 1 | spread(cell(p.z, lo.z)) << 2;
+        keyed[k] = code << 32 | which[k];
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t k = 0; k < which.size(); ++k) which[k] = cl_uint(keyed[k]);
+    return which;
+}
+
+// Distinct light indices below `count` in ascending order, as the shading sums them: marked in
+// a bitmap and read back word by word (a tile keeps a hundred or so of thousands).
+void sort_indices(std::vector<cl_uint>& indices, std::size_t count) {
+    thread_local std::vector<std::uint64_t> marks;
+    marks.assign((count + 63) / 64, 0);
+    for (cl_uint i : indices) marks[i / 64] |= std::uint64_t(1) << (i % 64);
+    std::size_t k = 0;
+    for (std::size_t w = 0; w < marks.size(); ++w)
+        for (std::uint64_t word = marks[w]; word != 0; word &= word - 1)
+            indices[k++] = cl_uint(w * 64 + std::size_t(__builtin_ctzll(word)));
 }
 
 }  // namespace
@@ -439,6 +482,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     std::vector<cl_uint> every_directional, every_positional;
     for (std::size_t i = 0; i < light_count; ++i)
         (i < lights.directional ? every_directional : every_positional).push_back(cl_uint(i));
+    every_positional = in_space_order(all, std::move(every_positional));
     PassLayout coarse_layout;
     coarse_layout.pass.tiles = &coarse;
     coarse_layout.pass.sets = {every_positional};
@@ -459,6 +503,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
         std::vector<cl_uint> kept;
         select_within_budget({&here, bounds, coarse_layout.first_block[c], &every_positional}, coarse_spent[c],
                              coarse_lower[c], 0.5 * error_budget, kept);
+        sort_indices(kept, light_count);  // so the fine tiles' lists come out in index order
         for (cl_uint i : kept) (i < lights.directional ? directional_survivors[c] : fine_layout.pass.sets[c]).push_back(i);
     });
 
