@@ -347,3 +347,68 @@ TEST_CASE("a pass whose sets share lights bounds each set's own lights, packed a
         CHECK(nonzero > lanes_checked);  // most lights add something somewhere
     }
 }
+
+TEST_CASE("a frame's later pass with the same lights packs only the lights no pass before it named, and a new frame "
+          "packs them all again",
+          "[culling][opencl]") {
+    // The fine pass names the coarse pass's survivors, so the bounder keeps what it made of
+    // each light. Here the later pass also names lights the first one did not (20 to 44), and
+    // a third pass, with the same count of lights moved elsewhere, says they are not the same.
+    Rng rng(12);
+    std::vector<PreparedTile> tiles;
+    for (int t = 0; t < 2; ++t)
+        tiles.push_back(prepare_tile(tile_of_patch(rng, glm::dvec3(t - 0.5, 0.0, -6.0), 0.2, 0.2)));
+    auto make_lights = [&](double from) {
+        std::vector<PhongclLight> lights;
+        for (int k = 0; k < 45; ++k) lights.push_back(random_light(rng, glm::dvec3(0, 0, -6), from + 0.2 * k, k >= 30));
+        return lights;
+    };
+    const std::vector<PhongclLight> first_lights = make_lights(0.5), moved_lights = make_lights(0.7);
+    const CullingModel model;
+    auto pass_of = [&](std::vector<std::vector<cl_uint>> sets, bool same_lights) {
+        BoundingPass pass;
+        pass.tiles = &tiles;
+        pass.sets = std::move(sets);
+        pass.same_lights = same_lights;
+        for (cl_uint t = 0; t < 2; ++t)
+            for (cl_uint s = 0; s < pass.sets.size(); ++s)
+                for (cl_uint b = 0; b * 16 < pass.sets[s].size(); ++b) pass.blocks.push_back(cl_uint4{{t, s, b, 0}});
+        return pass;
+    };
+    // What each lane must hold: its light's bound over its tile, from a bounder that packed
+    // nothing before.
+    auto expect_fresh = [&](const BoundingPass& pass, const std::vector<PhongclLight>& lights, const float* got) {
+        const LightArray array{&lights, 0, 30, 15};
+        ClLightBounder fresh(test_runtime());
+        const float* want = fresh.bound(pass, array, model);
+        std::size_t differing = 0, nonzero = 0;
+        for (std::size_t f = 0; f < pass.blocks.size() * 6 * 16; ++f) {
+            differing += got[f] != want[f];
+            nonzero += want[f] > 0.0f;
+        }
+        CHECK(differing == 0);
+        CHECK(nonzero > pass.blocks.size() * 16);
+    };
+    std::vector<cl_uint> early, later;
+    for (cl_uint i = 0; i < 20; ++i) early.push_back(i);
+    for (cl_uint i = 44; i >= 10; --i) later.push_back(i);
+
+    WorkerPool pool(2);
+    ClLightBounder bounder(test_runtime(), &pool);
+    const LightArray first{&first_lights, 0, 30, 15}, moved{&moved_lights, 0, 30, 15};
+    const BoundingPass coarse = pass_of({early}, false), fine = pass_of({later, early}, true),
+                       next_frame = pass_of({later}, false);
+    bounder.bound(coarse, first, model);
+    {
+        INFO("the later pass");
+        const float* out = bounder.bound(fine, first, model);
+        const std::vector<float> got(out, out + fine.blocks.size() * 6 * 16);
+        expect_fresh(fine, first_lights, got.data());
+    }
+    {
+        INFO("the next frame's first pass, the lights moved");
+        const float* out = bounder.bound(next_frame, moved, model);
+        const std::vector<float> got(out, out + next_frame.blocks.size() * 6 * 16);
+        expect_fresh(next_frame, moved_lights, got.data());
+    }
+}

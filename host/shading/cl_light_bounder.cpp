@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <limits>
 
 namespace phongcl {
@@ -71,19 +73,33 @@ PhongclCullTile pack_cull_tile(const PreparedTile& t) {
 namespace {
 
 // A light as one lane of a block, field by field in PhongclLightBlock's order: packed once per
-// pass, then copied into every block of every set it is in (a coarse tile's survivors repeat
+// frame (BoundingPass::same_lights), then copied into every block of every set it is in (a coarse tile's survivors repeat
 // most lights across sets: 135 sets of about 3,000 each for the bunny among 4,096 lights).
 constexpr std::size_t kLightFields = sizeof(PhongclLightBlock) / sizeof(phongcl_float16);
 static_assert(sizeof(PhongclLightBlock) == kLightFields * sizeof(phongcl_float16), "a block is float16 fields only");
 using LightLane = std::array<float, kLightFields>;
-phongcl_float16 PhongclLightBlock::* const kFields[kLightFields] = {
-    &PhongclLightBlock::x,         &PhongclLightBlock::y,         &PhongclLightBlock::z,
-    &PhongclLightBlock::distance,  &PhongclLightBlock::kc,        &PhongclLightBlock::kl,
-    &PhongclLightBlock::kq,        &PhongclLightBlock::spot_x,    &PhongclLightBlock::spot_y,
-    &PhongclLightBlock::spot_z,    &PhongclLightBlock::spot_cos,  &PhongclLightBlock::spot_exponent,
-    &PhongclLightBlock::ambient_r, &PhongclLightBlock::ambient_g, &PhongclLightBlock::ambient_b,
-    &PhongclLightBlock::diffuse_r, &PhongclLightBlock::diffuse_g, &PhongclLightBlock::diffuse_b,
-    &PhongclLightBlock::specular_r, &PhongclLightBlock::specular_g, &PhongclLightBlock::specular_b};
+// The lane's order is the block's: field f of lane j is float 16 f + j of the block.
+constexpr std::size_t field_offset(std::size_t f) { return f * sizeof(phongcl_float16); }
+static_assert(offsetof(PhongclLightBlock, x) == field_offset(0) && offsetof(PhongclLightBlock, y) == field_offset(1) &&
+                  offsetof(PhongclLightBlock, z) == field_offset(2) &&
+                  offsetof(PhongclLightBlock, distance) == field_offset(3) &&
+                  offsetof(PhongclLightBlock, kc) == field_offset(4) && offsetof(PhongclLightBlock, kl) == field_offset(5) &&
+                  offsetof(PhongclLightBlock, kq) == field_offset(6) &&
+                  offsetof(PhongclLightBlock, spot_x) == field_offset(7) &&
+                  offsetof(PhongclLightBlock, spot_y) == field_offset(8) &&
+                  offsetof(PhongclLightBlock, spot_z) == field_offset(9) &&
+                  offsetof(PhongclLightBlock, spot_cos) == field_offset(10) &&
+                  offsetof(PhongclLightBlock, spot_exponent) == field_offset(11) &&
+                  offsetof(PhongclLightBlock, ambient_r) == field_offset(12) &&
+                  offsetof(PhongclLightBlock, ambient_g) == field_offset(13) &&
+                  offsetof(PhongclLightBlock, ambient_b) == field_offset(14) &&
+                  offsetof(PhongclLightBlock, diffuse_r) == field_offset(15) &&
+                  offsetof(PhongclLightBlock, diffuse_g) == field_offset(16) &&
+                  offsetof(PhongclLightBlock, diffuse_b) == field_offset(17) &&
+                  offsetof(PhongclLightBlock, specular_r) == field_offset(18) &&
+                  offsetof(PhongclLightBlock, specular_g) == field_offset(19) &&
+                  offsetof(PhongclLightBlock, specular_b) == field_offset(20),
+              "lane_of's order is PhongclLightBlock's");
 
 // A lane past a set's end: zero colours, so a zero bound.
 LightLane empty_lane() {
@@ -134,9 +150,13 @@ const float* ClLightBounder::bound(const BoundingPass& pass, const LightArray& l
     constexpr std::size_t kChunk = 64;  // lights, blocks or tiles per task
     auto chunks = [](std::size_t n) { return (n + kChunk - 1) / kChunk; };
 
-    // Each light a set names, as a lane, once.
-    lane_of_light_.assign(all.size(), -1);
-    lanes_.clear();
+    // Each light a set names, as a lane, once; a frame's later pass adds only the lights that
+    // no pass before it named (the fine pass's are the coarse pass's survivors).
+    if (!pass.same_lights || lane_of_light_.size() != all.size()) {
+        lane_of_light_.assign(all.size(), -1);
+        lanes_.clear();
+    }
+    const std::size_t packed = lanes_.size();
     for (const std::vector<cl_uint>& set : pass.sets)
         for (cl_uint index : set)
             if (lane_of_light_[index] < 0) {
@@ -144,8 +164,8 @@ const float* ClLightBounder::bound(const BoundingPass& pass, const LightArray& l
                 lanes_.push_back(index);
             }
     packed_lanes_.resize(lanes_.size());
-    run(chunks(lanes_.size()), [&](std::size_t chunk, int) {
-        for (std::size_t k = chunk * kChunk; k < std::min(lanes_.size(), (chunk + 1) * kChunk); ++k)
+    run(chunks(lanes_.size() - packed), [&](std::size_t chunk, int) {
+        for (std::size_t k = packed + chunk * kChunk; k < std::min(lanes_.size(), packed + (chunk + 1) * kChunk); ++k)
             packed_lanes_[k] = lane_of(all[lanes_[k]], lights.kind_of(lanes_[k]), model);
     });
 
@@ -161,12 +181,15 @@ const float* ClLightBounder::bound(const BoundingPass& pass, const LightArray& l
                                               first_block.begin()) - 1;
             const std::vector<cl_uint>& set = pass.sets[s];
             const std::size_t start = (k - first_block[s]) * kBlock;
-            PhongclLightBlock& block = blocks_[k];
+            // Transposed in a plain array, then copied whole: the block is its fields' floats
+            // in this order (static_asserts above).
+            float staged[kLightFields][kBlock];
             for (std::size_t j = 0; j < kBlock; ++j) {
                 const LightLane& lane =
                     start + j < set.size() ? packed_lanes_[std::size_t(lane_of_light_[set[start + j]])] : empty;
-                for (std::size_t f = 0; f < kLightFields; ++f) (block.*kFields[f]).s[j] = lane[f];
+                for (std::size_t f = 0; f < kLightFields; ++f) staged[f][j] = lane[f];
             }
+            std::memcpy(&blocks_[k], staged, sizeof staged);
         }
     });
 

@@ -32,7 +32,7 @@ private:
     AlignedVector<PhongclLightBlock> blocks_;
     AlignedVector<cl_uint4> pairs_;
     AlignedVector<PhongclBlockBounds> out_;
-    // Scratch of one pass: the lights its sets name, each packed once as a block's lane.
+    // The lights the passes of a frame name, each packed once as a block's lane.
     std::vector<int> lane_of_light_;
     std::vector<cl_uint> lanes_;
     std::vector<std::array<float, sizeof(PhongclLightBlock) / sizeof(phongcl_float16)>> packed_lanes_;

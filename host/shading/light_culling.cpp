@@ -509,8 +509,13 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
 
     // Pass 2: each fine tile bounds only what its coarse tile kept, with the rest of the budget.
     std::vector<PreparedTile> prepared(grid.tile_count());
-    for (std::size_t t = 0; t < grid.tile_count(); ++t) prepared[t] = prepare_tile(tiles[t]);
+    constexpr std::size_t kPrepareChunk = 64;
+    run((grid.tile_count() + kPrepareChunk - 1) / kPrepareChunk, [&](std::size_t chunk, int) {
+        for (std::size_t t = chunk * kPrepareChunk; t < std::min(grid.tile_count(), (chunk + 1) * kPrepareChunk); ++t)
+            prepared[t] = prepare_tile(tiles[t]);
+    });
     fine_layout.pass.tiles = &prepared;
+    fine_layout.pass.same_lights = true;  // after the coarse pass, with the same lights
     std::vector<std::vector<cl_uint>> kept(grid.tile_count());
     std::vector<glm::dvec3> dropped_sum(grid.tile_count(), glm::dvec3(0.0)),
         dropped_lower(grid.tile_count(), glm::dvec3(0.0));

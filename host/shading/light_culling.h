@@ -89,14 +89,17 @@ struct LightArray {
 // the set, 16 lights at a time (what kernels/bound_tile_lights.cl takes).
 struct BoundingPass {
     const std::vector<PreparedTile>* tiles = nullptr;
-    std::vector<std::vector<cl_uint>> sets;  // indices of positional lights, ascending
+    std::vector<std::vector<cl_uint>> sets;  // indices of positional lights, each once a set
     // Per block of 16 lights: x the tile, y the set, z the block's first light in the set / 16.
     std::vector<cl_uint4> blocks;
+    // The lights and the model are those of the bounder's last pass (a frame's later passes):
+    // what it made of each light then may be used again.
+    bool same_lights = false;
 };
 
-// Evaluates a pass's bounds: bound()[48 b + 16 c + j] is channel c of the bound of light
+// Evaluates a pass's bounds: bound()[96 b + 16 c + j] is channel c of the upper bound of light
 // 16 blocks[b].z + j of the block's set over its tile (0 past the set's end), in float,
-// rounded up; the array stays the bounder's and is valid until its next bound(). The binning's hot loop, so it has two implementations: on the host in double
+// rounded up, and bound()[96 b + 16 (3 + c) + j] its lower bound, rounded down; the array stays the bounder's and is valid until its next bound(). The binning's hot loop, so it has two implementations: on the host in double
 // (HostLightBounder, light_bound itself) and on the OpenCL device in float, 16 lights per
 // work-item (ClLightBounder, cl_light_bounder.h).
 class LightBounder {
