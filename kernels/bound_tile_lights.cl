@@ -35,6 +35,25 @@
 #define CULL_GROW (1.0f + 1e-5f)
 #define CULL_LOWER_COS_MARGIN 2e-5f
 #define CULL_LOWER_SCALE (1.0f - 2e-4f)
+/* The block summary's margins: 2^-20 relative, where its sums need 4 · 2^-24 and their own
+ * products' rounding, and 1e-38 absolute, above the subnormals' absolute rounding. */
+#define CULL_SUMMARY_UP (1.0f + 0x1p-20f)
+#define CULL_SUMMARY_DOWN (1.0f - 0x1p-20f)
+#define CULL_SUMMARY_FLOOR 1e-38f
+
+/* The largest of the 16 lanes, and their sum in four rounds of adds. */
+float cull_largest_lane(float16 x) {
+    const float8 a = fmax(x.lo, x.hi);
+    const float4 b = fmax(a.lo, a.hi);
+    const float2 c = fmax(b.lo, b.hi);
+    return fmax(c.x, c.y);
+}
+float cull_lane_sum(float16 x) {
+    const float8 a = x.lo + x.hi;
+    const float4 b = a.lo + a.hi;
+    const float2 c = b.lo + b.hi;
+    return c.x + c.y;
+}
 
 /* x^e for x in [0, 1] and whole e in [0, 1024] per lane, by squaring: as many squarings as
  * the largest e has bits, none when every e is 0. The loop is one chain of dependent
@@ -81,7 +100,7 @@ float16 cull_offset_cos(float4 axis, float4 more, float offset_slack, float16 vx
 
 __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global const PhongclLightBlock* blocks,
                                 __global const uint4* pairs, const uint pair_count, const int blinn,
-                                const float power_error, __global PhongclBlockBounds* out) {
+                                const float power_error, __global PhongclBlockBounds* out, const int summarize) {
     const uint p = get_global_id(0);
     if (p >= pair_count) return;
     const uint4 pair = pairs[p];
@@ -208,4 +227,23 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
     out[p].lower_r = lower_r;
     out[p].lower_g = lower_g;
     out[p].lower_b = lower_b;
+
+    /* The block's summary, where the pass asks for it (the coarse pass, whose blocks of
+     * neighbours mostly go whole): its largest key and the sums of each channel's upper bounds,
+     * above what double makes of the same floats, and of its lower bounds, below. A key in
+     * float is the exact width rounded once (within 2^-24 of it); each of the four rounds of
+     * adds adds 2^-24; below the normal range the roundings are absolute, which
+     * CULL_SUMMARY_FLOOR covers. */
+    float16 summary = zero;
+    if (summarize) {
+        summary.s0 = cull_largest_lane(fmax(r - lower_r, fmax(g - lower_g, bl - lower_b))) * CULL_SUMMARY_UP +
+                     CULL_SUMMARY_FLOOR;
+        summary.s1 = cull_lane_sum(r) * CULL_SUMMARY_UP + CULL_SUMMARY_FLOOR;
+        summary.s2 = cull_lane_sum(g) * CULL_SUMMARY_UP + CULL_SUMMARY_FLOOR;
+        summary.s3 = cull_lane_sum(bl) * CULL_SUMMARY_UP + CULL_SUMMARY_FLOOR;
+        summary.s4 = fmax(cull_lane_sum(lower_r) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
+        summary.s5 = fmax(cull_lane_sum(lower_g) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
+        summary.s6 = fmax(cull_lane_sum(lower_b) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
+    }
+    out[p].summary = summary;
 }

@@ -170,10 +170,15 @@ typedef struct {
 } PhongclLightBlock;
 
 /* Per lane and channel, what bound_tile_lights writes per (tile, block): an upper bound of what
- * the light adds at any lit pixel of the tile, and a lower bound (0 where none is worked out). */
+ * the light adds at any lit pixel of the tile, and a lower bound (0 where none is worked out).
+ * A lane's key is the widest of its three ranges, upper − lower. The summary, where the pass
+ * asks for one, for the selection to drop a block whole (host/shading/light_culling.cpp): s0
+ * the block's largest key, s1–s3 the sums of its upper bounds' channels, both rounded up,
+ * and s4–s6 the sums of its lower bounds' channels, rounded down; else zero. */
 typedef struct {
     phongcl_float16 r, g, b;
     phongcl_float16 lower_r, lower_g, lower_b;
+    phongcl_float16 summary;
 } PhongclBlockBounds;
 
 /* The approximate powers of the highlight, x^q for x in [0, 1] (host/shading/power_approximation.h

@@ -110,8 +110,8 @@ std::vector<Pair> bound_both(const std::vector<PreparedTile>& tiles, const std::
             if (i >= lights.size()) break;
             Pair p;
             for (int c = 0; c < 3; ++c) {
-                p.device[c] = out[(k * 6 + std::size_t(c)) * 16 + j];
-                p.device_lower[c] = out[(k * 6 + 3 + std::size_t(c)) * 16 + j];
+                p.device[c] = out[(k * kBoundRows + std::size_t(c)) * 16 + j];
+                p.device_lower[c] = out[(k * kBoundRows + 3 + std::size_t(c)) * 16 + j];
             }
             p.host = light_bound(lights[i], array.kind_of(i), tiles[block.s[0]], model);
             p.host_lower = light_lower_bound(lights[i], array.kind_of(i), tiles[block.s[0]]);
@@ -272,12 +272,12 @@ TEST_CASE("the device bounds lanes past a set's end as zero and reads each block
     for (std::size_t j = 0; j < 16; ++j) {
         INFO("lane " << j);
         const glm::dvec3 first = light_bound(lights[j], LightLoop::point, tiles[0], CullingModel{});
-        CHECK(double(out[(1 * 6 + 0) * 16 + j]) == Approx(first.x).epsilon(1e-3));
+        CHECK(double(out[(1 * kBoundRows + 0) * 16 + j]) == Approx(first.x).epsilon(1e-3));
         if (j < 5) {
             const glm::dvec3 second = light_bound(lights[16 + j], LightLoop::point, tiles[0], CullingModel{});
-            CHECK(double(out[(0 * 6 + 2) * 16 + j]) == Approx(second.z).epsilon(1e-3));
+            CHECK(double(out[(0 * kBoundRows + 2) * 16 + j]) == Approx(second.z).epsilon(1e-3));
         } else {
-            for (int c = 0; c < 6; ++c) CHECK(out[(0 * 6 + std::size_t(c)) * 16 + j] == 0.0f);
+            for (int c = 0; c < 6; ++c) CHECK(out[(0 * kBoundRows + std::size_t(c)) * 16 + j] == 0.0f);
         }
     }
 }
@@ -316,7 +316,7 @@ TEST_CASE("a pass whose sets share lights bounds each set's own lights, packed a
         for (cl_uint i = 0; i < 45; ++i) alone.blocks.push_back(cl_uint4{{t, i, 0, 0}});
     ClLightBounder serial(test_runtime());
     const float* one = serial.bound(alone, array, model);
-    const std::vector<float> expected(one, one + alone.blocks.size() * 6 * 16);
+    const std::vector<float> expected(one, one + alone.blocks.size() * kBoundRows * 16);
 
     WorkerPool pool(2);
     ClLightBounder pooled(test_runtime(), &pool);
@@ -329,7 +329,7 @@ TEST_CASE("a pass whose sets share lights bounds each set's own lights, packed a
             for (std::size_t j = 0; j < 16; ++j) {
                 const std::size_t position = std::size_t(block.s[2]) * 16 + j;
                 for (std::size_t c = 0; c < 6; ++c) {
-                    const float got = out[(k * 6 + c) * 16 + j];
+                    const float got = out[(k * kBoundRows + c) * 16 + j];
                     if (position >= set.size()) {
                         CHECK(got == 0.0f);
                         continue;
@@ -337,7 +337,7 @@ TEST_CASE("a pass whose sets share lights bounds each set's own lights, packed a
                     const std::size_t reference = std::size_t(block.s[0]) * 45 + set[position];
                     INFO("pooled " << (bounder == &pooled) << ", tile " << block.s[0] << ", light " << set[position]
                                    << ", channel " << c);
-                    CHECK(got == expected[(reference * 6 + c) * 16]);
+                    CHECK(got == expected[(reference * kBoundRows + c) * 16]);
                     nonzero += got > 0.0f;
                 }
                 lanes_checked += position < set.size();
@@ -382,7 +382,7 @@ TEST_CASE("a frame's later pass with the same lights packs only the lights no pa
         ClLightBounder fresh(test_runtime());
         const float* want = fresh.bound(pass, array, model);
         std::size_t differing = 0, nonzero = 0;
-        for (std::size_t f = 0; f < pass.blocks.size() * 6 * 16; ++f) {
+        for (std::size_t f = 0; f < pass.blocks.size() * kBoundRows * 16; ++f) {
             differing += got[f] != want[f];
             nonzero += want[f] > 0.0f;
         }
@@ -402,13 +402,76 @@ TEST_CASE("a frame's later pass with the same lights packs only the lights no pa
     {
         INFO("the later pass");
         const float* out = bounder.bound(fine, first, model);
-        const std::vector<float> got(out, out + fine.blocks.size() * 6 * 16);
+        const std::vector<float> got(out, out + fine.blocks.size() * kBoundRows * 16);
         expect_fresh(fine, first_lights, got.data());
     }
     {
         INFO("the next frame's first pass, the lights moved");
         const float* out = bounder.bound(next_frame, moved, model);
-        const std::vector<float> got(out, out + next_frame.blocks.size() * 6 * 16);
+        const std::vector<float> got(out, out + next_frame.blocks.size() * kBoundRows * 16);
         expect_fresh(next_frame, moved_lights, got.data());
+    }
+}
+
+TEST_CASE("a block's summary holds its lanes' largest width above, their upper bounds' sums above and their lower "
+          "bounds' sums below",
+          "[culling][opencl]") {
+    // What the selection reads of a block it drops whole (light_culling.cpp,
+    // drop_whole_blocks), against the same lanes' floats summed in double. The float sums
+    // round to nearest, so without their margins about half the blocks would fail a side.
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<PreparedTile> tiles;
+    for (int k = 0; k < 12; ++k) {
+        const glm::dvec3 center(20.0 * u(rng) - 10.0, 20.0 * u(rng) - 10.0, -1.0 - 30.0 * u(rng));
+        tiles.push_back(prepare_tile(tile_of_patch(rng, center, std::pow(10.0, -2.0 + 2.0 * u(rng)), 0.3 * (k % 3))));
+    }
+    std::vector<PhongclLight> lights;
+    for (int k = 0; k < 200; ++k)
+        lights.push_back(random_light(rng, glm::dvec3(0, 0, -15), std::pow(10.0, -1.0 + 3.0 * u(rng)), k >= 150));
+    const LightArray array{&lights, 0, 150, 50};
+    for (bool pooled : {false, true}) {
+        INFO((pooled ? "on a pool" : "alone"));
+        BoundingPass pass;
+        pass.tiles = &tiles;
+        pass.summaries = true;
+        pass.sets.resize(1);
+        for (cl_uint i = 0; i < lights.size(); ++i) pass.sets[0].push_back(i);
+        for (cl_uint t = 0; t < tiles.size(); ++t)
+            for (cl_uint b = 0; b * 16 < lights.size(); ++b) pass.blocks.push_back(cl_uint4{{t, 0, b, 0}});
+        WorkerPool pool(2);
+        HostLightBounder host(pooled ? &pool : nullptr);
+        ClLightBounder device(test_runtime(), pooled ? &pool : nullptr);
+        for (LightBounder* bounder : {static_cast<LightBounder*>(&host), static_cast<LightBounder*>(&device)}) {
+            INFO((bounder == &host ? "host" : "device"));
+            const float* out = bounder->bound(pass, array, CullingModel{});
+            std::size_t wrong = 0, positive = 0;
+            for (std::size_t k = 0; k < pass.blocks.size(); ++k) {
+                const float* rows = out + k * kBoundRows * 16;
+                double largest = 0.0;
+                glm::dvec3 upper(0.0), lower(0.0);
+                for (std::size_t j = 0; j < 16; ++j)
+                    for (int c = 0; c < 3; ++c) {
+                        const double up = rows[std::size_t(c) * 16 + j], down = rows[std::size_t(3 + c) * 16 + j];
+                        largest = std::max(largest, up - down);
+                        upper[c] += up;
+                        lower[c] += down;
+                    }
+                const float* summary = rows + 6 * 16;
+                wrong += !(double(summary[0]) >= largest);
+                for (int c = 0; c < 3; ++c) {
+                    wrong += !(double(summary[1 + c]) >= upper[c]);
+                    wrong += !(double(summary[4 + c]) <= lower[c]);
+                    // Tight: within a thousandth (the margins are 2^-20 and 1e-38).
+                    wrong += !(double(summary[1 + c]) <= upper[c] * 1.001 + 1e-30);
+                    wrong += !(double(summary[4 + c]) >= lower[c] * 0.999);
+                }
+                positive += lower.x > 0.0;
+            }
+            CHECK(wrong == 0);
+            CHECK(positive > pass.blocks.size() / 10);  // the lower sums are tested where they say something
+        }
     }
 }

@@ -358,6 +358,85 @@ TEST_CASE("cull_lights drops the smallest bounds while their sum fits the budget
     }
 }
 
+TEST_CASE("whole blocks of lights go only while every light narrower than them fits the budget", "[culling]") {
+    // The coarse pass drops a block of 16 lights whole, from its summary, when every light of
+    // the tile whose width is under a threshold fits the room left (light_culling.cpp,
+    // drop_whole_blocks). Clusters of 16 lights at one point, on a circle around one tile of
+    // floor, so each cluster is one block of the pass's space order and every light has the
+    // same geometry: its width is its diffuse colour times one factor.
+    //  - "hidden": 100 clusters of one bright light (always kept) and 15 of width a, and 28
+    //    clusters of 16 of width 2a. Counted without the narrow lights inside the bright
+    //    blocks, the wider blocks would seem to fit and go whole first.
+    //  - "one rung": 16 clusters of nearly nothing and 48 of width 3.5 r, r = the coarse
+    //    room over the light count: the first rung (r) lets the first go whole, the next (4r)
+    //    would let the second go too, which the budget cannot hold.
+    const TileGrid grid = make_tile_grid(16, 16);
+    const std::vector<TileBounds> tiles = {floor_tile(0, 0, 0, -5, -5)};
+    const CullingModel model;
+    auto at = [](int cluster, int clusters) {
+        const double angle = 2.0 * 3.14159265358979 * cluster / clusters;
+        return glm::dvec3(3.0 * std::cos(angle), 1.0, -5.0 + 3.0 * std::sin(angle));
+    };
+    const double unit = light_bound(packed_point(at(0, 1), 1, 0, 1), LightLoop::point, tiles[0], model).r;
+    struct Case {
+        const char* name;
+        std::vector<std::vector<double>> clusters;  // each cluster's widths, 16 each
+        double budget;
+    };
+    std::vector<Case> cases;
+    {
+        const double a = 1e-6, room = 1000 * a;  // the coarse pass's room: half the budget
+        Case hidden{"hidden", {}, 2.0 * room};
+        for (int c = 0; c < 100; ++c) {
+            std::vector<double> widths(16, a);
+            widths[0] = 10.0 * hidden.budget;
+            hidden.clusters.push_back(widths);
+        }
+        for (int c = 0; c < 28; ++c) hidden.clusters.push_back(std::vector<double>(16, 2 * a));
+        cases.push_back(hidden);
+        const double r = 1e-6, room_2 = 1024 * r;
+        Case one_rung{"one rung", {}, 2.0 * room_2};
+        for (int c = 0; c < 16; ++c) one_rung.clusters.push_back(std::vector<double>(16, 1e-6 * r));
+        for (int c = 0; c < 48; ++c) one_rung.clusters.push_back(std::vector<double>(16, 3.5 * r));
+        cases.push_back(one_rung);
+    }
+    for (const Case& test : cases) {
+        INFO(test.name);
+        std::vector<PhongclLight> lights;
+        for (std::size_t c = 0; c < test.clusters.size(); ++c)
+            for (double width : test.clusters[c]) {
+                PhongclLight l = packed_point(at(int(c), int(test.clusters.size())), 1, 0, 1);
+                const double colour = width / unit;
+                l.diffuse = f4(colour, colour, colour);
+                lights.push_back(l);
+            }
+        const LightArray array{&lights, 0, cl_uint(lights.size()), 0};
+        std::vector<double> bounds;
+        for (const PhongclLight& l : lights) bounds.push_back(light_bound(l, LightLoop::point, tiles[0], model).r);
+        const TileLightLists lists = cull_lights(array, tiles, grid, model, test.budget, nullptr);
+        const cl_uint4 range = lists.ranges[0];
+        std::vector<bool> kept(lights.size(), false);
+        for (cl_uint k = 0; k < range.s[2]; ++k) kept[lists.indices[range.s[0] + k]] = true;
+        double dropped = 0.0, smallest_kept = INFINITY, largest_dropped = 0.0;
+        std::size_t dropped_count = 0;
+        for (std::size_t k = 0; k < lights.size(); ++k) {
+            if (kept[k]) {
+                smallest_kept = std::min(smallest_kept, bounds[k]);
+            } else {
+                dropped += bounds[k];
+                largest_dropped = std::max(largest_dropped, bounds[k]);
+                ++dropped_count;
+            }
+        }
+        CHECK(dropped <= test.budget);
+        CHECK(dropped + smallest_kept > test.budget);
+        CHECK(largest_dropped <= smallest_kept);
+        CHECK(dropped_count > 100);  // the budget drops many, and keeps many
+        CHECK(dropped_count < lights.size() - 100);
+        for (cl_uint k = 1; k < range.s[2]; ++k) CHECK(lists.indices[range.s[0] + k - 1] < lists.indices[range.s[0] + k]);
+    }
+}
+
 TEST_CASE("with a budget of 0 the culled kernel gives the dense image bit for bit", "[culling][opencl]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));

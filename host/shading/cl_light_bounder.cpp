@@ -228,6 +228,7 @@ const float* ClLightBounder::bound(const BoundingPass& pass, const LightArray& l
     kernel.setArg(4, cl_int(model.blinn ? 1 : 0));
     kernel.setArg(5, up(model.power != PowerApproximation::exact ? model.power_error : 0.0));
     kernel.setArg(6, out);
+    kernel.setArg(7, cl_int(pass.summaries ? 1 : 0));
     constexpr std::size_t kGroup = 16;
     const std::size_t global = (pairs_.size() + kGroup - 1) / kGroup * kGroup;
     cl::Event done;

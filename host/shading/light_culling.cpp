@@ -18,8 +18,11 @@ namespace {
 
 // Lights per block of a bounding pass: one per lane of the float kernel.
 constexpr std::size_t kBlock = 16;
-// A block's bounds as a pass returns them: three channels of upper bounds, then three of lower.
-constexpr std::size_t kFloatsPerBlock = 6 * kBlock;
+// A block's bounds as a pass returns them: three channels of upper bounds, then three of
+// lower, then the summary (light_culling.h).
+constexpr std::size_t kFloatsPerBlock = kBoundRows * kBlock;
+constexpr std::size_t kSummary = 6 * kBlock;
+static_assert(sizeof(PhongclBlockBounds) == kFloatsPerBlock * sizeof(float), "the kernel's output is the host's");
 
 glm::dvec3 to_d(const phongcl_float4& v) { return {v.s[0], v.s[1], v.s[2]}; }
 
@@ -166,29 +169,90 @@ int binary_exponent(double x) {
 
 // A tile's candidates: a few lights bounded here (directional ones, in index order, all
 // before the rest, with no lower bound) and a set whose bounds a pass evaluated, from its
-// block `first_block` (kFloatsPerBlock floats a block: the upper bounds' three channels, then
-// the lower bounds'). Position k counts `here` first, then the set.
+// block `first_block` (kFloatsPerBlock floats a block, light_culling.h).
 struct Candidates {
     const std::vector<Bounded>* here = nullptr;
     const float* pass = nullptr;
     std::size_t first_block = 0;
     const std::vector<cl_uint>* set = nullptr;
+    bool summarized = false;  // the pass gave each block's summary
 
     std::size_t size() const { return here->size() + set->size(); }
-    cl_uint index(std::size_t k) const { return k < here->size() ? (*here)[k].index : (*set)[k - here->size()]; }
-    // What candidate k adds lies in [lower, lower + width].
-    void range(std::size_t k, glm::dvec3& width, glm::dvec3& lower) const {
-        if (k < here->size()) {
-            width = (*here)[k].bound;
-            lower = glm::dvec3(0.0);
-            return;
-        }
-        k -= here->size();
-        const float* block = pass + (first_block + k / kBlock) * kFloatsPerBlock + k % kBlock;
-        lower = glm::dvec3(block[3 * kBlock], block[4 * kBlock], block[5 * kBlock]);
-        width = glm::dvec3(block[0], block[kBlock], block[2 * kBlock]) - lower;
-    }
+    std::size_t set_blocks() const { return (set->size() + kBlock - 1) / kBlock; }
+    const float* block(std::size_t b) const { return pass + (first_block + b) * kFloatsPerBlock; }
+    std::size_t lanes(std::size_t b) const { return std::min(kBlock, set->size() - b * kBlock); }
 };
+
+// What lane j of a pass's block adds lies in [lower, lower + width]; in double, where the
+// difference of the two floats is exact but where the lower bound is negligible against the
+// upper one.
+void lane_range(const float* block, std::size_t j, glm::dvec3& width, glm::dvec3& lower) {
+    lower = glm::dvec3(block[3 * kBlock + j], block[4 * kBlock + j], block[5 * kBlock + j]);
+    width = glm::dvec3(block[j], block[kBlock + j], block[2 * kBlock + j]) - lower;
+}
+
+// Drops whole blocks of the set before the selection reads the rest lane by lane, where the
+// pass gave summaries. A block goes whole when its largest key (the widest channel of a lane's
+// range) is under a threshold T such that the ranges of all the candidates whose key is under
+// T fit together in what the budget has left, in every channel: dropping in increasing width
+// then drops every one of them, whatever the others are. T is the largest of a few rungs,
+// room / n · 4^t, for which the summaries say so: a block adds its summed widths where its
+// largest key is under the rung, else the least of those and its lanes times the rung (each
+// lane under the rung adds less than it). In space order (the coarse pass) most of a tile's
+// blocks are far from it and go whole, and only their summaries are read: their lights'
+// ranges summed in float, rounded outward by 2^-20. So the same lights go as without this
+// step, but where the room left after them is within about a millionth of the spent budget
+// of a light's width: that light may stay.
+//
+// Adds the whole blocks' widths and lower bounds to `spent` and `spent_lower`, and leaves in
+// `left` the others (indices into the set's blocks, ascending).
+void drop_whole_blocks(const Candidates& candidates, glm::dvec3& spent, glm::dvec3& spent_lower, double budget,
+                       std::vector<std::uint32_t>& left) {
+    const std::size_t blocks = candidates.set_blocks();
+    left.resize(blocks);
+    for (std::size_t b = 0; b < blocks; ++b) left[b] = std::uint32_t(b);
+    constexpr int kRungs = 6;
+    // Under 1e-30 the summaries' absolute margin of 1e-38 is no longer negligible; such a
+    // room drops next to nothing anyway.
+    constexpr double kLeastRung = 1e-30;
+    const glm::dvec3 room = glm::dvec3(budget) - spent;
+    double rung[kRungs];
+    rung[0] = std::min(room.x, std::min(room.y, room.z)) / double(std::max<std::size_t>(candidates.size(), 1));
+    if (!candidates.summarized || blocks == 0 || !(rung[0] >= kLeastRung)) return;
+    for (int t = 1; t < kRungs; ++t) rung[t] = 4.0 * rung[t - 1];
+    glm::dvec3 under[kRungs] = {};
+    for (const Bounded& h : *candidates.here) {
+        const double key = largest_channel(h.bound);
+        for (int t = 0; t < kRungs; ++t) under[t] += key < rung[t] ? h.bound : glm::dvec3(0.0);
+    }
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const float* summary = candidates.block(b) + kSummary;
+        const double largest = summary[0], lanes = double(candidates.lanes(b));
+        const glm::dvec3 width = glm::dvec3(summary[1], summary[2], summary[3]) - glm::dvec3(summary[4], summary[5], summary[6]);
+        for (int t = 0; t < kRungs; ++t) under[t] += largest < rung[t] ? width : glm::min(width, glm::dvec3(lanes * rung[t]));
+    }
+    double threshold = 0.0;
+    const glm::dvec3 allowed = room * (1.0 - 1e-9);  // the margin: these sums' own rounding
+    for (int t = kRungs - 1; t >= 0 && threshold == 0.0; --t)
+        if (under[t].x <= allowed.x && under[t].y <= allowed.y && under[t].z <= allowed.z) threshold = rung[t];
+    if (threshold == 0.0) return;
+    // A whole block adds its summary's sums: what its lights add lies in [lower, upper] (the
+    // upper sums rounded up, the lower ones down, so this range holds the exact one).
+    glm::dvec3 upper(0.0), lower(0.0);
+    std::size_t kept_blocks = 0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const float* summary = candidates.block(b) + kSummary;
+        if (!(double(summary[0]) < threshold)) {
+            left[kept_blocks++] = std::uint32_t(b);
+            continue;
+        }
+        upper += glm::dvec3(summary[1], summary[2], summary[3]);
+        lower += glm::dvec3(summary[4], summary[5], summary[6]);
+    }
+    left.resize(kept_blocks);
+    spent += upper - lower;
+    spent_lower += lower;
+}
 
 // The lights of `candidates` kept once those of narrowest range are dropped while the sum of
 // their ranges' widths, added to `spent`, stays within `budget` in every channel (the dropped
@@ -205,11 +269,7 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
                           std::vector<cl_uint>& kept) {
     kept.clear();
     using Code = std::int16_t;
-    constexpr Code kNothing = -2, kAlwaysKept = -1;  // a zero bound; one over the budget
-    // Scratch kept per thread: this runs once per tile, thousands of times a frame.
-    thread_local std::vector<Code> codes_storage;
-    codes_storage.resize(candidates.size());
-    Code* const codes = codes_storage.data();
+    constexpr Code kNothing = -2, kAlwaysKept = -1;  // a zero bound (or a lane past the set); one over the budget
     const std::vector<Bounded>& here = *candidates.here;
     const std::size_t offset = here.size(), n = candidates.set->size();
     if (budget <= 0.0) {
@@ -224,6 +284,21 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
                     kept.push_back((*candidates.set)[start + j]);
         return;
     }
+    // Scratch kept per thread: this runs once per tile, thousands of times a frame. Position k
+    // of the codes counts `here` first, then the lanes of the blocks left, 16 a block.
+    thread_local std::vector<std::uint32_t> left;
+    drop_whole_blocks(candidates, spent, spent_lower, budget, left);
+    thread_local std::vector<Code> codes_storage;
+    codes_storage.resize(offset + left.size() * kBlock);
+    Code* const codes = codes_storage.data();
+    auto range_at = [&](std::size_t k, glm::dvec3& width, glm::dvec3& lower) {
+        if (k < offset) {
+            width = here[k].bound;
+            lower = glm::dvec3(0.0);
+        } else {
+            lane_range(candidates.block(left[(k - offset) / kBlock]), (k - offset) % kBlock, width, lower);
+        }
+    };
     constexpr int kBuckets = 64;
     const int top = binary_exponent(budget);
     // Two sets of sums, for even and odd candidates: neighbours often share a bucket, and one
@@ -249,19 +324,17 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
         const double key = std::max(b.x, std::max(b.y, b.z));
         add(k, key > 0.0, b, glm::dvec3(0.0), key, key > 0.0 ? binary_exponent(key) : 0);
     }
-    const float* block = candidates.pass + candidates.first_block * kFloatsPerBlock;
-    for (std::size_t start = 0; start < n; start += kBlock, block += kFloatsPerBlock) {
-        const std::size_t lanes = std::min(kBlock, n - start);
+    for (std::size_t r = 0; r < left.size(); ++r) {
+        const float* block = candidates.block(left[r]);
+        const std::size_t lanes = candidates.lanes(left[r]), first = offset + r * kBlock;
         for (std::size_t j = 0; j < lanes; ++j) {
-            const float r = block[j], g = block[kBlock + j], b = block[2 * kBlock + j];
-            const float lr = block[3 * kBlock + j], lg = block[4 * kBlock + j], lb = block[5 * kBlock + j];
-            // In double: the difference of two floats there is exact but where the lower
-            // bound is negligible against the upper one.
-            const glm::dvec3 width(double(r) - double(lr), double(g) - double(lg), double(b) - double(lb));
+            glm::dvec3 width, lower;
+            lane_range(block, j, width, lower);
             const double key = std::max(width.x, std::max(width.y, width.z));
-            add(offset + start + j, std::max(r, std::max(g, b)) > 0.0f, width, glm::dvec3(lr, lg, lb), key,
-                key > 0.0 ? binary_exponent(key) : 0);
+            add(first + j, std::max(block[j], std::max(block[kBlock + j], block[2 * kBlock + j])) > 0.0f, width, lower,
+                key, key > 0.0 ? binary_exponent(key) : 0);
         }
+        for (std::size_t j = lanes; j < kBlock; ++j) codes[first + j] = kNothing;
     }
     for (int b = 0; b < kBuckets; ++b) {
         widths[0][std::size_t(b)] += widths[1][std::size_t(b)];
@@ -289,7 +362,7 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
         for (std::size_t k = 0; k < count; ++k)
             if (codes[k] == edge) {
                 glm::dvec3 width, lower;
-                candidates.range(k, width, lower);
+                range_at(k, width, lower);
                 boundary.push_back({std::max(width.x, std::max(width.y, width.z)), width, lower, boundary.size()});
             }
         dropped.assign(boundary.size(), 0);
@@ -344,13 +417,16 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
     for (std::size_t k = 0; k < offset; ++k)
         if (stays(codes[k])) kept.push_back(here[k].index);
     const std::size_t before = kept.size();
-    kept.resize(before + n);
+    kept.resize(before + left.size() * kBlock);
     cl_uint* out = kept.data() + before;
     const cl_uint* const ids = candidates.set->data();
     std::size_t m = 0;
-    for (std::size_t j = 0; j < n; ++j) {
-        out[m] = ids[j];
-        m += stays(codes[offset + j]) ? 1 : 0;
+    for (std::size_t r = 0; r < left.size(); ++r) {
+        const std::size_t lanes = candidates.lanes(left[r]), first = std::size_t(left[r]) * kBlock;
+        for (std::size_t j = 0; j < lanes; ++j) {
+            out[m] = ids[first + j];
+            m += stays(codes[offset + r * kBlock + j]) ? 1 : 0;
+        }
     }
     kept.resize(before + m);
 }
@@ -410,16 +486,33 @@ const float* HostLightBounder::bound(const BoundingPass& pass, const LightArray&
             const cl_uint4 block = pass.blocks[b];
             const PreparedTile& tile = (*pass.tiles)[block.s[0]];
             const std::vector<cl_uint>& set = pass.sets[block.s[1]];
+            float* const rows = out.data() + b * kFloatsPerBlock;
+            double largest_key = 0.0;
+            glm::dvec3 upper_sum(0.0), lower_sum(0.0);
             for (std::size_t j = 0; j < kBlock; ++j) {
                 const std::size_t k = std::size_t(block.s[2]) * kBlock + j;
                 if (k >= set.size()) break;
                 const LightLoop kind = lights.kind_of(set[k]);
                 const glm::dvec3 v = light_bound(all[set[k]], kind, tile, model);
                 const glm::dvec3 w = glm::min(light_lower_bound(all[set[k]], kind, tile), v);
-                for (int c = 0; c < 3; ++c) {
-                    out[(b * 6 + std::size_t(c)) * kBlock + j] = rounded_up(v[c]);
-                    out[(b * 6 + 3 + std::size_t(c)) * kBlock + j] = rounded_down(w[c]);
+                double key = 0.0;
+                for (std::size_t c = 0; c < 3; ++c) {
+                    rows[c * kBlock + j] = rounded_up(v[c]);
+                    rows[(3 + c) * kBlock + j] = rounded_down(w[c]);
+                    key = std::max(key, double(rows[c * kBlock + j]) - double(rows[(3 + c) * kBlock + j]));
                 }
+                largest_key = std::max(largest_key, key);
+                for (std::size_t c = 0; c < 3; ++c) {
+                    upper_sum[int(c)] += double(rows[c * kBlock + j]);
+                    lower_sum[int(c)] += double(rows[(3 + c) * kBlock + j]);
+                }
+            }
+            // Sums of at most 16 doubles, rounded outward to float by far more than their own
+            // rounding.
+            rows[kSummary] = rounded_up(largest_key);
+            for (std::size_t c = 0; c < 3; ++c) {
+                rows[kSummary + 1 + c] = rounded_up(upper_sum[int(c)] * (1.0 + 1e-12));
+                rows[kSummary + 4 + c] = rounded_down(lower_sum[int(c)] * (1.0 - 1e-12));
             }
         }
     };
@@ -486,6 +579,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     PassLayout coarse_layout;
     coarse_layout.pass.tiles = &coarse;
     coarse_layout.pass.sets = {every_positional};
+    coarse_layout.pass.summaries = true;
     coarse_layout.first_block.assign(coarse_count, 0);
     for (std::size_t c = 0; c < coarse_count; ++c)
         if (coarse[c].lit) coarse_layout.add_tile(c, 0);
@@ -501,7 +595,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
         std::vector<Bounded> here;
         bound_directional(every_directional, coarse[c], here);
         std::vector<cl_uint> kept;
-        select_within_budget({&here, bounds, coarse_layout.first_block[c], &every_positional}, coarse_spent[c],
+        select_within_budget({&here, bounds, coarse_layout.first_block[c], &every_positional, true}, coarse_spent[c],
                              coarse_lower[c], 0.5 * error_budget, kept);
         sort_indices(kept, light_count);  // so the fine tiles' lists come out in index order
         for (cl_uint i : kept) (i < lights.directional ? directional_survivors[c] : fine_layout.pass.sets[c]).push_back(i);

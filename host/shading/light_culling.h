@@ -44,6 +44,9 @@ class WorkerPool;
 // against 64, 96 and 256 with 32-pixel tiles (bench/NOTES.md, "Binning by whole tiles, and
 // the tile size").
 inline constexpr unsigned kCoarseFactor = 4;
+// A bounding pass's output per block of 16 lights: rows of 16 floats, one a lane: the upper
+// bounds' three channels, the lower bounds' three, and the block's summary (PhongclBlockBounds).
+inline constexpr std::size_t kBoundRows = 7;
 
 // The frame cut into square tiles; a work-item of 16 pixels belongs to the tile of its first
 // pixel, so when the width is not a multiple of 16 a tile's bounds also cover the few pixels
@@ -95,11 +98,14 @@ struct BoundingPass {
     // The lights and the model are those of the bounder's last pass (a frame's later passes):
     // what it made of each light then may be used again.
     bool same_lights = false;
+    // Each block's summary is worked out (else it may be zero).
+    bool summaries = false;
 };
 
-// Evaluates a pass's bounds: bound()[96 b + 16 c + j] is channel c of the upper bound of light
+// Evaluates a pass's bounds: bound()[112 b + 16 c + j] is channel c of the upper bound of light
 // 16 blocks[b].z + j of the block's set over its tile (0 past the set's end), in float,
-// rounded up, and bound()[96 b + 16 (3 + c) + j] its lower bound, rounded down; the array stays the bounder's and is valid until its next bound(). The binning's hot loop, so it has two implementations: on the host in double
+// rounded up, bound()[112 b + 16 (3 + c) + j] its lower bound, rounded down, and where the
+// pass asks for summaries bound()[112 b + 96 ...] the block's (PhongclBlockBounds); the array stays the bounder's and is valid until its next bound(). The binning's hot loop, so it has two implementations: on the host in double
 // (HostLightBounder, light_bound itself) and on the OpenCL device in float, 16 lights per
 // work-item (ClLightBounder, cl_light_bounder.h).
 class LightBounder {
