@@ -228,14 +228,14 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
     out[p].lower_g = lower_g;
     out[p].lower_b = lower_b;
 
-    /* The block's summary, where the pass asks for it (the coarse pass, whose blocks of
-     * neighbours mostly go whole): its largest key and the sums of each channel's upper bounds,
+    /* The block's summary, only where the pass asks for it (the coarse pass, whose blocks of
+     * neighbours mostly go whole; the fine pass would only pay for its writes): its largest key and the sums of each channel's upper bounds,
      * above what double makes of the same floats, and of its lower bounds, below. A key in
      * float is the exact width rounded once (within 2^-24 of it); each of the four rounds of
      * adds adds 2^-24; below the normal range the roundings are absolute, which
      * CULL_SUMMARY_FLOOR covers. */
-    float16 summary = zero;
     if (summarize) {
+        float16 summary = zero;
         summary.s0 = cull_largest_lane(fmax(r - lower_r, fmax(g - lower_g, bl - lower_b))) * CULL_SUMMARY_UP +
                      CULL_SUMMARY_FLOOR;
         summary.s1 = cull_lane_sum(r) * CULL_SUMMARY_UP + CULL_SUMMARY_FLOOR;
@@ -244,6 +244,6 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
         summary.s4 = fmax(cull_lane_sum(lower_r) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
         summary.s5 = fmax(cull_lane_sum(lower_g) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
         summary.s6 = fmax(cull_lane_sum(lower_b) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
+        out[p].summary = summary;
     }
-    out[p].summary = summary;
 }

@@ -174,7 +174,7 @@ typedef struct {
  * A lane's key is the widest of its three ranges, upper − lower. The summary, where the pass
  * asks for one, for the selection to drop a block whole (host/shading/light_culling.cpp): s0
  * the block's largest key, s1–s3 the sums of its upper bounds' channels, both rounded up,
- * and s4–s6 the sums of its lower bounds' channels, rounded down; else zero. */
+ * and s4–s6 the sums of its lower bounds' channels, rounded down; else not written. */
 typedef struct {
     phongcl_float16 r, g, b;
     phongcl_float16 lower_r, lower_g, lower_b;

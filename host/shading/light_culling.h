@@ -98,7 +98,7 @@ struct BoundingPass {
     // The lights and the model are those of the bounder's last pass (a frame's later passes):
     // what it made of each light then may be used again.
     bool same_lights = false;
-    // Each block's summary is worked out (else it may be zero).
+    // Each block's summary is worked out (else its floats are not written).
     bool summaries = false;
 };
 
