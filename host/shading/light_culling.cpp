@@ -341,9 +341,10 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
         lowers[0][std::size_t(b)] += lowers[1][std::size_t(b)];
     }
     auto fits = [&](const glm::dvec3& next) { return next.x <= budget && next.y <= budget && next.z <= budget; };
-    int whole = kBuckets;  // buckets [whole, kBuckets) are dropped entirely
-    while (whole > 0 && fits(spent + widths[0][std::size_t(whole - 1)])) {
+    int whole = kBuckets;  // buckets [whole, kBuckets) are dropped entirely; most are empty
+    while (whole > 0 && (counts[std::size_t(whole - 1)] == 0 || fits(spent + widths[0][std::size_t(whole - 1)]))) {
         --whole;
+        if (counts[std::size_t(whole)] == 0) continue;
         spent += widths[0][std::size_t(whole)];
         spent_lower += lowers[0][std::size_t(whole)];
     }
