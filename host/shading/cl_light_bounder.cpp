@@ -73,8 +73,9 @@ PhongclCullTile pack_cull_tile(const PreparedTile& t) {
 namespace {
 
 // A light as one lane of a block, field by field in PhongclLightBlock's order: packed once per
-// frame (BoundingPass::same_lights), then copied into every block of every set it is in (a coarse tile's survivors repeat
-// most lights across sets: 135 sets of about 3,000 each for the bunny among 4,096 lights).
+// frame (BoundingPass::same_lights), then copied into every block of every set it is in (a
+// coarse tile's survivors repeat most lights across sets: 135 sets of about 3,000 each for
+// the bunny among 4,096 lights).
 constexpr std::size_t kLightFields = sizeof(PhongclLightBlock) / sizeof(phongcl_float16);
 static_assert(sizeof(PhongclLightBlock) == kLightFields * sizeof(phongcl_float16), "a block is float16 fields only");
 using LightLane = std::array<float, kLightFields>;

@@ -228,8 +228,10 @@ void drop_whole_blocks(const Candidates& candidates, glm::dvec3& spent, glm::dve
     for (std::size_t b = 0; b < blocks; ++b) {
         const float* summary = candidates.block(b) + kSummary;
         const double largest = summary[0], lanes = double(candidates.lanes(b));
-        const glm::dvec3 width = glm::dvec3(summary[1], summary[2], summary[3]) - glm::dvec3(summary[4], summary[5], summary[6]);
-        for (int t = 0; t < kRungs; ++t) under[t] += largest < rung[t] ? width : glm::min(width, glm::dvec3(lanes * rung[t]));
+        const glm::dvec3 width =
+            glm::dvec3(summary[1], summary[2], summary[3]) - glm::dvec3(summary[4], summary[5], summary[6]);
+        for (int t = 0; t < kRungs; ++t)
+            under[t] += largest < rung[t] ? width : glm::min(width, glm::dvec3(lanes * rung[t]));
     }
     double threshold = 0.0;
     const glm::dvec3 allowed = room * (1.0 - 1e-9);  // the margin: these sums' own rounding
@@ -256,11 +258,13 @@ void drop_whole_blocks(const Candidates& candidates, glm::dvec3& spent, glm::dve
 
 // The lights of `candidates` kept once those of narrowest range are dropped while the sum of
 // their ranges' widths, added to `spent`, stays within `budget` in every channel (the dropped
-// widths are added to `spent`, their lower bounds to `spent_lower`), in the candidates' order. The same
-// lights as sorting by width and dropping a prefix, in linear time: widths are bucketed by
-// powers of two below the budget, whole buckets go from the narrowest up, and only the bucket
-// where the budget runs out is sorted. The bounds are read once; each candidate's bucket is
-// kept for the passes after. A light whose upper bound is 0 adds nothing and always goes.
+// widths are added to `spent`, their lower bounds to `spent_lower`), in the candidates' order.
+// The same lights as sorting by width and dropping a prefix, in linear time: where the pass
+// gave summaries, whole blocks of narrow lights go first (drop_whole_blocks); the rest's
+// widths are bucketed by powers of two below the budget, whole buckets go from the narrowest
+// up, and only the bucket where the budget runs out is sorted. The bounds are read once; each
+// candidate's bucket is kept for the passes after. A light whose upper bound is 0 adds nothing
+// and always goes.
 //
 // This runs for every (tile, candidate) pair of the binning, so its first loop is written for
 // speed: the buckets are 16-bit (a char-typed store may alias anything, and made the compiler
@@ -269,7 +273,8 @@ void select_within_budget(const Candidates& candidates, glm::dvec3& spent, glm::
                           std::vector<cl_uint>& kept) {
     kept.clear();
     using Code = std::int16_t;
-    constexpr Code kNothing = -2, kAlwaysKept = -1;  // a zero bound (or a lane past the set); one over the budget
+    // A zero bound (or a lane past the set's end); one over the budget.
+    constexpr Code kNothing = -2, kAlwaysKept = -1;
     const std::vector<Bounded>& here = *candidates.here;
     const std::size_t offset = here.size(), n = candidates.set->size();
     if (budget <= 0.0) {

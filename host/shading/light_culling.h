@@ -105,9 +105,10 @@ struct BoundingPass {
 // Evaluates a pass's bounds: bound()[112 b + 16 c + j] is channel c of the upper bound of light
 // 16 blocks[b].z + j of the block's set over its tile (0 past the set's end), in float,
 // rounded up, bound()[112 b + 16 (3 + c) + j] its lower bound, rounded down, and where the
-// pass asks for summaries bound()[112 b + 96 ...] the block's (PhongclBlockBounds); the array stays the bounder's and is valid until its next bound(). The binning's hot loop, so it has two implementations: on the host in double
-// (HostLightBounder, light_bound itself) and on the OpenCL device in float, 16 lights per
-// work-item (ClLightBounder, cl_light_bounder.h).
+// pass asks for summaries bound()[112 b + 96 ...] the block's (PhongclBlockBounds). The array
+// stays the bounder's and is valid until its next bound(). The binning's hot loop, so it has
+// two implementations: on the host in double (HostLightBounder, light_bound itself) and on
+// the OpenCL device in float, 16 lights per work-item (ClLightBounder, cl_light_bounder.h).
 class LightBounder {
 public:
     virtual ~LightBounder() = default;
