@@ -437,6 +437,66 @@ TEST_CASE("whole blocks of lights go only while every light narrower than them f
     }
 }
 
+TEST_CASE("cull_lights reusing a call's arrays gives what a fresh call gives", "[culling]") {
+    // A shader keeps the lists and the large arrays between frames (CullingScratch). Three
+    // calls on one scratch and one output: all 15 tiles lit under 300 lights, then every third
+    // tile unlit under 200 (what the first call's lists held for those must not show), then
+    // the first again at a budget of 0.
+    const TileGrid grid = make_tile_grid(160, 96);  // 5 x 3 tiles of 32 pixels
+    Rng rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    auto tiles_with = [&](int unlit_every) {
+        std::vector<TileBounds> tiles;
+        for (int k = 0; k < 15; ++k) {
+            const double x = (k % 5) * 0.4 - 1.0, z = -4.0 - (k / 5) * 0.4;
+            tiles.push_back(unlit_every > 0 && k % unlit_every == 0 ? TileBounds{} : floor_tile(x, x + 0.4, 0, z - 0.4, z));
+        }
+        return tiles;
+    };
+    auto lights_of = [&](int count) {
+        std::vector<PhongclLight> lights;
+        for (int k = 0; k < count; ++k)
+            lights.push_back(packed_point({12.0 * u(rng) - 6.0, 0.05 + 0.3 * u(rng), -12.0 + 10.0 * u(rng)}, 1, 0, 2000));
+        return lights;
+    };
+    const std::vector<PhongclLight> many = lights_of(300), fewer = lights_of(200);
+    struct Call {
+        std::vector<TileBounds> tiles;
+        const std::vector<PhongclLight>* lights;
+        double budget;
+    };
+    const std::vector<Call> calls = {{tiles_with(0), &many, kHalfStep}, {tiles_with(3), &fewer, kHalfStep},
+                                     {tiles_with(0), &many, 0.0}};
+    CullingScratch scratch;
+    TileLightLists reused;
+    for (std::size_t c = 0; c < calls.size(); ++c) {
+        INFO("call " << c);
+        const LightArray array{calls[c].lights, 0, cl_uint(calls[c].lights->size()), 0};
+        cull_lights(array, calls[c].tiles, grid, CullingModel{}, calls[c].budget, nullptr, 1.0, nullptr, {}, scratch,
+                    reused);
+        const TileLightLists fresh = cull_lights(array, calls[c].tiles, grid, CullingModel{}, calls[c].budget, nullptr);
+        CHECK(reused.indices == fresh.indices);
+        REQUIRE(reused.ranges.size() == fresh.ranges.size());
+        REQUIRE(reused.dropped.size() == fresh.dropped.size());
+        REQUIRE(reused.dropped_midpoint.size() == fresh.dropped_midpoint.size());
+        std::size_t differing = 0;
+        for (std::size_t t = 0; t < fresh.ranges.size(); ++t)
+            for (int k = 0; k < 4; ++k) {
+                differing += reused.ranges[t].s[k] != fresh.ranges[t].s[k];
+                differing += reused.dropped[t].s[k] != fresh.dropped[t].s[k];
+                differing += reused.dropped_midpoint[t].s[k] != fresh.dropped_midpoint[t].s[k];
+            }
+        CHECK(differing == 0);
+        CHECK(reused.lit_tiles == fresh.lit_tiles);
+        CHECK(reused.mean_kept == fresh.mean_kept);
+        CHECK(reused.largest_dropped_bound == fresh.largest_dropped_bound);
+        CHECK(reused.gave_up == fresh.gave_up);
+        CHECK(fresh.mean_kept > 0.0);
+        if (calls[c].budget > 0.0) CHECK(fresh.mean_kept < 0.5 * double(calls[c].lights->size()));  // pools
+        if (c == 1) CHECK(fresh.lit_tiles == 10);
+    }
+}
+
 TEST_CASE("with a budget of 0 the culled kernel gives the dense image bit for bit", "[culling][opencl]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));

@@ -218,9 +218,14 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     const std::size_t items = (pixels + plan.pixels_per_item - 1) / plan.pixels_per_item;
     const std::size_t global = (items + group - 1) / group * group;
 
-    std::vector<cl_uint4> ranges = {cl_uint4{{0, 0, 0, 0}}};
-    std::vector<cl_uint> listed = {0};
-    std::vector<cl_float4> midpoints = {cl_float4{{0, 0, 0, 0}}};
+    // What the kernel reads of the lists: these placeholders (a kernel argument cannot be
+    // empty), or the culling's.
+    const std::vector<cl_uint4> no_ranges = {cl_uint4{{0, 0, 0, 0}}};
+    const std::vector<cl_uint> no_lists = {0};
+    const std::vector<cl_float4> no_midpoints = {cl_float4{{0, 0, 0, 0}}};
+    const std::vector<cl_uint4>* shaded_ranges = &no_ranges;
+    const std::vector<cl_uint>* shaded_lists = &no_lists;
+    const std::vector<cl_float4>* shaded_midpoints = &no_midpoints;
     bool culled = false;
     const auto binning_start = std::chrono::steady_clock::now();
     if (try_culling && options_.culling == LightCulling::automatic) {
@@ -296,18 +301,17 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
         const double give_up = options_.culling == LightCulling::automatic ? kDenseAboveKeptFraction : 1.0;
         if (options_.binning == CullingBinning::device && !bounder_) bounder_ = std::make_unique<ClLightBounder>(runtime_, culling_pool_.get());
         if (bounder_) bounder_->reset_total();
-        TileLightLists lists = cull_lights(array, tiles, grid, model, dropped_limit, culling_pool_.get(), give_up,
-                                           options_.binning == CullingBinning::device ? bounder_.get() : nullptr,
-                                           options_.count_bands);
+        TileLightLists& lists = culling_lists_;
+        cull_lights(array, tiles, grid, model, dropped_limit, culling_pool_.get(), give_up,
+                    options_.binning == CullingBinning::device ? bounder_.get() : nullptr, options_.count_bands,
+                    culling_scratch_, lists);
 
         culled = !lists.gave_up && (options_.culling == LightCulling::always ||
                                     lists.frame_mean_kept_fraction <= kDenseAboveKeptFraction);
         if (culled) {
-            ranges = std::move(lists.ranges);
-            listed = std::move(lists.indices);
-            if (add_midpoints) {
-                midpoints = std::move(lists.dropped_midpoint);
-            }
+            shaded_ranges = &lists.ranges;
+            shaded_lists = &lists.indices;
+            if (add_midpoints) shaded_midpoints = &lists.dropped_midpoint;
             parameters.tiles = cl_uint4{{cl_uint(grid.width), grid.tile_size, grid.tile_size, grid.tiles_x}};
         }
         last_culling_.tried = true;
@@ -324,9 +328,9 @@ void ClShader::shade(const GBuffer& gbuffer, const ShadingInputs& inputs, const 
     }
     last_build_options_ = culled ? culled_options : plan.build_options;
     cl::Kernel kernel(runtime_.program(plan.file, last_build_options_), plan.kernel_name.c_str());
-    cl::Buffer tile_ranges = copy_to_device(context, ranges);
-    cl::Buffer tile_lights = copy_to_device(context, listed);
-    cl::Buffer tile_midpoints = copy_to_device(context, midpoints);
+    cl::Buffer tile_ranges = copy_to_device(context, *shaded_ranges);
+    cl::Buffer tile_lights = copy_to_device(context, *shaded_lists);
+    cl::Buffer tile_midpoints = copy_to_device(context, *shaded_midpoints);
     set_shading_arguments(kernel, inputs_wrapped, lights, materials, power_tables, parameters, outputs, tile_ranges,
                           tile_lights, tile_midpoints);
 

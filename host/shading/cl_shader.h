@@ -103,6 +103,9 @@ private:
     std::unique_ptr<HalfGBufferPacker> packer_;  // made on the first half_gbuffer shade()
     std::unique_ptr<WorkerPool> culling_pool_;   // made on the first culled shade()
     std::unique_ptr<ClLightBounder> bounder_;    // likewise, when the bounds go to the device
+    // The culling's lists and large arrays, their storage reused between frames.
+    CullingScratch culling_scratch_;
+    TileLightLists culling_lists_;
 };
 
 }  // namespace phongcl

@@ -560,6 +560,28 @@ struct PassLayout {
 TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBounds>& tiles, const TileGrid& grid,
                            const CullingModel& model, double error_budget, WorkerPool* pool,
                            double give_up_fraction, LightBounder* bounder, const BandCounter& counter) {
+    CullingScratch scratch;
+    TileLightLists out;
+    cull_lights(lights, tiles, grid, model, error_budget, pool, give_up_fraction, bounder, counter, scratch, out);
+    return out;
+}
+
+void cull_lights(const LightArray& lights, const std::vector<TileBounds>& tiles, const TileGrid& grid,
+                 const CullingModel& model, double error_budget, WorkerPool* pool, double give_up_fraction,
+                 LightBounder* bounder, const BandCounter& counter, CullingScratch& scratch, TileLightLists& out) {
+    // `out` starts as a fresh one, but for its arrays' storage.
+    {
+        TileLightLists reset;
+        reset.ranges = std::move(out.ranges);
+        reset.indices = std::move(out.indices);
+        reset.dropped = std::move(out.dropped);
+        reset.dropped_midpoint = std::move(out.dropped_midpoint);
+        reset.ranges.clear();
+        reset.indices.clear();
+        reset.dropped.clear();
+        reset.dropped_midpoint.clear();
+        out = std::move(reset);
+    }
     if (!(error_budget >= 0.0) || error_budget == std::numeric_limits<double>::infinity())
         throw InternalError("cull_lights: the error budget must be finite and >= 0");
     if (tiles.size() != grid.tile_count()) throw InternalError("cull_lights: one bound per tile");
@@ -621,7 +643,8 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     });
 
     // Pass 2: each fine tile bounds only what its coarse tile kept, with the rest of the budget.
-    std::vector<PreparedTile> prepared(grid.tile_count());
+    std::vector<PreparedTile>& prepared = scratch.fine_tiles;
+    prepared.resize(grid.tile_count());  // each one written below
     constexpr std::size_t kPrepareChunk = 64;
     run((grid.tile_count() + kPrepareChunk - 1) / kPrepareChunk, [&](std::size_t chunk, int) {
         for (std::size_t t = chunk * kPrepareChunk; t < std::min(grid.tile_count(), (chunk + 1) * kPrepareChunk); ++t)
@@ -629,7 +652,16 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     });
     fine_layout.pass.tiles = &prepared;
     fine_layout.pass.same_lights = true;  // after the coarse pass, with the same lights
-    std::vector<std::vector<cl_uint>> kept(grid.tile_count());
+    std::vector<std::vector<cl_uint>>& kept = scratch.kept;
+    kept.resize(grid.tile_count());
+    for (std::vector<cl_uint>& k : kept) k.clear();  // the tiles not lit keep nothing
+    // The fine pass's pairs in the scratch's storage, and back there however this returns.
+    struct Lent {
+        std::vector<cl_uint4>& from;
+        std::vector<cl_uint4>& to;
+        Lent(std::vector<cl_uint4>& from_, std::vector<cl_uint4>& to_) : from(from_), to(to_) { to.swap(from); }
+        ~Lent() { to.swap(from); }
+    } lent(scratch.fine_blocks, fine_layout.pass.blocks);
     std::vector<glm::dvec3> dropped_sum(grid.tile_count(), glm::dvec3(0.0)),
         dropped_lower(grid.tile_count(), glm::dvec3(0.0));
     auto coarse_of = [&](std::size_t t) {
@@ -659,7 +691,6 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
     for (std::size_t t = 0; t < grid.tile_count(); ++t)
         if (tiles[t].lit) lit_tiles.push_back(t);
 
-    TileLightLists out;
     // Whether it pays is judged before the fine tiles are done: on the coarse tiles (which keep
     // at least what their fine tiles do), then on a sample of one lit fine tile in 64. Both
     // from counts over the whole frame, so every band of a split frame judges as one process.
@@ -676,7 +707,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
         if (totals.frame[2] > 0) {
             if (double(frame_coarse_kept) > 0.97 * double(frame_lit_coarse * light_count)) {
                 out.gave_up = true;
-                return out;
+                return;
             }
             // Every 64th lit tile of the frame, counting from its first: the lit tiles of the
             // bands above come first.
@@ -690,7 +721,7 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
             const BandTotals sampled = count_over_bands(counter, {sampled_kept, sample.size()});
             if (double(sampled.frame[0]) / double(sampled.frame[1] * light_count) > give_up_fraction) {
                 out.gave_up = true;
-                return out;
+                return;
             }
         }
     }
@@ -740,7 +771,6 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
         out.frame_mean_kept_fraction = kept_fraction(frame.frame[0], frame.frame[1]);
     }
     if (out.indices.empty()) out.indices.push_back(0);  // a kernel argument cannot be empty
-    return out;
 }
 
 }  // namespace phongcl

@@ -163,4 +163,21 @@ TileLightLists cull_lights(const LightArray& lights, const std::vector<TileBound
                            double give_up_fraction = 1.0, LightBounder* bounder = nullptr,
                            const BandCounter& counter = {});
 
+// What cull_lights keeps from one call to the next: a frame's large arrays (at 4,096 lights
+// among the bunny, the fine pass's 6 MB of pairs and the lists' 15 MB of indices). Made anew
+// each frame, they came from fresh pages, a fault and a zeroing every 4 KB, whenever glibc's
+// moving threshold for mapping large blocks put them there: in some processes and not others,
+// half of the bunny's binning (bench/NOTES.md, "The coarse pass's lights in space order").
+struct CullingScratch {
+    std::vector<PreparedTile> fine_tiles;
+    std::vector<cl_uint4> fine_blocks;
+    std::vector<std::vector<cl_uint>> kept;
+};
+
+// The same, into `out`, whose arrays it reuses, with `scratch` kept by the caller between
+// calls (a shader between frames).
+void cull_lights(const LightArray& lights, const std::vector<TileBounds>& tiles, const TileGrid& grid,
+                 const CullingModel& model, double error_budget, WorkerPool* pool, double give_up_fraction,
+                 LightBounder* bounder, const BandCounter& counter, CullingScratch& scratch, TileLightLists& out);
+
 }  // namespace phongcl
