@@ -22,6 +22,19 @@
  *    and the double version takes them a little farther out (PreparedTile::near_distance), so
  *    where the two decide differently it is the double bound that is the smaller. */
 
+/* min, max and clamp as one compare and one blend: OpenCL's fmin and fmax, and PoCL's float
+ * min, max and clamp, which follow them, also test each operand for NaN (two more instructions
+ * each, 42 unordered compares in this kernel), and dropping them took 0.87–0.91× its time on
+ * the coarse pass and about 0.9× on the fine one (bench/NOTES.md, "NaN's rules out of the light
+ * bounds kernel"). Every operand below is ordered but for the quotients 0/0 of a light at a
+ * distance of exactly 0 (along / d_min, v / distance, radius / distance, height / d_max):
+ * there CULL_MAX(NaN, lo) is lo and CULL_MIN(NaN, hi) is hi, finite, and a select after each
+ * takes that case's answer anyway (!(d_min > 0), around, d_max > 0). On ordered operands the
+ * results are those of fmin and fmax but for the sign of a zero. */
+#define CULL_MIN(a, b) ((a) < (b) ? (a) : (b))
+#define CULL_MAX(a, b) ((a) > (b) ? (a) : (b))
+#define CULL_CLAMP(x, lo, hi) CULL_MIN(CULL_MAX(x, lo), hi)
+
 #define CULL_SHRINK (1.0f - 1e-5f)
 #define CULL_OFFSET_SLACK 1e-6f
 #define CULL_SLACK_COS 0.999999995f  /* cos(1e-4) */
@@ -43,10 +56,10 @@
 
 /* The largest of the 16 lanes, and their sum in four rounds of adds. */
 float cull_largest_lane(float16 x) {
-    const float8 a = fmax(x.lo, x.hi);
-    const float4 b = fmax(a.lo, a.hi);
-    const float2 c = fmax(b.lo, b.hi);
-    return fmax(c.x, c.y);
+    const float8 a = CULL_MAX(x.lo, x.hi);
+    const float4 b = CULL_MAX(a.lo, a.hi);
+    const float2 c = CULL_MAX(b.lo, b.hi);
+    return CULL_MAX(c.x, c.y);
 }
 float cull_lane_sum(float16 x) {
     const float8 a = x.lo + x.hi;
@@ -83,7 +96,7 @@ float16 cull_largest_cos(float16 ax, float16 ay, float16 az, float16 cone_cos, f
     const float16 d = ax * dx + ay * dy + az * dz;
     const float16 cx = ay * dz - az * dy, cy = az * dx - ax * dz, cz = ax * dy - ay * dx;
     const float16 sin_d = sqrt(cx * cx + cy * cy + cz * cz);
-    const float16 c = min(d * cone_cos + sin_d * cone_sin + CULL_COS_MARGIN, 1.0f);
+    const float16 c = CULL_MIN(d * cone_cos + sin_d * cone_sin + CULL_COS_MARGIN, 1.0f);
     return select(c, (float16)(1.0f), full | (d >= cone_cos));
 }
 
@@ -95,7 +108,7 @@ float16 cull_offset_cos(float4 axis, float4 more, float offset_slack, float16 vx
     const float16 spread_term = more.y * light_distance;
     const float16 along = axis.x * vx + axis.y * vy + axis.z * vz + spread_term + more.z + offset_slack +
                           CULL_OFFSET_SLACK * (distance + spread_term);
-    return select(clamp(along / d_min, 0.0f, 1.0f), (float16)(1.0f), !(d_min > 0.0f));
+    return select(CULL_CLAMP(along / d_min, 0.0f, 1.0f), (float16)(1.0f), !(d_min > 0.0f));
 }
 
 __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global const PhongclLightBlock* blocks,
@@ -107,13 +120,13 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
     const PhongclCullTile t = tiles[pair.x];
     __global const PhongclLightBlock* b = blocks + pair.w;
 
-    const float16 qx = clamp(b->x, t.lo.x, t.hi.x) - b->x;
-    const float16 qy = clamp(b->y, t.lo.y, t.hi.y) - b->y;
-    const float16 qz = clamp(b->z, t.lo.z, t.hi.z) - b->z;
+    const float16 qx = CULL_CLAMP(b->x, t.lo.x, t.hi.x) - b->x;
+    const float16 qy = CULL_CLAMP(b->y, t.lo.y, t.hi.y) - b->y;
+    const float16 qz = CULL_CLAMP(b->z, t.lo.z, t.hi.z) - b->z;
     const float16 d_min = sqrt(qx * qx + qy * qy + qz * qz) * CULL_SHRINK;
     const float16 denominator = b->kc + b->kl * d_min + b->kq * d_min * d_min;
     float16 weight = select((float16)(PHONGCL_ATTENUATION_MAX),
-                            min(1.0f / denominator, PHONGCL_ATTENUATION_MAX), denominator > 0.0f);
+                            CULL_MIN(1.0f / denominator, PHONGCL_ATTENUATION_MAX), denominator > 0.0f);
 
     const float16 vx = b->x - t.center.x, vy = b->y - t.center.y, vz = b->z - t.center.z;
     const float16 distance = sqrt(vx * vx + vy * vy + vz * vz);  // from the tile's center
@@ -130,20 +143,20 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
         // The cone of directions from the box (its sphere) to the light, widened by the slack.
         const int16 around = !(distance > radius);  // inside the sphere: every direction
         const float16 ux = vx / distance, uy = vy / distance, uz = vz / distance;
-        const float16 sin_a = min(radius / distance, 1.0f);
-        const float16 cos_a = sqrt(max(1.0f - sin_a * sin_a, 0.0f));
+        const float16 sin_a = CULL_MIN(radius / distance, 1.0f);
+        const float16 cos_a = sqrt(CULL_MAX(1.0f - sin_a * sin_a, 0.0f));
         const float16 cos_w = cos_a * CULL_SLACK_COS - sin_a * CULL_SLACK_SIN;
         const float16 sin_w = sin_a * CULL_SLACK_COS + cos_a * CULL_SLACK_SIN;
         const int16 every = around | (sin_w < 0.0f) | (cos_w <= -1.0f);
 
         // −L·S over the directions from the light to the box; zero outside the spot's cone.
-        const float16 c = min(cull_largest_cos(-ux, -uy, -uz, cos_w, sin_w, every, b->spot_x, b->spot_y, b->spot_z) +
+        const float16 c = CULL_MIN(cull_largest_cos(-ux, -uy, -uz, cos_w, sin_w, every, b->spot_x, b->spot_y, b->spot_z) +
                                   CULL_COS_MARGIN,
                               1.0f);
         outside_cone = spot & (c < b->spot_cos);
         const float16 spot_exponent = select((float16)(0.0f), b->spot_exponent, spot);  // point lanes: -1
         const float16 spot_factor =
-            select((float16)(1.0f), cull_whole_power(max(c, 0.0f), spot_exponent), spot & (spot_exponent != 0.0f));
+            select((float16)(1.0f), cull_whole_power(CULL_MAX(c, 0.0f), spot_exponent), spot & (spot_exponent != 0.0f));
         weight = select(weight, weight * spot_factor, spot);
         positive_weight &= ~spot | (c > 0.0f) | (b->spot_exponent == 0.0f);
 
@@ -161,14 +174,14 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
             by_cone[k] = cull_largest_cos((float16)(cones[k].x), (float16)(cones[k].y), (float16)(cones[k].z),
                                           widened_cos, widened_sin, widened_full, axis_x, axis_y, axis_z);
         }
-        n_dot_l = select(n_dot_l, min(n_dot_l, by_cone[0]), near);
-        highlight_base = select(highlight_base, min(highlight_base, by_cone[1]), near);
+        n_dot_l = select(n_dot_l, CULL_MIN(n_dot_l, by_cone[0]), near);
+        highlight_base = select(highlight_base, CULL_MIN(highlight_base, by_cone[1]), near);
     }
 
     float16 highlight = (float16)(1.0f);  // Blinn's N·H is bounded by 1 only
     if (!blinn) {
-        highlight = cull_whole_power_uniform(clamp(highlight_base, 0.0f, 1.0f), (uint)(t.ka.w));
-        highlight = min(highlight + power_error, 1.0f);
+        highlight = cull_whole_power_uniform(CULL_CLAMP(highlight_base, 0.0f, 1.0f), (uint)(t.ka.w));
+        highlight = CULL_MIN(highlight + power_error, 1.0f);
     }
     const int16 lit = n_dot_l > 0.0f;
     const float16 zero = (float16)(0.0f);
@@ -207,22 +220,22 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
      * upper bound. kd_min.w is −Inf where the normals spread over every direction. */
     float16 lower_r = zero, lower_g = zero, lower_b = zero;
     if (t.kd_min.w > -INFINITY) {
-        const float16 fx = fmax(fabs(b->x - t.lo.x), fabs(b->x - t.hi.x));
-        const float16 fy = fmax(fabs(b->y - t.lo.y), fabs(b->y - t.hi.y));
-        const float16 fz = fmax(fabs(b->z - t.lo.z), fabs(b->z - t.hi.z));
+        const float16 fx = CULL_MAX(fabs(b->x - t.lo.x), fabs(b->x - t.hi.x));
+        const float16 fy = CULL_MAX(fabs(b->y - t.lo.y), fabs(b->y - t.hi.y));
+        const float16 fz = CULL_MAX(fabs(b->z - t.lo.z), fabs(b->z - t.hi.z));
         const float16 d_max = sqrt(fx * fx + fy * fy + fz * fz) * CULL_GROW;
         const float16 spread_term = t.normals_more.y * b->distance;
         const float16 height = t.normals.x * vx + t.normals.y * vy + t.normals.z * vz - spread_term + t.kd_min.w -
                                t.center.w - CULL_OFFSET_SLACK * (distance + spread_term);
-        const float16 lower_cos = min(height / d_max, 1.0f) - CULL_LOWER_COS_MARGIN;
+        const float16 lower_cos = CULL_MIN(height / d_max, 1.0f) - CULL_LOWER_COS_MARGIN;
         const float16 far_denominator = b->kc + b->kl * d_max + b->kq * d_max * d_max;
         const float16 far_weight = select((float16)(PHONGCL_ATTENUATION_MAX),
-                                          min(1.0f / far_denominator, PHONGCL_ATTENUATION_MAX), far_denominator > 0.0f);
+                                          CULL_MIN(1.0f / far_denominator, PHONGCL_ATTENUATION_MAX), far_denominator > 0.0f);
         const int16 counts = (b->spot_exponent < 0.0f) & (height > 0.0f) & (lower_cos > 0.0f) & (d_max > 0.0f);
         const float16 w = select(zero, lower_cos * far_weight * CULL_LOWER_SCALE, counts);
-        lower_r = min(b->diffuse_r * t.kd_min.x * w, r);
-        lower_g = min(b->diffuse_g * t.kd_min.y * w, g);
-        lower_b = min(b->diffuse_b * t.kd_min.z * w, bl);
+        lower_r = CULL_MIN(b->diffuse_r * t.kd_min.x * w, r);
+        lower_g = CULL_MIN(b->diffuse_g * t.kd_min.y * w, g);
+        lower_b = CULL_MIN(b->diffuse_b * t.kd_min.z * w, bl);
     }
     out[p].lower_r = lower_r;
     out[p].lower_g = lower_g;
@@ -236,14 +249,14 @@ __kernel void bound_tile_lights(__global const PhongclCullTile* tiles, __global 
      * CULL_SUMMARY_FLOOR covers. */
     if (summarize) {
         float16 summary = zero;
-        summary.s0 = cull_largest_lane(fmax(r - lower_r, fmax(g - lower_g, bl - lower_b))) * CULL_SUMMARY_UP +
+        summary.s0 = cull_largest_lane(CULL_MAX(r - lower_r, CULL_MAX(g - lower_g, bl - lower_b))) * CULL_SUMMARY_UP +
                      CULL_SUMMARY_FLOOR;
         summary.s1 = cull_lane_sum(r) * CULL_SUMMARY_UP + CULL_SUMMARY_FLOOR;
         summary.s2 = cull_lane_sum(g) * CULL_SUMMARY_UP + CULL_SUMMARY_FLOOR;
         summary.s3 = cull_lane_sum(bl) * CULL_SUMMARY_UP + CULL_SUMMARY_FLOOR;
-        summary.s4 = fmax(cull_lane_sum(lower_r) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
-        summary.s5 = fmax(cull_lane_sum(lower_g) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
-        summary.s6 = fmax(cull_lane_sum(lower_b) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
+        summary.s4 = CULL_MAX(cull_lane_sum(lower_r) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
+        summary.s5 = CULL_MAX(cull_lane_sum(lower_g) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
+        summary.s6 = CULL_MAX(cull_lane_sum(lower_b) * CULL_SUMMARY_DOWN - CULL_SUMMARY_FLOOR, 0.0f);
         out[p].summary = summary;
     }
 }

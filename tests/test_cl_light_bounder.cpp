@@ -255,6 +255,56 @@ TEST_CASE("lights at the distance where the cones are worked out too get a devic
     CHECK(checked > 12 * 160 / 2);
 }
 
+TEST_CASE("lights at a distance of exactly 0 from a tile get finite device bounds at or above the double ones",
+          "[culling][opencl]") {
+    // The kernel's min, max and clamp skip NaN's rules (bound_tile_lights.cl, CULL_MIN): the
+    // only NaNs are its quotients 0/0, for a light on the tile's nearest point, at its box's
+    // center, or on a tile that is a single point, and a select after each must take that
+    // case's answer. Lights exactly there, points and spots aimed at the tile and away from it.
+    Rng rng(9);
+    std::vector<PreparedTile> tiles;
+    tiles.push_back(prepare_tile(tile_of_patch(rng, {0.5, -1.0, -4.0}, 0.0, 0.0)));  // one point
+    tiles.push_back(prepare_tile(tile_of_patch(rng, {-1.0, 0.5, -6.0}, 0.2, 0.0)));  // flat
+    tiles.push_back(prepare_tile(tile_of_patch(rng, {2.0, 1.0, -9.0}, 0.3, 0.3)));   // curved
+    std::vector<glm::dvec3> where;
+    for (const PreparedTile& t : tiles) {
+        where.push_back(t.center);
+        where.push_back(t.lo);
+        where.push_back(t.hi);
+        where.push_back(glm::dvec3(t.lo.x, t.hi.y, t.lo.z));
+    }
+    std::vector<PhongclLight> points, spots;
+    for (const glm::dvec3& p : where)
+        for (int k = 0; k < 4; ++k) {
+            PhongclLight l = random_light(rng, p, 1.0, k >= 2);
+            l.position = f4(p.x, p.y, p.z, 1.0);
+            if (k == 3) l.spot = f4(l.spot.s[0], l.spot.s[1], l.spot.s[2], -1.0);  // a cutoff of 180 degrees
+            (k >= 2 ? spots : points).push_back(l);
+        }
+    std::vector<PhongclLight> lights = points;
+    lights.insert(lights.end(), spots.begin(), spots.end());
+    const std::vector<Pair> pairs = bound_both(tiles, lights, unsigned(points.size()), CullingModel{});
+    std::size_t positive = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const Pair& p = pairs[k];
+        for (int c = 0; c < 3; ++c) {
+            INFO("tile " << k / lights.size() << ", light " << k % lights.size() << ", channel " << c << ": device "
+                         << p.device[c] << ", double " << p.host[c] << "; lower " << p.device_lower[c] << ", "
+                         << p.host_lower[c]);
+            REQUIRE(std::isfinite(p.device[c]));
+            REQUIRE(std::isfinite(p.device_lower[c]));
+            CHECK(p.device[c] >= p.host[c] * (1.0 - 1e-6));
+            CHECK(p.device_lower[c] >= 0.0);
+            CHECK(p.device_lower[c] <= p.host_lower[c] * (1.0 + 1e-6));
+            CHECK(p.device_lower[c] <= p.device[c]);
+        }
+        if (p.device == glm::dvec3(0.0)) CHECK(p.host == glm::dvec3(0.0));
+        positive += p.host != glm::dvec3(0.0);
+    }
+    // A light on a tile lights it (att = 1/kc there), but for spots aimed away.
+    CHECK(positive > pairs.size() / 2);
+}
+
 TEST_CASE("the device bounds lanes past a set's end as zero and reads each block of its set", "[culling][opencl]") {
     // 21 lights: one full block and one of 5; above a flat tile, each bound is known in double.
     Rng rng(7);
