@@ -204,6 +204,12 @@ void lane_range(const float* block, std::size_t j, glm::dvec3& width, glm::dvec3
 // step, but where the room left after them is within about a millionth of the spent budget
 // of a light's width: that light may stay.
 //
+// The threshold decides which lights go, never whether the budget holds: a block whose lanes
+// are all under 2T adds at most twice what the certificate counted for it, so even blocks
+// under a doubled threshold would spend at most twice the room, the whole budget the fine
+// pass checks against. Hence no test of the guarantee can tell T from 2T; only the order
+// (the same lights as the full sort) could.
+//
 // Adds the whole blocks' widths and lower bounds to `spent` and `spent_lower`, and leaves in
 // `left` the others (indices into the set's blocks, ascending).
 void drop_whole_blocks(const Candidates& candidates, glm::dvec3& spent, glm::dvec3& spent_lower, double budget,
