@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <initializer_list>
 
 using namespace phongcl;
 using namespace phongcl::test;
@@ -497,28 +498,36 @@ TEST_CASE("cull_lights reusing a call's arrays gives what a fresh call gives", "
     }
 }
 
+namespace {
+
+// The culled kernel at E = 0 against the dense one, with and without a local viewer, for a
+// variant: only spot cones cut, and the kept lights are summed in the dense order.
+void check_budget_zero_is_dense(KernelVariant variant, Rng& rng) {
+    for (bool local_viewer : {false, true}) {
+        INFO(kernel_variant_name(variant) << (local_viewer ? ", local viewer" : ""));
+        const GBuffer g = floor_gbuffer(97, 61, rng);  // 97: work-items straddle rows
+        const ShadingInputs inputs = pools_inputs(300, rng, local_viewer);
+        ClShaderOptions options = culled(0.0);
+        options.variant = variant;
+        ClShaderOptions plain = dense();
+        plain.variant = variant;
+        ClShader culled_shader(test_runtime(), options), dense_shader(test_runtime(), plain);
+        ShadedImage a, b;
+        culled_shader.shade(g, inputs, kEverything, a);
+        dense_shader.shade(g, inputs, kEverything, b);
+        REQUIRE(culled_shader.last_culling().culled);
+        CHECK(culled_shader.last_culling().mean_kept_fraction < 1.0);  // the spot cones cut
+        CHECK(bit_identical(a, b));
+    }
+}
+
+}  // namespace
+
 TEST_CASE("with a budget of 0 the culled kernel gives the dense image bit for bit", "[culling][opencl]") {
     const std::uint64_t seed = random_seed();
     INFO(replay_hint(seed));
     Rng rng(seed);
-    for (bool local_viewer : {false, true})
-        for (KernelVariant variant : {KernelVariant::exact, KernelVariant::fast_math, KernelVariant::power_exp2_log2,
-                                       KernelVariant::half_gbuffer}) {
-            INFO(kernel_variant_name(variant) << (local_viewer ? ", local viewer" : ""));
-            const GBuffer g = floor_gbuffer(97, 61, rng);  // 97: work-items straddle rows
-            const ShadingInputs inputs = pools_inputs(300, rng, local_viewer);
-            ClShaderOptions options = culled(0.0);
-            options.variant = variant;
-            ClShaderOptions plain = dense();
-            plain.variant = variant;
-            ClShader culled_shader(test_runtime(), options), dense_shader(test_runtime(), plain);
-            ShadedImage a, b;
-            culled_shader.shade(g, inputs, kEverything, a);
-            dense_shader.shade(g, inputs, kEverything, b);
-            REQUIRE(culled_shader.last_culling().culled);
-            CHECK(culled_shader.last_culling().mean_kept_fraction < 1.0);  // the spot cones cut
-            CHECK(bit_identical(a, b));
-        }
+    check_budget_zero_is_dense(KernelVariant::exact, rng);
     // Random G-buffers: every normal direction, silhouettes everywhere, mixed light kinds.
     RandomSceneSpec spec;
     spec.light_count = 40;
@@ -530,6 +539,16 @@ TEST_CASE("with a budget of 0 the culled kernel gives the dense image bit for bi
     dense_shader.shade(g, inputs, kEverything, b);
     REQUIRE(culled_shader.last_culling().culled);
     CHECK(bit_identical(a, b));
+}
+
+// The other variants build a dozen more programs: among the slow sweeps, which CI runs too.
+TEST_CASE("with a budget of 0 the culled kernel gives the dense image bit for bit in the other variants",
+          "[culling][opencl][slow]") {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    for (KernelVariant variant : {KernelVariant::fast_math, KernelVariant::power_exp2_log2, KernelVariant::half_gbuffer})
+        check_budget_zero_is_dense(variant, rng);
 }
 
 TEST_CASE("the culled kernel is within the budget of the double reference on pools of light", "[culling][opencl]") {
@@ -772,14 +791,14 @@ bool same_tile_bounds(const TileBounds& a, const TileBounds& b) {
 
 }  // namespace
 
-TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records merged", "[culling][opencl]") {
-    const std::uint64_t seed = random_seed();
-    INFO(replay_hint(seed));
-    Rng rng(seed);
+namespace {
+
+// bound_tiles's records against bound_work_items's merged, and against the tiles' own pixels,
+// for `variants`, both viewers and both tile sides, on a random G-buffer with
+// `material_count` materials.
+void check_tile_records(std::size_t material_count, std::initializer_list<KernelVariant> variants, Rng& rng) {
     RandomSceneSpec spec;
     spec.light_count = 40;
-    // The kernels keep up to 32 materials as bits and fold more as they come: both ways.
-    const std::size_t material_count = GENERATE(5u, 40u);
     spec.shininess.resize(material_count);
     for (std::size_t m = 5; m < material_count; ++m) spec.shininess[m] = float(m);
     INFO(material_count << " materials");
@@ -788,7 +807,7 @@ TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records mer
     for (int y = 16; y < 32; ++y)  // one tile with no surface at all
         for (int x = 32; x < 48; ++x) g.material[std::size_t(y) * 96 + x] = PHONGCL_BACKGROUND;
     for (bool local_viewer : {false, true})
-        for (KernelVariant variant : {KernelVariant::exact, KernelVariant::fast_math, KernelVariant::half_gbuffer})
+        for (KernelVariant variant : variants)
             for (unsigned tile_size : {16u, 32u}) {
                 INFO(kernel_variant_name(variant) << (local_viewer ? ", local viewer" : "") << ", tiles of "
                                                   << tile_size);
@@ -851,6 +870,26 @@ TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records mer
                 CHECK(wrong_coefficients == 0);
                 CHECK(wrong_boxes == 0);
             }
+}
+
+}  // namespace
+
+TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records merged", "[culling][opencl]") {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    // The kernels keep up to 32 materials as bits and fold more as they come: both ways.
+    check_tile_records(GENERATE(5u, 40u), {KernelVariant::exact}, rng);
+}
+
+// The fast-math variant (built finite-math-only, its extremes starting at infinity) and the
+// half-precision planes: among the slow sweeps, which CI runs too.
+TEST_CASE("bound_tiles gives each tile the bounds of its work-items' records merged in the other variants",
+          "[culling][opencl][slow]") {
+    const std::uint64_t seed = random_seed();
+    INFO(replay_hint(seed));
+    Rng rng(seed);
+    check_tile_records(GENERATE(5u, 40u), {KernelVariant::fast_math, KernelVariant::half_gbuffer}, rng);
 }
 
 TEST_CASE("a frame told its G-buffer is the last one's keeps the tiles' bounds, and only then", "[culling][opencl]") {
