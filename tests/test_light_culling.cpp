@@ -789,10 +789,6 @@ bool same_tile_bounds(const TileBounds& a, const TileBounds& b) {
                        a.specular_max == b.specular_max && a.shininess_min == b.shininess_min));
 }
 
-}  // namespace
-
-namespace {
-
 // bound_tiles's records against bound_work_items's merged, and against the tiles' own pixels,
 // for `variants`, both viewers and both tile sides, on a random G-buffer with
 // `material_count` materials.
