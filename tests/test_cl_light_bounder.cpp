@@ -121,6 +121,23 @@ std::vector<Pair> bound_both(const std::vector<PreparedTile>& tiles, const std::
     return pairs;
 }
 
+// What every pair must hold: the device's bounds finite, its upper bound above the double one
+// (up to the float rounding of the result itself), its lower bound below the double one and
+// never above its own upper bound, and zero (no contribution) only where double says zero.
+void require_device_holds(const Pair& p) {
+    for (int c = 0; c < 3; ++c) {
+        INFO("channel " << c << ": device " << p.device[c] << ", double " << p.host[c] << "; lower, device "
+                        << p.device_lower[c] << ", double " << p.host_lower[c]);
+        REQUIRE(std::isfinite(p.device[c]));
+        REQUIRE(std::isfinite(p.device_lower[c]));
+        REQUIRE(p.device[c] >= p.host[c] * (1.0 - 1e-6));
+        REQUIRE(p.device_lower[c] >= 0.0);
+        REQUIRE(p.device_lower[c] <= p.host_lower[c] * (1.0 + 1e-6));
+        REQUIRE(p.device_lower[c] <= p.device[c]);
+    }
+    if (p.device == glm::dvec3(0.0)) REQUIRE(p.host == glm::dvec3(0.0));
+}
+
 }  // namespace
 
 TEST_CASE("the device's float bounds never fall below the double bound, are zero only where it is, and are tight",
@@ -162,23 +179,10 @@ TEST_CASE("the device's float bounds never fall below the double bound, are zero
         std::vector<double> ratios, lower_ratios;
         std::size_t zeros = 0;
         for (const Pair& p : pairs) {
-            for (int c = 0; c < 3; ++c) {
-                INFO("channel " << c << ": device " << p.device[c] << ", double " << p.host[c] << "; lower, device "
-                                << p.device_lower[c] << ", double " << p.host_lower[c]);
-                REQUIRE(std::isfinite(p.device[c]));
-                // Above the double bound, up to the float rounding of the result itself.
-                REQUIRE(p.device[c] >= p.host[c] * (1.0 - 1e-6));
-                // The lower bound below the double one, and never above the upper bound.
-                REQUIRE(p.device_lower[c] >= 0.0);
-                REQUIRE(p.device_lower[c] <= p.host_lower[c] * (1.0 + 1e-6));
-                REQUIRE(p.device_lower[c] <= p.device[c]);
-            }
+            require_device_holds(p);
             const double hl = std::max({p.host_lower.x, p.host_lower.y, p.host_lower.z});
             if (hl > 1e-20) lower_ratios.push_back(std::max({p.device_lower.x, p.device_lower.y, p.device_lower.z}) / hl);
-            const bool device_zero = p.device == glm::dvec3(0.0), host_zero = p.host == glm::dvec3(0.0);
-            // Zero means no contribution: the device may never call zero what double does not.
-            if (device_zero) REQUIRE(host_zero);
-            zeros += host_zero;
+            zeros += p.host == glm::dvec3(0.0);
             const double h = std::max({p.host.x, p.host.y, p.host.z});
             // Above the kernel's floor for an underflowed bound (a ratio there says nothing).
             if (h > 1e-20) ratios.push_back(std::max({p.device.x, p.device.y, p.device.z}) / h);
@@ -286,20 +290,9 @@ TEST_CASE("lights at a distance of exactly 0 from a tile get finite device bound
     const std::vector<Pair> pairs = bound_both(tiles, lights, unsigned(points.size()), CullingModel{});
     std::size_t positive = 0;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-        const Pair& p = pairs[k];
-        for (int c = 0; c < 3; ++c) {
-            INFO("tile " << k / lights.size() << ", light " << k % lights.size() << ", channel " << c << ": device "
-                         << p.device[c] << ", double " << p.host[c] << "; lower " << p.device_lower[c] << ", "
-                         << p.host_lower[c]);
-            REQUIRE(std::isfinite(p.device[c]));
-            REQUIRE(std::isfinite(p.device_lower[c]));
-            CHECK(p.device[c] >= p.host[c] * (1.0 - 1e-6));
-            CHECK(p.device_lower[c] >= 0.0);
-            CHECK(p.device_lower[c] <= p.host_lower[c] * (1.0 + 1e-6));
-            CHECK(p.device_lower[c] <= p.device[c]);
-        }
-        if (p.device == glm::dvec3(0.0)) CHECK(p.host == glm::dvec3(0.0));
-        positive += p.host != glm::dvec3(0.0);
+        INFO("tile " << k / lights.size() << ", light " << k % lights.size());
+        require_device_holds(pairs[k]);
+        positive += pairs[k].host != glm::dvec3(0.0);
     }
     // A light on a tile lights it (att = 1/kc there), but for spots aimed away.
     CHECK(positive > pairs.size() / 2);
