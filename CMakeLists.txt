@@ -356,7 +356,7 @@ endif()
 #   ctest --test-dir build -j2 -L slow     the slow sweeps (CI runs both)
 # COST only orders the start (the longest first, so two jobs finish together); CTest keeps
 # the times it measures and orders by those from its second run. Seconds, cold, measured.
-set(_phongcl_test_cost_test_shading_hand_values 120)
+set(_phongcl_test_cost_test_shading_hand_values 57)
 set(_phongcl_test_cost_test_light_culling 64)
 set(_phongcl_test_cost_test_clamp_shortcut 40)
 set(_phongcl_test_cost_test_half_gbuffer 47)

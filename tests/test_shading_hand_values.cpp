@@ -52,10 +52,28 @@ ShadingInputs dark_inputs() {
     return inputs;
 }
 
+// The hand values are checked twice: in the quick set by the reference and the kernels a
+// render runs (the exact kernel, specialized to each case, and the per-pixel baseline), and
+// among the slow sweeps by the other two exact shaders, fast math and the unspecialized
+// program, which built 25 of this file's 50 programs. Both have quick tests of their own
+// against the reference (test_approximate_kernels.cpp, test_kernel_vs_reference.cpp).
+enum class Shaders { quick, others };
+
+std::vector<NamedShader> shaders_of(Shaders which) {
+    std::vector<NamedShader> chosen;
+    for (NamedShader& s : all_shaders()) {
+        const bool other = s.name == "opencl-fast-math" || s.name == "opencl-exact unspecialized";
+        if (other == (which == Shaders::others)) chosen.push_back(std::move(s));
+    }
+    // Every shader of all_shaders() is in one set or the other, under the names above.
+    REQUIRE(chosen.size() == (which == Shaders::quick ? all_shaders().size() - 2 : 2u));
+    return chosen;
+}
+
 // Every shader gives `expected` at pixel i: the reference in double, every shader's color
 // plane in float. `unclamped`, when given, is checked the same way on the unclamped planes.
-void check_hand_values(const GBuffer& gbuffer, const ShadingInputs& inputs, const std::vector<glm::dvec3>& expected,
-                       const std::vector<glm::dvec3>* unclamped = nullptr) {
+void check_hand_values(Shaders which, const GBuffer& gbuffer, const ShadingInputs& inputs,
+                       const std::vector<glm::dvec3>& expected, const std::vector<glm::dvec3>* unclamped = nullptr) {
     for (std::size_t i = 0; i < expected.size(); ++i) {
         INFO("pixel " << i << ", reference in double");
         const ReferencePixel pixel = shade_reference_pixel(gbuffer, i, inputs);
@@ -64,7 +82,7 @@ void check_hand_values(const GBuffer& gbuffer, const ShadingInputs& inputs, cons
             if (unclamped) CHECK(pixel.unclamped[c] == Approx((*unclamped)[i][c]).margin(kDoubleMargin));
         }
     }
-    for (auto& [name, shader] : all_shaders()) {
+    for (auto& [name, shader] : shaders_of(which)) {
         ShadedImage image;
         shader->shade(gbuffer, inputs, ShadeRequest{true, true, true}, image);
         for (std::size_t i = 0; i < expected.size(); ++i) {
@@ -96,10 +114,7 @@ Light with_head_on_colors(Light light) {
 
 const glm::vec3 kHeadOnGlobalAmbient{0.125f, 0.25f, 0.0625f};
 
-}  // namespace
-
-TEST_CASE("A surface facing a single light head-on gives e + A*ka + Ia*ka + Id*kd + Is*ks where V = R",
-          "[reference][kernel]") {
+void head_on(Shaders which) {
     // R: 0.0625 + 0.125*0.25 + 0.125*0.25 + 0.5*0.75 + 0.25*0.5 = 0.625
     // G: 0.125 + 0.25*0.125 + 0.0625*0.125 + 0.375*0.5 + 0.375*0.25 = 0.4453125
     // B: 0.03125 + 0.0625*0.5 + 0.25*0.5 + 0.25*0.25 + 0.125*0.375 = 0.296875
@@ -117,12 +132,11 @@ TEST_CASE("A surface facing a single light head-on gives e + A*ka + Ia*ka + Id*k
                 inputs.light_model.local_viewer = local_viewer;
                 inputs.materials = std::vector<Material>{head_on_material(32.0f)};
                 inputs.lights = {with_head_on_colors(positional ? point_light({0, 0, -3}) : directional_light({0, 0, 1}))};
-                check_hand_values(gbuffer, inputs, expected);
+                check_hand_values(which, gbuffer, inputs, expected);
             }
 }
 
-TEST_CASE("A surface facing a light head-on but seen off the mirror direction gets no highlight",
-          "[reference][kernel]") {
+void off_mirror(Shaders which) {
     // P = (2, 0, -2), so under a local viewer V = (-1, 0, 1)/sqrt(2) while R = N = (0, 0, 1):
     // R.V = 2^-1/2 and (R.V)^128 = 2^-64, far below any margin here. What remains is
     // e + A*ka + Ia*ka + Id*kd = (0.0625 + 0.03125 + 0.03125 + 0.375, 0.125 + 0.03125 + 0.0078125 + 0.1875,
@@ -132,11 +146,10 @@ TEST_CASE("A surface facing a light head-on but seen off the mirror direction ge
     inputs.light_model.local_viewer = true;
     inputs.materials = std::vector<Material>{head_on_material(128.0f)};
     inputs.lights = {with_head_on_colors(point_light({2, 0, -1}))};
-    check_hand_values(gbuffer_of({{{2, 0, -2}, kFacingViewer}}), inputs, {{0.5, 0.3515625, 0.25}});
+    check_hand_values(which, gbuffer_of({{{2, 0, -2}, kFacingViewer}}), inputs, {{0.5, 0.3515625, 0.25}});
 }
 
-TEST_CASE("The lecture's diffuse series: kd = 0.4, 0.55, 0.7, 0.85, 1 under Ip = 1 gives I = kd",
-          "[reference][kernel]") {
+void diffuse_series(Shaders which) {
     ShadingInputs inputs = dark_inputs();
     std::vector<Sample> samples;
     std::vector<glm::dvec3> expected;
@@ -148,10 +161,10 @@ TEST_CASE("The lecture's diffuse series: kd = 0.4, 0.55, 0.7, 0.85, 1 under Ip =
     Light light = directional_light({0, 0, 1});
     light.diffuse = glm::vec3(1.0f);
     inputs.lights = {light};
-    check_hand_values(gbuffer_of(samples), inputs, expected);
+    check_hand_values(which, gbuffer_of(samples), inputs, expected);
 }
 
-TEST_CASE("Attenuation 1/(kc + kl*d + kq*d^2) at d = 1, 1.375, 1.75, 2.125, 2.5", "[reference][kernel]") {
+void attenuation(Shaders which) {
     struct Case {
         float kc, kl, kq;
         std::vector<double> expected;  // one per distance, worked out by hand
@@ -181,13 +194,11 @@ TEST_CASE("Attenuation 1/(kc + kl*d + kq*d^2) at d = 1, 1.375, 1.75, 2.125, 2.5"
             samples.push_back({{0, 0, -distances[k]}, kFacingViewer});  // N = L: only the distance matters
             expected.push_back(glm::dvec3(c.expected[std::size_t(k)]));
         }
-        check_hand_values(gbuffer_of(samples), inputs, expected);
+        check_hand_values(which, gbuffer_of(samples), inputs, expected);
     }
 }
 
-TEST_CASE("Atmospheric attenuation at z0 = 1, 0.77, 0.55, 0.32, 0.09 with Ip = 1, kd = 0.9, zf = 1, zb = 0, "
-          "sf = 1, sb = 0.1",
-          "[reference][kernel]") {
+void depth_cue(Shaders which) {
     // s0 = 0.1 + 0.9*z0 = 1, 0.793, 0.595, 0.388, 0.181 and C = 0.9; per channel an atmosphere
     // of 0, 0.5 and 1: C' = 0.9*s0, 0.5 + 0.4*s0, 1 - 0.1*s0.
     const double z0[] = {1.0, 0.77, 0.55, 0.32, 0.09};
@@ -213,7 +224,7 @@ TEST_CASE("Atmospheric attenuation at z0 = 1, 0.77, 0.55, 0.32, 0.09 with Ip = 1
     std::vector<Sample> samples;
     for (double z : z0) samples.push_back({{0.0f, 0.0f, float(z - 2.0)}, kFacingViewer});
     // The inputs are floats, so the hand values hold up to their rounding (about 1e-7).
-    for (auto& [name, shader] : all_shaders()) {
+    for (auto& [name, shader] : shaders_of(which)) {
         ShadedImage image;
         shader->shade(gbuffer_of(samples), inputs, ShadeRequest{}, image);
         for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -225,7 +236,7 @@ TEST_CASE("Atmospheric attenuation at z0 = 1, 0.77, 0.55, 0.32, 0.09 with Ip = 1
     }
 }
 
-TEST_CASE("Ambient only: Ia = 1 and ka = 0.4 give 0.4 from every kind of light", "[reference][kernel]") {
+void ambient_only(Shaders which) {
     Light directional = directional_light({0, 1, 1});
     Light point = point_light({0, 3, 0});
     Light attenuated = point_light({0, 0, -4});  // d = 1, 0.5 + 0.5*1 = 1
@@ -239,12 +250,11 @@ TEST_CASE("Ambient only: Ia = 1 and ka = 0.4 give 0.4 from every kind of light",
         ShadingInputs inputs = dark_inputs();
         inputs.materials = std::vector<Material>{material(glm::vec3(0.4f), glm::vec3(0.7f), glm::vec3(0.0f), 0.0f)};
         inputs.lights = {light};
-        check_hand_values(gbuffer_of({{{0, 0, -5}, kFacingViewer}}), inputs, {glm::dvec3(double(0.4f))});
+        check_hand_values(which, gbuffer_of({{{0, 0, -5}, kFacingViewer}}), inputs, {glm::dvec3(double(0.4f))});
     }
 }
 
-TEST_CASE("Lights summing above 1 saturate each channel on its own: a red light cannot raise green",
-          "[reference][kernel]") {
+void saturation(Shaders which) {
     // Ten red lights give R = 10*0.375 = 3.75, clamped to 1; G gets only the global ambient 0.25.
     ShadingInputs inputs = dark_inputs();
     inputs.light_model.ambient = {0.0f, 0.25f, 0.0f};
@@ -255,10 +265,10 @@ TEST_CASE("Lights summing above 1 saturate each channel on its own: a red light 
         inputs.lights.push_back(red);
     }
     const std::vector<glm::dvec3> unclamped = {{3.75, 0.25, 0.0}};
-    check_hand_values(gbuffer_of({{{0, 0, -5}, kFacingViewer}}), inputs, {{1.0, 0.25, 0.0}}, &unclamped);
+    check_hand_values(which, gbuffer_of({{{0, 0, -5}, kFacingViewer}}), inputs, {{1.0, 0.25, 0.0}}, &unclamped);
 }
 
-TEST_CASE("A light with N.L <= 0 gives no diffuse and no specular", "[reference][kernel]") {
+void back_facing_light(Shaders which) {
     // q = 0 makes the highlight 1 wherever f lets it through, so a leak would show fully.
     for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn})
         for (glm::vec3 toward : {glm::vec3(0, 0, -1), glm::vec3(1, 0, 0), glm::vec3(0, 1, -0.5f)}) {
@@ -270,12 +280,11 @@ TEST_CASE("A light with N.L <= 0 gives no diffuse and no specular", "[reference]
             Light light = directional_light(toward);
             light.diffuse = light.specular = glm::vec3(1.0f);
             inputs.lights = {light};
-            check_hand_values(gbuffer_of({{{0, 0, -5}, kFacingViewer}}), inputs, {glm::dvec3(0.0)});
+            check_hand_values(which, gbuffer_of({{{0, 0, -5}, kFacingViewer}}), inputs, {glm::dvec3(0.0)});
         }
 }
 
-TEST_CASE("A spot light lights inside its cone by cos^exponent and nothing outside; cutoff 180 lights everywhere",
-          "[reference][kernel]") {
+void spot_cone(Shaders which) {
     // A spot at the eye looking down -z, cutoff 30 degrees, exponent 2, Id = 0.5; each sample
     // faces the light (N = L), so I = 0.5*spot: 0.5*cos^2(20°) = 0.441511110779745,
     // 0.5*cos^2(29.9°) = 0.375754986657559, and 0 at 30.1°, just outside.
@@ -295,7 +304,7 @@ TEST_CASE("A spot light lights inside its cone by cos^exponent and nothing outsi
     const GBuffer gbuffer = gbuffer_of({sample_at(20.0), sample_at(29.9), sample_at(30.1), sample_at(120.0)});
     // The samples' float positions move the angles by ~1e-7 rad, so the values hold to ~1e-7.
     auto check_near = [&](const std::vector<double>& expected) {
-        for (auto& [name, shader] : all_shaders()) {
+        for (auto& [name, shader] : shaders_of(which)) {
             ShadedImage image;
             shader->shade(gbuffer, inputs, ShadeRequest{}, image);
             for (std::size_t i = 0; i < expected.size(); ++i) {
@@ -310,7 +319,7 @@ TEST_CASE("A spot light lights inside its cone by cos^exponent and nothing outsi
     check_near({0.5, 0.5, 0.5, 0.5});
 }
 
-TEST_CASE("Background pixels get the background color in every output", "[reference][kernel]") {
+void background(Shaders which) {
     ShadingInputs inputs = dark_inputs();
     inputs.background = {0.25f, 0.5f, 0.75f};
     inputs.materials = std::vector<Material>{material(glm::vec3(1.0f), glm::vec3(1.0f), glm::vec3(1.0f), 1.0f, glm::vec3(1.0f))};
@@ -319,11 +328,10 @@ TEST_CASE("Background pixels get the background color in every output", "[refere
     inputs.lights = {light};
     GBuffer gbuffer = gbuffer_of({{{0, 0, -5}, kFacingViewer, PHONGCL_BACKGROUND}});
     const std::vector<glm::dvec3> background = {{0.25, 0.5, 0.75}};
-    check_hand_values(gbuffer, inputs, background, &background);
+    check_hand_values(which, gbuffer, inputs, background, &background);
 }
 
-TEST_CASE("Work-items no surface covers write the background in every output, a short last one too",
-          "[reference][kernel]") {
+void empty_work_items(Shaders which) {
     // 45 pixels: the kernels' first work-item (0-15) mixes surface and background, the second
     // (16-31) and the short last one (32-44) cover no surface, so they take the early exit.
     ShadingInputs inputs = dark_inputs();
@@ -338,11 +346,10 @@ TEST_CASE("Work-items no surface covers write the background in every output, a 
         samples.push_back({{0, 0, -5}, kFacingViewer, surface ? 0u : PHONGCL_BACKGROUND});
         expected.push_back(surface ? glm::dvec3(emission) : glm::dvec3(0.25, 0.5, 0.75));
     }
-    check_hand_values(gbuffer_of(samples), inputs, expected, &expected);
+    check_hand_values(which, gbuffer_of(samples), inputs, expected, &expected);
 }
 
-TEST_CASE("A pixel with an unusable normal or position gets emission and global ambient only",
-          "[reference][kernel]") {
+void unusable_pixels(Shaders which) {
     // e + A*ka = (0.125, 0.25, 0.375) + 0.25*0.5; with the depth cue, s0 at the far plane
     // (z0 = 0) is sb = 0.375, so C' = 0.375*C + 0.625*(1, 1, 1).
     const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -360,14 +367,14 @@ TEST_CASE("A pixel with an unusable normal or position gets emission and global 
     inputs.lights = {light, point_light({0, 1, 0})};
     inputs.lights[1].diffuse = glm::vec3(1.0f);
     const glm::dvec3 unlit(0.25, 0.375, 0.5);
-    check_hand_values(gbuffer_of(samples), inputs, std::vector<glm::dvec3>(samples.size(), unlit));
+    check_hand_values(which, gbuffer_of(samples), inputs, std::vector<glm::dvec3>(samples.size(), unlit));
 
     DepthCue cue;
     cue.sb = 0.375f;
     cue.color = glm::vec3(1.0f);
     inputs.depth_cue = cue;
     const glm::dvec3 fogged = 0.375 * unlit + 0.625 * glm::dvec3(1.0);
-    for (auto& [name, shader] : all_shaders()) {
+    for (auto& [name, shader] : shaders_of(which)) {
         ShadedImage image;
         shader->shade(gbuffer_of(samples), inputs, ShadeRequest{}, image);
         for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -376,5 +383,74 @@ TEST_CASE("A pixel with an unusable normal or position gets emission and global 
             CHECK(image.green[i] == Approx(fogged.g).margin(1e-6));
             CHECK(image.blue[i] == Approx(fogged.b).margin(1e-6));
         }
+    }
+}
+
+}  // namespace
+
+TEST_CASE("A surface facing a single light head-on gives e + A*ka + Ia*ka + Id*kd + Is*ks where V = R",
+          "[reference][kernel]") {
+    head_on(Shaders::quick);
+}
+TEST_CASE("A surface facing a light head-on but seen off the mirror direction gets no highlight",
+          "[reference][kernel]") {
+    off_mirror(Shaders::quick);
+}
+TEST_CASE("The lecture's diffuse series: kd = 0.4, 0.55, 0.7, 0.85, 1 under Ip = 1 gives I = kd",
+          "[reference][kernel]") {
+    diffuse_series(Shaders::quick);
+}
+TEST_CASE("Attenuation 1/(kc + kl*d + kq*d^2) at d = 1, 1.375, 1.75, 2.125, 2.5", "[reference][kernel]") {
+    attenuation(Shaders::quick);
+}
+TEST_CASE("Atmospheric attenuation at z0 = 1, 0.77, 0.55, 0.32, 0.09 with Ip = 1, kd = 0.9, zf = 1, zb = 0, "
+          "sf = 1, sb = 0.1",
+          "[reference][kernel]") {
+    depth_cue(Shaders::quick);
+}
+TEST_CASE("Ambient only: Ia = 1 and ka = 0.4 give 0.4 from every kind of light", "[reference][kernel]") {
+    ambient_only(Shaders::quick);
+}
+TEST_CASE("Lights summing above 1 saturate each channel on its own: a red light cannot raise green",
+          "[reference][kernel]") {
+    saturation(Shaders::quick);
+}
+TEST_CASE("A light with N.L <= 0 gives no diffuse and no specular", "[reference][kernel]") {
+    back_facing_light(Shaders::quick);
+}
+TEST_CASE("A spot light lights inside its cone by cos^exponent and nothing outside; cutoff 180 lights everywhere",
+          "[reference][kernel]") {
+    spot_cone(Shaders::quick);
+}
+TEST_CASE("Background pixels get the background color in every output", "[reference][kernel]") {
+    background(Shaders::quick);
+}
+TEST_CASE("Work-items no surface covers write the background in every output, a short last one too",
+          "[reference][kernel]") {
+    empty_work_items(Shaders::quick);
+}
+TEST_CASE("A pixel with an unusable normal or position gets emission and global ambient only",
+          "[reference][kernel]") {
+    unusable_pixels(Shaders::quick);
+}
+
+TEST_CASE("Every hand value above by fast math and by the unspecialized exact kernel", "[reference][kernel][slow]") {
+    const std::pair<const char*, void (*)(Shaders)> cases[] = {
+        {"head-on", head_on},
+        {"off the mirror direction", off_mirror},
+        {"the diffuse series", diffuse_series},
+        {"attenuation", attenuation},
+        {"atmospheric attenuation", depth_cue},
+        {"ambient only", ambient_only},
+        {"saturation", saturation},
+        {"N.L <= 0", back_facing_light},
+        {"spot cone", spot_cone},
+        {"background", background},
+        {"uncovered work-items", empty_work_items},
+        {"unusable pixels", unusable_pixels},
+    };
+    for (const auto& [name, check] : cases) {
+        INFO(name);
+        check(Shaders::others);
     }
 }
