@@ -134,8 +134,9 @@ add_library(phongcl_core STATIC
     host/render/renderer.cpp
     host/render/frame_sequence.cpp
     host/render/band_split.cpp
-    # command line
+    # command line: the parser, and the checks render and shade make of what it parsed
     host/cli/cli.cpp
+    host/cli/render_settings.cpp
 )
 target_include_directories(phongcl_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
 target_compile_definitions(phongcl_core PUBLIC
@@ -158,7 +159,6 @@ endif()
 add_executable(phongcl
     host/main.cpp
     host/cli/error_report.cpp
-    host/cli/render_settings.cpp
     host/cli/render_command.cpp
     host/cli/shade_command.cpp
     host/cli/info_command.cpp

@@ -101,12 +101,17 @@ double physical_memory_bytes() {
     return pages > 0 && page_size > 0 ? double(pages) * double(page_size) : 0.0;
 }
 
-void require_memory(const std::string& file, const std::string& where, const std::string& what, double bytes) {
+std::string memory_shortfall(const std::string& what, double bytes) {
     const double memory = physical_memory_bytes();
     if (memory > 0.0 && bytes > memory)
-        throw InputError(file, where,
-                         what + " would need about " + format_bytes(bytes) + ", more than this machine's " +
-                             format_bytes(memory) + " of memory");
+        return what + " would need about " + format_bytes(bytes) + ", more than this machine's " +
+               format_bytes(memory) + " of memory";
+    return "";
+}
+
+void require_memory(const std::string& file, const std::string& where, const std::string& what, double bytes) {
+    const std::string shortfall = memory_shortfall(what, bytes);
+    if (!shortfall.empty()) throw InputError(file, where, shortfall);
 }
 
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {

@@ -38,8 +38,11 @@ namespace phongcl {
 // This machine's physical memory in bytes.
 double physical_memory_bytes();
 
-// Throws InputError(file, where, "<what> would need about <bytes>, more than this machine's
-// <memory> of memory") when `bytes` exceeds the physical memory: checked before allocating.
+// "<what> would need about <bytes>, more than this machine's <memory> of memory" when `bytes`
+// exceeds the physical memory, else empty: checked before allocating.
+std::string memory_shortfall(const std::string& what, double bytes);
+
+// Throws InputError(file, where, memory_shortfall(what, bytes)) when that is not empty.
 void require_memory(const std::string& file, const std::string& where, const std::string& what, double bytes);
 
 // True when `a` and `b` name the same file: the same inode when both exist, else the same

@@ -3,9 +3,12 @@
 
 #include "shading/kernel_variants.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <iterator>
 #include <limits>
+#include <set>
 
 namespace phongcl {
 
@@ -27,8 +30,8 @@ const char* kOverview =
 
 const char* kMethods = "phong (per pixel, default), gouraud (per vertex), flat (per face), reference (scalar double)";
 // The variants' lines come from their table, so a new variant appears here by itself.
-std::string kernel_help() {
-    return "  --kernel K          the OpenCL kernel that lights the phong, gouraud and flat methods\n"
+std::string kernel_help(const char* methods) {
+    return std::string("  --kernel K          the OpenCL kernel that lights the ") + methods + "\n" +
            "                      (README.md, \"Cheaper methods\", charts what each costs and errs):\n" +
            kernel_variant_help();
 }
@@ -43,6 +46,32 @@ const std::string kUnderMpirun =
     "  rank 0 gathers and writes the image, the same file one process writes; with --frames the\n"
     "  frames are dealt to the ranks (or each split, with more ranks than frames); each rank runs\n"
     "  PoCL on its share of the machine's cores unless POCL_MAX_PTHREAD_COUNT says (docs/distributed.md)\n";
+
+// Every option, by its long name (-o is --output), and which commands take it: what the
+// usage texts above list for each.
+const char* const kOptions[] = {"--output", "--scene",  "--gbuffer", "--width",        "--height",
+                                "--device", "--method", "--kernel",  "--hdr",          "--frames",
+                                "--orbit",  "--fail",   "--error-budget"};
+
+bool takes(Subcommand command, const std::string& option) {
+    auto among = [&](std::initializer_list<const char*> names) {
+        return std::any_of(names.begin(), names.end(), [&](const char* n) { return option == n; });
+    };
+    switch (command) {
+    case Subcommand::render:
+        return among({"--output", "--gbuffer", "--width", "--height", "--device", "--method", "--kernel", "--hdr",
+                      "--frames", "--orbit", "--error-budget"});
+    case Subcommand::shade:
+        return among({"--output", "--scene", "--device", "--method", "--kernel", "--hdr", "--error-budget"});
+    case Subcommand::compare:
+        return among({"--fail"});
+    case Subcommand::info:
+        return among({"--device"});
+    case Subcommand::help:
+        break;
+    }
+    return false;
+}
 
 int parse_int(const std::string& option, const std::string& text) {
     char* end = nullptr;
@@ -87,7 +116,7 @@ std::string usage(std::optional<Subcommand> subcommand) {
                            "  -o OUT              the image; its extension picks any format OpenImageIO writes (.png 8-bit, .exr float)\n"
                            "  --width W           override the scene's image width\n"
                            "  --height H          override the scene's image height\n"
-                           "  --method M          ") + kMethods + "\n" + kernel_help() +
+                           "  --method M          ") + kMethods + "\n" + kernel_help("phong, gouraud and flat methods") +
                "  --device D          OpenCL device: P:D indices or part of its name (see `phongcl info`)\n"
                "  --hdr               store the sum before the clamp (.exr .hdr .tif .dpx .fits .rla: formats that store float)\n"
                "  --gbuffer FILE.exr  also save the G-buffer, every plane (a render without it stores only\n"
@@ -101,7 +130,7 @@ std::string usage(std::optional<Subcommand> subcommand) {
         return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
                "  --scene SCENE       the scene whose lights and materials (matched by the file's names) shade the G-buffer\n"
                "  -o OUT              the image; its extension picks the format\n"
-               "  --method M          phong (default) or reference\n" + kernel_help() +
+               "  --method M          phong (default) or reference\n" + kernel_help("phong method's pixels") +
                "  --device D          OpenCL device (see `phongcl info`)\n"
                "  --hdr               store the sum before the clamp (.exr .hdr .tif .dpx .fits .rla: formats that store float)\n" + kErrorBudget +
                kUnderMpirun;
@@ -131,32 +160,47 @@ CliOptions parse_command_line(const std::vector<std::string>& args) {
 
     const std::string help_hint = " (see phongcl " + command + " --help)";
     std::vector<std::string> positional;
+    std::set<std::string> given;  // each option's long name, once
     for (std::size_t i = 1; i < args.size(); ++i) {
         const std::string& arg = args[i];
+        if (arg == "--help" || arg == "-h") {
+            options.help = true;
+            continue;
+        }
+        if (arg.empty() || arg[0] != '-') {
+            positional.push_back(arg);
+            continue;
+        }
+        const std::string name = arg == "-o" ? "--output" : arg;
+        if (std::find(std::begin(kOptions), std::end(kOptions), name) == std::end(kOptions))
+            throw UsageError("unknown option " + arg + help_hint);
+        // An option a command does not read was silently ignored before: `shade --frames 3`
+        // wrote one image under the pattern's literal name, and `shade --gbuffer G` no G-buffer.
+        if (!takes(options.subcommand, name))
+            throw UsageError(command + " does not take " + arg + help_hint);
+        // The last of two used to win, so a typo in a long command line went unseen.
+        if (!given.insert(name).second) throw UsageError(arg + " is given twice" + help_hint);
         auto value = [&]() -> const std::string& {
             if (i + 1 >= args.size()) throw UsageError(arg + " needs a value" + help_hint);
             return args[++i];
         };
-        if (arg == "--help" || arg == "-h") options.help = true;
-        else if (arg == "-o" || arg == "--output") options.output = value();
-        else if (arg == "--scene") options.scene = value();
-        else if (arg == "--gbuffer") options.gbuffer_output = value();
-        else if (arg == "--width") options.width = parse_int(arg, value());
-        else if (arg == "--height") options.height = parse_int(arg, value());
-        else if (arg == "--device") options.device = value();
-        else if (arg == "--method") options.method = value();
-        else if (arg == "--kernel") options.kernel = value();
-        else if (arg == "--hdr") options.hdr = true;
-        else if (arg == "--frames") options.frames = parse_frames(arg, value());
-        else if (arg == "--orbit") options.orbit_degrees = parse_angle(arg, value());
-        else if (arg == "--fail") options.fail_threshold = parse_double(arg, value());
-        else if (arg == "--error-budget") {
+        if (name == "--output") options.output = value();
+        else if (name == "--scene") options.scene = value();
+        else if (name == "--gbuffer") options.gbuffer_output = value();
+        else if (name == "--width") options.width = parse_int(arg, value());
+        else if (name == "--height") options.height = parse_int(arg, value());
+        else if (name == "--device") options.device = value();
+        else if (name == "--method") options.method = value();
+        else if (name == "--kernel") options.kernel = value();
+        else if (name == "--hdr") options.hdr = true;
+        else if (name == "--frames") options.frames = parse_frames(arg, value());
+        else if (name == "--orbit") options.orbit_degrees = parse_angle(arg, value());
+        else if (name == "--fail") options.fail_threshold = parse_double(arg, value());
+        else if (name == "--error-budget") {
             options.error_budget = parse_double(arg, value());
             if (options.error_budget > 1.0)
                 throw UsageError("--error-budget wants a number in [0, 1] (1/510 is half an 8-bit step)" + help_hint);
         }
-        else if (!arg.empty() && arg[0] == '-') throw UsageError("unknown option " + arg + help_hint);
-        else positional.push_back(arg);
     }
     if (options.help) return options;
 

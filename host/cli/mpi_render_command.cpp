@@ -71,12 +71,10 @@ PreparedRender prepare_render(const CliOptions& options, const MpiJob& job) {
     // A rank of a split frame holds its band's share of a render, rank 0 also the whole image it
     // gathers and writes; a rank dealt whole frames holds what one process does.
     const bool split = !options.frames || *options.frames < job.size();
-    require_memory(options.input, "image",
-                   "a " + std::to_string(p.scene.image.width) + "x" + std::to_string(p.scene.image.height) +
-                       " render's part on rank " + std::to_string(job.rank()),
-                   double(p.scene.image.width) * double(p.scene.image.height) *
-                       (kRenderBytesPerPixel / (split ? double(job.size()) : 1.0) +
-                        (job.rank() == 0 || options.frames ? kWrittenFrameBytesPerPixel : 0.0)));
+    require_render_memory(options, p.scene.image.width, p.scene.image.height,
+                          kRenderBytesPerPixel / (split ? double(job.size()) : 1.0) +
+                              (job.rank() == 0 || options.frames ? kWrittenFrameBytesPerPixel : 0.0),
+                          "on rank " + std::to_string(job.rank()));
     p.request = request_for(options.frames ? FramePattern(options.output, "-o").name(0) : options.output, options.hdr);
     p.render = render_options(options);
     p.render.raster_threads = threads_per_rank(job.local_size());

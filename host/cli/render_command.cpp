@@ -68,10 +68,8 @@ int run_render(const CliOptions& options) {
     refuse_overwriting(options.output, "-o", options.input, "the scene file");
     refuse_overwriting(options.gbuffer_output, "--gbuffer", options.input, "the scene file");
     refuse_overwriting(options.gbuffer_output, "--gbuffer", options.output, "the -o image as well");
-    require_memory(options.input, "image",
-                   "a " + std::to_string(scene.image.width) + "x" + std::to_string(scene.image.height) + " render",
-                   double(scene.image.width) * double(scene.image.height) *
-                       (kRenderBytesPerPixel + (options.frames ? kWrittenFrameBytesPerPixel : 0.0)));
+    require_render_memory(options, scene.image.width, scene.image.height,
+                          kRenderBytesPerPixel + (options.frames ? kWrittenFrameBytesPerPixel : 0.0));
     // Refuses an unwritable format before any work is done.
     const ShadeRequest request = request_for(options.frames ? FramePattern(options.output, "-o").name(0) : options.output,
                                              options.hdr);

@@ -16,6 +16,22 @@ void refuse_overwriting(const std::string& output, const char* option, const std
                          ": refusing to overwrite it (name another file)");
 }
 
+void require_render_memory(const CliOptions& options, int width, int height, double bytes_per_pixel,
+                           const std::string& part) {
+    const std::string what = "a " + std::to_string(width) + "x" + std::to_string(height) + " render" +
+                             (part.empty() ? "" : "'s part " + part);
+    const std::string shortfall = memory_shortfall(what, double(width) * double(height) * bytes_per_pixel);
+    if (shortfall.empty()) return;
+    // The scene's image is not at fault when the command line chose the size.
+    if (options.width || options.height) {
+        std::string given;
+        if (options.width) given += "--width " + std::to_string(*options.width);
+        if (options.height) given += std::string(given.empty() ? "" : " ") + "--height " + std::to_string(*options.height);
+        throw UsageError(given + ": " + shortfall);
+    }
+    throw InputError(options.input, "image", shortfall);
+}
+
 RenderOptions render_options(const CliOptions& options) {
     const std::optional<ShadingMethod> method = shading_method_from_name(options.method);
     if (!method)
