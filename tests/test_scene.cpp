@@ -404,10 +404,10 @@ TEST_CASE("A JSON syntax error names the file, line and column", "[scene]") {
     CHECK(empty.where() == "line 1, column 1");
 }
 
-TEST_CASE("A number too large for a double names its line", "[scene]") {
+TEST_CASE("A number too large for a double names its key and line", "[scene]") {
     const InputError error = error_of("{\n\n  \"camera\": {\"far\": 1e400}}");
-    CHECK(error.where() == "line 3, column 21");
-    CHECK_THAT(error.reason(), Catch::Contains("1e400"));
+    CHECK(error.where() == "camera.far");
+    CHECK_THAT(error.reason(), Catch::Contains("got 1e400") && Catch::Contains("(line 3, column 21)"));
 }
 
 TEST_CASE("load_scene reads a file and resolves meshes next to it", "[scene]") {

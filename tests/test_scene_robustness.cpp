@@ -84,7 +84,39 @@ TEST_CASE("Nothing may follow the scene's JSON value, not even after a NUL byte"
     const InputError trailing = scene_error("{\"image\": {}}\n{\"image\": {}}\n");
     CHECK(trailing.where() == "line 2, column 1");
     CHECK_THAT(trailing.reason(), Catch::Contains("invalid JSON"));
-    CHECK_THAT(scene_error(R"({"image": {"width": 1e999}})").reason(), Catch::Contains("number overflow parsing '1e999'"));
+}
+
+TEST_CASE("A number too large for a double is named by its key, as one too large for a float is", "[scene][robust]") {
+    // nlohmann refuses 1e999 while lexing, before the reader sees the key's value: the message
+    // named only a line and column, where 1e39 at the same place names the key.
+    const InputError overflow = scene_error(R"({"materials":{"m":{"shininess":1e999}}})");
+    CHECK(overflow.where() == "materials.m.shininess");
+    CHECK(overflow.reason() ==
+          "must be a finite number that fits a float, got 1e999, too large even for a double (line 1, column 32)");
+    CHECK(scene_error(R"({"materials":{"m":{"shininess":1e39}}})").where() == "materials.m.shininess");
+    const std::pair<const char*, const char*> keys[] = {
+        {R"({"image": {"width": 1e999}})", "image.width"},
+        {R"({"camera": {"fovy": -1e999}})", "camera.fovy"},
+        {R"({"camera": {"eye": [0, 1E400, 0]}})", "camera.eye[1]"},
+        {R"({"objects": [{"mesh": "box"}, {"mesh": "box", "transform": {"translate": [1, 2, 3e999]}}]})",
+         "objects[1].transform.translate[2]"},
+        {R"({"lights": [{"spotCutoff": 1e999}]})", "lights[0].spotCutoff"},
+        {R"({"lights": [{}, {"quadraticAttenuation": 5e308}]})", "lights[1].quadraticAttenuation"},
+        {R"({"animation": {"camera": [{"time": 0, "eye": [1e999, 0, 0]}]}})", "animation.camera[0].eye[0]"},
+    };
+    for (const auto& [text, key] : keys) {
+        INFO(text);
+        const InputError error = scene_error(text);
+        CHECK(error.where() == key);
+        CHECK_THAT(error.reason(), Catch::Contains("too large even for a double (line 1, column "));
+    }
+    // No key to name at the root; where an object expects a key, a number is a syntax error.
+    const InputError root = scene_error("1e999");
+    CHECK(root.where() == "line 1, column 1");
+    CHECK(root.reason() == "number overflow: 1e999 is too large for a double");
+    const InputError as_key = scene_error(R"({"image": {}, 1e999: 1})");
+    CHECK(as_key.where() == "line 1, column 19");
+    CHECK_THAT(as_key.reason(), Catch::StartsWith("invalid JSON: syntax error while parsing object key"));
 }
 
 TEST_CASE("Only a regular scene file of bounded size is read", "[scene][robust]") {

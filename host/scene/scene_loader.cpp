@@ -408,12 +408,7 @@ public:
     bool number_integer(number_integer_t value) override { return add(Json(value)); }
     bool number_unsigned(number_unsigned_t value) override { return add(Json(value)); }
     bool number_float(number_float_t value, const string_t& literal) override {
-        if (!std::isfinite(value)) {
-            // A number too large for a double: find where the file spells it.
-            const auto at = text_.find(literal);
-            throw InputError(source_.string(), at == std::string::npos ? path() : line_and_column(text_, at),
-                             "the number " + literal + " is too large for a double");
-        }
+        if (!std::isfinite(value)) refuse_overflow(literal, text_.find(literal));
         return add(Json(value));
     }
     bool string(string_t& value) override { return add(Json(std::move(value))); }
@@ -438,7 +433,7 @@ public:
         if (reason.rfind(overflow, 0) == 0 && reason.size() > overflow.size() + 1) {
             const std::string literal = reason.substr(overflow.size(), reason.size() - overflow.size() - 1);
             if (const auto start = text_.rfind(literal, at); start != std::string::npos) at = start;
-            throw InputError(source_.string(), line_and_column(text_, at), reason);
+            refuse_overflow(literal, at);
         }
         throw InputError(source_.string(), line_and_column(text_, at), "invalid JSON: " + reason);
     }
@@ -449,6 +444,20 @@ private:
         std::set<std::string> keys;  // of an object, so far
         std::string key;             // of an object: the key of the value coming next
     };
+
+    // A number too large for a double, spelt `literal` at byte `at`. nlohmann refuses it in
+    // place of the value, before the reader sees one, so the key is named here: a number that
+    // fits a double but not a float (1e39) is named by its key too (JsonFields::number). The
+    // position stays: it finds the number in a scene written on one line.
+    [[noreturn]] void refuse_overflow(const std::string& literal, std::size_t at) const {
+        const std::string position = at == std::string::npos ? "" : line_and_column(text_, at);
+        const std::string key = stack_.empty() ? "" : path();  // "" at the root
+        if (key.empty())
+            throw InputError(source_.string(), position, "number overflow: " + literal + " is too large for a double");
+        throw InputError(source_.string(), key,
+                         "must be a finite number that fits a float, got " + literal +
+                             ", too large even for a double" + (position.empty() ? "" : " (" + position + ")"));
+    }
 
     // The JSON path of the value being read, as the scene reader names keys.
     std::string path() const {
