@@ -191,3 +191,22 @@ TEST_CASE("A camera whose float math overflows or loses all depth precision is r
     CHECK_THAT(scene_error(R"({"camera": {"up": [0, 0, 1]}})").reason(), Catch::Contains("parallel"));
     CHECK_THAT(scene_error(R"({"camera": {"up": [0, 0, 0]}})").reason(), Catch::Contains("zero vector"));
 }
+
+TEST_CASE("A background or atmosphere color above 1 is refused when the scene is read", "[scene][robust]") {
+    // Both are final pixel colors that no clamp follows; shading refused them with no value.
+    InputError error = scene_error(R"({"image": {"background": [0, 1.5, 0]}})");
+    CHECK(error.where() == "image.background[1]");
+    CHECK(error.reason() == "must be in [0, 1] (a pixel's final color, not light: nothing clamps it), got 1.5");
+    error = scene_error(R"({"depthCue": {"color": [0.5, 0.5, 2]}})");
+    CHECK(error.where() == "depthCue.color[2]");
+    CHECK_THAT(error.reason(), Catch::StartsWith("must be in [0, 1]") && Catch::EndsWith("got 2"));
+    // Light and material colors stay uncapped: a light brighter than 1 is meaningful.
+    const Scene scene = parse_scene(
+        R"({"image": {"background": [1, 1, 1]}, "depthCue": {"color": [0, 1, 0]}, "lights": [{"diffuse": [4, 4, 4]}],
+            "materials": {"m": {"emission": [2, 0, 0]}}})",
+        "bright.json");
+    CHECK(scene.image.background == glm::vec3(1.0f));
+    CHECK(scene.depth_cue->color == glm::vec3(0.0f, 1.0f, 0.0f));
+    CHECK(scene.lights[0].diffuse == glm::vec3(4.0f));
+    CHECK(scene.materials[0].emission == glm::vec3(2.0f, 0.0f, 0.0f));
+}

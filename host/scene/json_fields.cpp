@@ -169,4 +169,13 @@ glm::vec3 JsonFields::color(const Json& value, const std::string& path) const {
     return c;
 }
 
+glm::vec3 JsonFields::unit_color(const Json& value, const std::string& path) const {
+    const glm::vec3 c = color(value, path);
+    for (int i = 0; i < 3; ++i)
+        if (c[i] > 1.0f)
+            fail(element_path(path, static_cast<std::size_t>(i)),
+                 "must be in [0, 1] (a pixel's final color, not light: nothing clamps it), got " + format_number(c[i]));
+    return c;
+}
+
 }  // namespace phongcl

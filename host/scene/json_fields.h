@@ -57,6 +57,9 @@ public:
     // A vec3 with every channel ≥ 0 (not capped: lights brighter than 1 are meaningful, and
     // the shaded sum is clamped to [0,1] at the end).
     glm::vec3 color(const Json& value, const std::string& path) const;
+    // A color with every channel in [0, 1]: for a final pixel color (the background, the
+    // depth cue's atmosphere), which no clamp follows.
+    glm::vec3 unit_color(const Json& value, const std::string& path) const;
 
 private:
     std::vector<float> numbers(const Json& value, const std::string& path, std::size_t count) const;

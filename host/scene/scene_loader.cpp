@@ -70,7 +70,7 @@ private:
             image.width = fields_.integer_in(*v, member_path(path, "width"), 1, kMaxImageSize);
         if (auto* v = find_member(node, "height"))
             image.height = fields_.integer_in(*v, member_path(path, "height"), 1, kMaxImageSize);
-        if (auto* v = find_member(node, "background")) image.background = fields_.color(*v, member_path(path, "background"));
+        if (auto* v = find_member(node, "background")) image.background = fields_.unit_color(*v, member_path(path, "background"));
         return image;
     }
 
@@ -177,7 +177,7 @@ private:
         if (auto* v = find_member(node, "zb")) cue.zb = fields_.number(*v, member_path(path, "zb"));
         if (auto* v = find_member(node, "sf")) cue.sf = fields_.number_in(*v, member_path(path, "sf"), 0.0f, 1.0f);
         if (auto* v = find_member(node, "sb")) cue.sb = fields_.number_in(*v, member_path(path, "sb"), 0.0f, 1.0f);
-        if (auto* v = find_member(node, "color")) cue.color = fields_.color(*v, member_path(path, "color"));
+        if (auto* v = find_member(node, "color")) cue.color = fields_.unit_color(*v, member_path(path, "color"));
         if (cue.zf == cue.zb)
             fields_.fail(member_path(path, find_member(node, "zb") ? "zb" : "zf"), "zf and zb must differ");
         // s0 is held to [sb, sf]; with sb above sf that interval would be empty.
