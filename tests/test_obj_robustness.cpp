@@ -148,3 +148,26 @@ TEST_CASE("A directory, a FIFO or a device given as a mesh is named as what it i
     CHECK_THAT(refuse(link), Catch::Contains("is a character device"));
     CHECK_THAT(refuse(folder.path / "absent.obj"), Catch::Contains("no such mesh file"));
 }
+
+TEST_CASE("An mtllib that is a directory or a FIFO is named as what it is, not as missing", "[obj][robust]") {
+    TempFolder folder;
+    std::filesystem::create_directories(folder.path / "lib");
+    REQUIRE(::mkfifo((folder.path / "pipe.mtl").c_str(), 0600) == 0);
+    const auto error_for = [&](const std::string& library) {
+        const auto file = folder.write("m.obj", "mtllib " + library + "\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+        try {
+            load_obj(file);
+        } catch (const InputError& e) {
+            CHECK(e.file() == file.string());
+            CHECK(e.where() == "line 1");
+            return e.reason();
+        }
+        FAIL("no InputError for mtllib " << library);
+        return std::string();
+    };
+    CHECK(error_for("lib") == "material library " + (folder.path / "lib").string() +
+                                  " is a directory, not a regular material library file");
+    CHECK(error_for("pipe.mtl") == "material library " + (folder.path / "pipe.mtl").string() +
+                                       " is a FIFO (named pipe), not a regular material library file");
+    CHECK(error_for("absent.mtl") == "material library not found: " + (folder.path / "absent.mtl").string());
+}

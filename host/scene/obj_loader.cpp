@@ -142,9 +142,13 @@ private:
             if (words.size() < 2) fail("mtllib names no file");
             for (std::size_t i = 1; i < words.size(); ++i) {
                 const auto library = file_.parent_path() / std::string(words[i]);
-                std::error_code error;
-                if (!std::filesystem::is_regular_file(library, error))
+                if (const std::string problem = not_a_regular_file(library); problem == "does not exist")
                     fail("material library not found: " + library.string());
+                else if (problem.rfind("is ", 0) == 0)  // a directory, a FIFO, a device: input_file.h's words
+                    fail("material library " + library.string() + " " + problem +
+                         ", not a regular material library file");
+                else if (!problem.empty())
+                    fail("cannot open the material library file " + library.string() + ": " + problem);
                 contents_.libraries.emplace_back(library, line_);
             }
         } else if (keyword == "usemtl") {
