@@ -108,6 +108,52 @@ TEST_CASE("Every G-buffer camera attribute is checked: finite, near < far, its t
     CHECK_THAT(e.reason(), Catch::Contains("must be a float, is int"));
 }
 
+TEST_CASE("A G-buffer's view_from_world must be a rotation and a translation", "[gbuffer][robust]") {
+    // Each of these was read, then blamed on the scene's first light at shading time.
+    TempFolder folder;
+    const std::string where = "attribute phongcl:view_from_world";
+    CameraAttributes c;
+
+    c.view = glm::mat4(0.0f);
+    InputError e = gbuffer_error(write_gbuffer(folder, c));
+    CHECK(e.where() == where);
+    CHECK_THAT(e.reason(), Catch::Contains("its 3x3 part is singular (determinant 0)"));
+
+    for (int k = 0; k < 16; ++k) (&c.view[0][0])[k] = 3e38f;
+    CHECK_THAT(gbuffer_error(write_gbuffer(folder, c)).reason(), Catch::Contains("singular"));
+
+    c = {};
+    c.view = glm::scale(c.view, glm::vec3(3e38f));
+    e = gbuffer_error(write_gbuffer(folder, c));
+    CHECK(e.where() == where);
+    CHECK_THAT(e.reason(), Catch::Contains("not a rotation: its columns have lengths 3e+38, 3e+38, 3e+38"));
+
+    c = {};
+    c.view = glm::scale(c.view, glm::vec3(1.0f, 1.0f, 1.01f));  // a 1% stretch along z
+    CHECK_THAT(gbuffer_error(write_gbuffer(folder, c)).reason(), Catch::Contains("differs from the identity by 0.0201 (at most 0.001)"));
+
+    c = {};
+    c.view[1][3] = 0.5f;
+    CHECK_THAT(gbuffer_error(write_gbuffer(folder, c)).reason(), Catch::Contains("its last row is 0 0.5 0 1, not 0 0 0 1"));
+
+    c = {};
+    c.view[3][0] = 3e38f;
+    e = gbuffer_error(write_gbuffer(folder, c));
+    CHECK(e.where() == where);
+    CHECK_THAT(e.reason(), Catch::Contains("puts the eye more than 2^60 from the world's origin"));
+
+    // Any look-at passes, as does a mirror (an orthonormal matrix of determinant -1) and a
+    // rotation rounded to half precision.
+    c = {};
+    c.view = glm::lookAt(glm::vec3(1e6f, -3e5f, 7e5f), glm::vec3(1, 2, 3), glm::vec3(0.3f, 1, -0.2f));
+    CHECK(load_gbuffer_exr(write_gbuffer(folder, c)).camera.view_from_world == c.view);
+    c.view = glm::scale(glm::mat4(1.0f), glm::vec3(1, 1, -1));
+    CHECK(load_gbuffer_exr(write_gbuffer(folder, c)).camera.view_from_world == c.view);
+    c.view = glm::rotate(glm::mat4(1.0f), 0.7f, glm::vec3(0, 1, 0));
+    c.view[0][0] += 4e-4f;
+    CHECK(load_gbuffer_exr(write_gbuffer(folder, c)).camera.view_from_world == c.view);
+}
+
 TEST_CASE("A G-buffer larger than the limit is refused from its header, naming the memory", "[gbuffer][robust]") {
     TempFolder folder;
     const InputError e = gbuffer_error(write_gbuffer(folder, {}, 17000, 2));

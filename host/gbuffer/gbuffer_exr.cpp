@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -122,6 +123,57 @@ std::vector<std::string> material_names(const oiio::ImageSpec& spec, const std::
         if (names.back().empty()) throw InputError(file, where, "name " + std::to_string(k) + " is empty");
     }
     return names;
+}
+
+// phongcl:view_from_world must be what a look-at makes: a rotation and a translation. Shading
+// moves the scene's lights into eye space with it and normalizes their directions, and the
+// attenuation's distances and the spot cones' angles are measured there: a singular matrix
+// maps a direction to zero, and a scale or shear (3e38 entries) changes distances and angles,
+// so either was blamed on a light the scene gives correctly. The tolerance takes any rounding
+// of a rotation down to half precision (2^-11 per entry); a float look-at is within 1e-6.
+void require_view_transform(const glm::mat4& view_from_world, const std::string& file) {
+    const std::string where = std::string("attribute ") + kViewFromWorld;
+    constexpr double kTolerance = 1e-3;
+    const glm::dmat3 r{glm::dmat4(view_from_world)};
+    const double determinant = glm::determinant(r);
+    if (determinant == 0.0)
+        throw InputError(file, where,
+                         "must be a view transform (a rotation and a translation), but its 3x3 part is singular "
+                         "(determinant 0): lights cannot be moved into eye space with it");
+    const glm::dmat3 gram = glm::transpose(r) * r;
+    double deviation = 0.0;
+    for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < 3; ++k) deviation = std::max(deviation, std::abs(gram[c][k] - (c == k ? 1.0 : 0.0)));
+    // Three digits: the float entries' rounding, shown in double, would only be noise.
+    const auto shown = [](double x) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.3g", x);
+        return std::string(text);
+    };
+    if (!(deviation <= kTolerance))
+        throw InputError(file, where,
+                         "must be a view transform (a rotation and a translation), but its 3x3 part is not a "
+                         "rotation: its columns have lengths " + shown(glm::length(r[0])) + ", " +
+                             shown(glm::length(r[1])) + ", " + shown(glm::length(r[2])) +
+                             " and R^T R differs from the identity by " + shown(deviation) + " (at most " +
+                             shown(kTolerance) +
+                             "): a scale or shear would change the distances and angles lighting measures");
+    const glm::vec4 last_row(view_from_world[0][3], view_from_world[1][3], view_from_world[2][3],
+                             view_from_world[3][3]);
+    if (!(glm::length(glm::dvec4(last_row) - glm::dvec4(0.0, 0.0, 0.0, 1.0)) <= kTolerance))
+        throw InputError(file, where,
+                         "must be a view transform (a rotation and a translation), but its last row is " +
+                             format_number(last_row.x) + " " + format_number(last_row.y) + " " +
+                             format_number(last_row.z) + " " + format_number(last_row.w) + ", not 0 0 0 1");
+    // With a rotation, the translation's length is the eye's distance from the world's origin.
+    const glm::vec3 translation(view_from_world[3]);
+    for (int k = 0; k < 3; ++k)
+        if (!(std::abs(translation[k]) <= PHONGCL_POSITION_MAX))
+            throw InputError(file, where,
+                             "its translation (" + format_number(translation.x) + ", " + format_number(translation.y) +
+                                 ", " + format_number(translation.z) +
+                                 ") puts the eye more than 2^60 from the world's origin, beyond where shading can "
+                                 "place a light near that origin");
 }
 
 }  // namespace
@@ -259,6 +311,7 @@ GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {
     attribute(kClipFromView, oiio::TypeMatrix44, "a 4x4 float matrix", &camera.clip_from_view[0][0], 16);
     attribute(kNear, oiio::TypeFloat, "a float", &camera.near, 1);
     attribute(kFar, oiio::TypeFloat, "a float", &camera.far, 1);
+    require_view_transform(camera.view_from_world, file);
     if (!(camera.near > 0.0f))
         throw InputError(file, std::string("attribute ") + kNear, "must be > 0, is " + std::to_string(camera.near));
     if (!(camera.far > camera.near))
