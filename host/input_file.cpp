@@ -109,6 +109,18 @@ void require_memory(const std::string& file, const std::string& where, const std
                              format_bytes(memory) + " of memory");
 }
 
+void require_image_size(const std::string& file, const std::string& image, const std::string& use, int width,
+                        int height, double bytes_per_pixel) {
+    const double bytes = double(width) * double(height) * bytes_per_pixel;
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    if (width <= 0 || height <= 0 || width > kMaxInputImageSide || height > kMaxInputImageSide)
+        throw InputError(file, "data window",
+                         size + " pixels: " + image + " may be at most " + std::to_string(kMaxInputImageSide) + "x" +
+                             std::to_string(kMaxInputImageSide) + " (this one would need " + format_bytes(bytes) +
+                             " of memory to load)");
+    require_memory(file, "data window", use + " " + size + " pixels", bytes);
+}
+
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
     struct stat info_a {}, info_b {};
     if (::stat(a.c_str(), &info_a) == 0 && ::stat(b.c_str(), &info_b) == 0)

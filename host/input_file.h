@@ -42,6 +42,18 @@ double physical_memory_bytes();
 // <memory> of memory") when `bytes` exceeds the physical memory: checked before allocating.
 void require_memory(const std::string& file, const std::string& where, const std::string& what, double bytes);
 
+// The most pixels a side of an image phongcl reads (a G-buffer, an image to compare), as a
+// scene's image may have (host/scene/scene_loader.cpp).
+inline constexpr int kMaxInputImageSide = 16384;
+
+// Throws InputError(file, "data window", ...) unless a header's width x height is within
+// kMaxInputImageSide a side and `bytes_per_pixel` for each pixel fits this machine's memory: checked
+// from the header, before the pixels are allocated, since a small compressed file can claim
+// 100000x100000 pixels. `image` names the kind ("a G-buffer"), `use` what the bytes are for
+// ("loading and shading").
+void require_image_size(const std::string& file, const std::string& image, const std::string& use, int width,
+                        int height, double bytes_per_pixel);
+
 // True when `a` and `b` name the same file: the same inode when both exist, else the same
 // path once symbolic links and `..` are resolved.
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);

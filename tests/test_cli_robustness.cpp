@@ -9,6 +9,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <fstream>
@@ -70,6 +71,68 @@ TEST_CASE("compare counts a NaN pixel as a difference", "[cli][robust]") {
     const auto same = run_cli("compare " + quoted(folder.path / "a.exr") + " " + quoted(folder.path / "a.exr"));
     CHECK(same.exit_code == 0);
     CHECK_THAT(same.output, !Catch::Contains("NaN"));
+}
+
+TEST_CASE("compare reports a damaged or oversized PNG on one line, before reading its pixels", "[cli][robust]") {
+    TempFolder folder;
+    const auto good = folder.path / "good.png";
+    {
+        // Noise, so that the first 300 bytes end inside the pixel data.
+        std::vector<unsigned char> pixels(64 * 64 * 3);
+        std::uint32_t state = 12345;
+        for (auto& p : pixels) p = static_cast<unsigned char>((state = state * 1664525u + 1013904223u) >> 24);
+        OIIO::ImageSpec spec(64, 64, 3, OIIO::TypeDesc::UINT8);
+        auto out = OIIO::ImageOutput::create(good.string());
+        REQUIRE(out);
+        REQUIRE(out->open(good.string(), spec));
+        REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, pixels.data()));
+        REQUIRE(out->close());
+    }
+    const std::string bytes = file_text(good);
+    REQUIRE(bytes.size() > 2000);
+    const auto truncated = folder.write("truncated.png", bytes.substr(0, 300));
+    // libpng printed its own line and phongcl's message took three.
+    auto result = run_cli("compare " + quoted(truncated) + " " + quoted(good));
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output,
+               Catch::StartsWith("phongcl: " + truncated.string() + ": chunk IDAT: its header claims ") &&
+                   Catch::EndsWith(" are left in the file before its CRC (a damaged or truncated PNG file)\n"));
+    CHECK(std::count(result.output.begin(), result.output.end(), '\n') == 1);
+
+    // Every chunk whole but no IEND: the header is all there is.
+    const auto header_only = folder.write("header.png", bytes.substr(0, 33));
+    result = run_cli("compare " + quoted(good) + " " + quoted(header_only));
+    CHECK(result.exit_code == 2);
+    CHECK(result.output == "phongcl: " + header_only.string() +
+                               ": the PNG file ends after a chunk IHDR, before its IEND chunk (a truncated PNG file)\n");
+
+    // 68 bytes whose header claims 100000x100000 pixels: OpenImageIO allocated 120 GB for them.
+    const unsigned char huge[] = {
+        0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52, 0x00,
+        0x01, 0x86, 0xa0, 0x00, 0x01, 0x86, 0xa0, 0x08, 0x02, 0x00, 0x00, 0x00, 0x27, 0x30, 0x9c, 0x9f, 0x00,
+        0x00, 0x00, 0x0b, 0x49, 0x44, 0x41, 0x54, 0x78, 0x9c, 0x63, 0x60, 0x60, 0x00, 0x00, 0x00, 0x03, 0x00,
+        0x01, 0xb8, 0xad, 0x3a, 0x63, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+    const auto big = folder.write("huge.png", std::string(reinterpret_cast<const char*>(huge), sizeof huge));
+    result = run_cli("compare " + quoted(good) + " " + quoted(big));
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Catch::StartsWith("phongcl: " + big.string() +
+                                                ": data window: 100000x100000 pixels: an image may be at most "
+                                                "16384x16384 (this one would need ") &&
+                                  Catch::EndsWith(" GiB of memory to load)\n") && !Catch::Contains("bad_alloc"));
+
+    // Damage inside a chunk is left to OpenImageIO, whose three lines become one; libpng still
+    // prints its own line first (docs/robustness.md).
+    std::string damaged = bytes;
+    for (std::size_t i = bytes.size() / 2; i < bytes.size() / 2 + 200; ++i) damaged[i] = char(damaged[i] ^ 0x5a);
+    const auto bad = folder.write("damaged.png", damaged);
+    result = run_cli("compare " + quoted(bad) + " " + quoted(good));
+    CHECK(result.exit_code == 2);
+    const auto ours = result.output.find("phongcl: ");
+    REQUIRE(ours != std::string::npos);
+    const std::string message = result.output.substr(ours);
+    CHECK_THAT(message, Catch::StartsWith("phongcl: " + bad.string() + ": cannot read image: PNG read error: "));
+    CHECK(std::count(message.begin(), message.end(), '\n') == 1);
+    CHECK(message.back() == '\n');
 }
 
 TEST_CASE("Devices, FIFOs and directories are refused as inputs instead of read forever", "[cli][robust]") {

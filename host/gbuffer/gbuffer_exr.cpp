@@ -28,8 +28,6 @@ namespace oiio = OIIO;
 const char* const kChannels[] = {"P.X", "P.Y", "P.Z", "N.X", "N.Y", "N.Z", "material", "mask"};
 constexpr int kMaterialChannel = 6;
 constexpr int kMaskChannel = 7;
-// The largest G-buffer side a file may claim, as a scene's image (host/scene/scene_loader.cpp).
-constexpr int kMaxGBufferSide = 16384;
 // What loading and shading a G-buffer holds per pixel: its planes, the mask, the shaded planes.
 constexpr double kGBufferBytesPerPixel = 32.0 + 4.0 + 28.0;
 
@@ -247,16 +245,7 @@ GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {
     if (spec.depth > 1) throw InputError(file, "", "is a volume image; a G-buffer is 2D");
     // The header's size is checked before any plane is allocated: a small compressed file can
     // claim 30000x30000 pixels (25 GiB of planes).
-    const double bytes = double(spec.width) * double(spec.height) * kGBufferBytesPerPixel;
-    if (spec.width <= 0 || spec.height <= 0 || spec.width > kMaxGBufferSide || spec.height > kMaxGBufferSide)
-        throw InputError(file, "data window",
-                         std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                             " pixels: a G-buffer may be at most " + std::to_string(kMaxGBufferSide) + "x" +
-                             std::to_string(kMaxGBufferSide) + " (this one would need " + format_bytes(bytes) +
-                             " of memory to load)");
-    require_memory(file, "data window",
-                   "loading and shading " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels",
-                   bytes);
+    require_image_size(file, "a G-buffer", "loading and shading", spec.width, spec.height, kGBufferBytesPerPixel);
 
     GBufferFile result;
     GBuffer& g = result.gbuffer;
