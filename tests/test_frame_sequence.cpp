@@ -166,6 +166,13 @@ TEST_CASE("Bad animation keys are refused naming the key and the reason", "[sequ
                         {"light": 1, "keys": [{"time": 0, "position": [1, 1, 1, 1]}]}]})",
          "animation.lights[1].light", "already has keys"},
         {R"({"camera": [{"time": 0}], "light": []})", "animation.light", "did you mean lights"},
+        // Shading's reach for a positional light, checked against the camera at the key's time.
+        {R"({"lights": [{"light": 1, "keys": [{"time": 0, "position": [0, 3, 0, 1]},
+                                              {"time": 1, "position": [3e38, 0, 3, 1]}]}]})",
+         "animation.lights[0].keys[1].position", "must lie within 2^60 of the eye; at this key's time (1) it lies 3e+38"},
+        {R"({"camera": [{"time": 0}, {"time": 0.5, "eye": [2e18, 0, 5], "target": [2e18, 0, 0]}],
+             "lights": [{"light": 1, "keys": [{"time": 0.5, "position": [0, 3, 0, 1]}]}]})",
+         "animation.lights[0].keys[0].position", "at this key's time (0.5) it lies 2e+18 from it"},
     };
     for (const Case& c : cases) {
         INFO(c.animation);
@@ -274,6 +281,34 @@ TEST_CASE("A camera that degenerates between two keys is refused naming the fram
     sequence.render(1, image);
     CHECK_THROWS_WITH(sequence.render(2, image),
                       "swap.json: animation.camera: frame 2 (time 0.5): eye and target meet between the keys");
+}
+
+TEST_CASE("A light that passes beyond shading's reach between keys is refused naming the frame and keys",
+          "[sequence]") {
+    // Each key lies 3 from the eye at its own time; at time 0.5 the camera's keys carry the eye
+    // 2e18 away, where shading blamed the scene's static light, with no frame.
+    const Scene scene = parse_scene(R"({"image": {"width": 8, "height": 8}, "lights": [{"position": [0, 3, 0, 1]}],
+        "animation": {"camera": [{"time": 0}, {"time": 0.5, "eye": [2e18, 0, 5], "target": [2e18, 0, 0]}, {"time": 1}],
+                      "lights": [{"light": 0, "keys": [{"time": 0, "position": [0, 3, 0, 1]},
+                                                       {"time": 1, "position": [0, 3, 1, 1]}]}]}})",
+                                    "far.json");
+    RenderOptions options;
+    options.method = ShadingMethod::reference;
+    SequenceSettings settings;
+    settings.frames = 3;
+    FrameSequence sequence(test_runtime(), scene, options, ShadeRequest{}, settings);
+    ShadedImage image;
+    sequence.render(0, image);
+    try {
+        sequence.render(1, image);
+        FAIL("frame 1 rendered");
+    } catch (const InputError& e) {
+        CHECK(e.where() == "animation.lights[0]");
+        CHECK(e.reason() == "frame 1 (time 0.5): the light at keys[0] and keys[1] lies 2e+18 from the eye (the camera "
+                            "as its keys (animation.camera) place it), beyond the 2^60 a positional light must lie "
+                            "within");
+    }
+    sequence.render(2, image);
 }
 
 TEST_CASE("A sequence lights back faces with their back material as a single render does", "[sequence][render]") {

@@ -123,6 +123,11 @@ TEST_CASE("render --frames refuses bad patterns, counts and keys with exit 2 and
     const std::string s = quoted(folder.write("s.json", kScene));
     const std::string bad_key = quoted(folder.write(
         "bad.json", R"({"animation": {"camera": [{"time": 0.5}, {"time": 0.25}]}})"));
+    // Frame 0 was written, then the valid static light was blamed with no frame number.
+    const std::string far_light = quoted(folder.write(
+        "far.json", R"({"lights": [{"position": [0, 3, 0, 1]}], "objects": [{"mesh": "sphere"}],
+            "animation": {"lights": [{"light": 0, "keys": [{"time": 0, "position": [0, 3, 0, 1]},
+                                                           {"time": 1, "position": [3e38, 0, 3, 1]}]}]}})"));
     const std::string o = " -o " + quoted(folder.path / "f_%04d.png");
     struct Case {
         std::string arguments, message;
@@ -138,6 +143,9 @@ TEST_CASE("render --frames refuses bad patterns, counts and keys with exit 2 and
         {"render " + s + o + " --frames 2 --gbuffer " + quoted(folder.path / "g.exr"), "not with --frames"},
         {"render " + s + " -o " + quoted(folder.path / "f_%d.xyz") + " --frames 2", "no image format"},
         {"render " + bad_key + o + " --frames 2", "animation.camera[1].time: must be later than the key before it"},
+        {"render " + far_light + o + " --frames 3 --method reference",
+         "far.json: animation.lights[0].keys[1].position: a positional light must lie within 2^60 of the eye; at this "
+         "key's time (1) it lies 3e+38 from it"},
     };
     for (const Case& c : cases) {
         INFO(c.arguments);
@@ -145,7 +153,7 @@ TEST_CASE("render --frames refuses bad patterns, counts and keys with exit 2 and
         CHECK(result.exit_code == 2);
         CHECK_THAT(result.output, Catch::Contains(c.message));
     }
-    CHECK(folder_names(folder.path) == std::vector<std::string>{"bad.json", "s.json"});
+    CHECK(folder_names(folder.path) == std::vector<std::string>{"bad.json", "far.json", "s.json"});
 }
 
 TEST_CASE("An interrupted sequence stops after the frame in flight, its frames whole and no temporary left",

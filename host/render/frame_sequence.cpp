@@ -5,7 +5,9 @@
 #include "geometry/primitives.h"
 #include "geometry/scene_meshes.h"
 #include "geometry/view_geometry.h"
+#include "kernels/phongcl_shared.h"
 #include "scene/animation.h"
+#include "scene/camera_matrices.h"
 #include "scene/json_fields.h"
 
 #include <glm/geometric.hpp>
@@ -50,12 +52,34 @@ void check_frame_camera(const Scene& scene, const Camera& camera, int frame, int
         fail("up turns parallel to the view direction between the keys");
 }
 
-void check_frame_lights(const Scene& animated, const Scene& still, int frame, int frames) {
+// The scene reader checks each light key against the camera at the key's time; between keys,
+// or with the camera moved by its own keys or --orbit, a positional light can still pass beyond
+// shading's reach of the eye. Named here, by frame and keys, before make_shading_inputs would
+// blame the scene's static light.
+void check_frame_lights(const Scene& animated, const Scene& still, int frame, int frames, bool orbit) {
+    const glm::dmat4 view = view_from_world_double(still.camera);
+    const double time = frame_time(frame, frames);
     for (std::size_t t = 0; t < animated.animation.lights.size(); ++t) {
-        const glm::vec4& p = still.lights[animated.animation.lights[t].light].position;
+        const LightTrack& track = animated.animation.lights[t];
+        const glm::vec4& p = still.lights[track.light].position;
+        const std::string where = "animation.lights[" + std::to_string(t) + "]";
+        const std::string keys = keys_at(track.keys, time);
         if (p.w == 0.0f && glm::length(glm::vec3(p)) == 0.0f)
-            throw InputError(animated.source.string(), "animation.lights[" + std::to_string(t) + "]",
-                             frame_label(frame, frames) + ": the direction passes through zero between the keys");
+            throw InputError(animated.source.string(), where,
+                             frame_label(frame, frames) + ": the direction passes through zero between " + keys);
+        if (p.w != 1.0f) continue;
+        const glm::dvec3 eye_space(view * glm::dvec4(p));
+        const glm::dvec3 a = glm::abs(eye_space);
+        if (!(a.x <= PHONGCL_POSITION_MAX && a.y <= PHONGCL_POSITION_MAX && a.z <= PHONGCL_POSITION_MAX)) {
+            std::string camera;
+            if (!animated.animation.camera.empty()) camera = "the camera as its keys (animation.camera) place it";
+            if (orbit) camera += std::string(camera.empty() ? "the camera" : ",") + " turned by --orbit";
+            throw InputError(animated.source.string(), where,
+                             frame_label(frame, frames) + ": the light at " + keys + " lies " +
+                                 format_magnitude(glm::length(eye_space)) + " from the eye" +
+                                 (camera.empty() ? "" : " (" + camera + ")") +
+                                 ", beyond the 2^60 a positional light must lie within");
+        }
     }
 }
 
@@ -85,7 +109,7 @@ FrameStageTimes FrameSequence::render(int frame, ShadedImage& image) {
                             std::to_string(settings_.frames));
     const Scene still = scene_at_frame(scene_, frame, settings_.frames, settings_.orbit_degrees);
     check_frame_camera(scene_, still.camera, frame, settings_.frames);
-    check_frame_lights(scene_, still, frame, settings_.frames);
+    check_frame_lights(scene_, still, frame, settings_.frames, settings_.orbit_degrees.has_value());
 
     FrameStageTimes times;
     const LightingRate rate = lighting_rate_of(options_.method);

@@ -45,9 +45,10 @@ double frame_time(int frame, int frames) { return frames > 1 ? double(frame) / d
 
 double orbit_angle(int frame, int frames, double degrees) { return degrees * double(frame) / double(frames); }
 
-Camera camera_at(const Scene& scene, double time) {
-    Camera camera = scene.camera;
-    const std::vector<CameraKey>& keys = scene.animation.camera;
+Camera camera_at(const Scene& scene, double time) { return camera_at(scene.camera, scene.animation.camera, time); }
+
+Camera camera_at(const Camera& scene_camera, const std::vector<CameraKey>& keys, double time) {
+    Camera camera = scene_camera;
     if (keys.empty()) return camera;
     const auto [i, u] = locate(keys, time);
     const CameraKey& a = keys[i];
@@ -67,6 +68,12 @@ Camera orbit_camera(const Camera& camera, double degrees) {
     Camera turned = camera;
     turned.eye = glm::vec3(glm::dvec3(camera.target) + glm::dvec3(turn * glm::dvec4(offset, 0.0)));
     return turned;
+}
+
+std::string keys_at(const std::vector<LightKey>& keys, double time) {
+    const auto [i, u] = locate(keys, time);
+    const std::string first = "keys[" + std::to_string(i) + "]";
+    return u > 0.0 ? first + " and keys[" + std::to_string(i + 1) + "]" : first;
 }
 
 glm::vec4 light_position_at(const Scene& scene, std::size_t light, double time) {

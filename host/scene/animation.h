@@ -14,6 +14,8 @@
 #include "scene/scene.h"
 
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace phongcl {
 
@@ -26,6 +28,12 @@ double orbit_angle(int frame, int frames, double degrees);
 // The scene camera with the animation's camera keys applied at `time` (the camera itself when
 // there are none).
 Camera camera_at(const Scene& scene, double time);
+// `camera` with `keys` applied at `time`.
+Camera camera_at(const Camera& camera, const std::vector<CameraKey>& keys, double time);
+
+// The keys that make a track's value at `time`, as "keys[1] and keys[2]" between two keys or
+// "keys[2]" on, before or after one: what a frame's error names.
+std::string keys_at(const std::vector<LightKey>& keys, double time);
 
 // `camera` with its eye turned about its target by `degrees` about its up vector (right-handed:
 // counter-clockwise seen from the tip of up); target, up and fovy unchanged.

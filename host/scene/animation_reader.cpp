@@ -1,7 +1,13 @@
 // Stage 1, the scene: the `animation` key, each key validated as the value it animates is.
 #include "scene/animation_reader.h"
 
+#include "kernels/phongcl_shared.h"
+#include "scene/animation.h"
+#include "scene/camera_matrices.h"
+
 #include <glm/geometric.hpp>
+
+#include <cmath>
 
 namespace phongcl {
 
@@ -52,7 +58,8 @@ std::vector<CameraKey> read_camera_keys(const Json& node, const std::string& pat
     return keys;
 }
 
-LightTrack read_light_track(const Json& node, const std::string& path, const Scene& scene, const JsonFields& fields) {
+LightTrack read_light_track(const Json& node, const std::string& path, const Scene& scene, const JsonFields& fields,
+                            const std::vector<CameraKey>& camera_keys) {
     fields.expect_object(node, path, {"light", "keys"});
     const Json* light = find_member(node, "light");
     if (!light) fields.fail(member_path(path, "light"), "missing: the index of the light in `lights` the keys move");
@@ -83,6 +90,18 @@ LightTrack read_light_track(const Json& node, const std::string& path, const Sce
                             format_number(key.position.w));
         if (key.position.w == 0.0f && glm::length(glm::vec3(key.position)) == 0.0f)
             fields.fail(position_path, "a directional light (w = 0) needs a non-zero direction");
+        // Shading's rule for a positional light (shading_inputs.cpp: the kernels square eye-space
+        // distances in float), held here against the camera at the key's own time, where the
+        // frame takes the key exactly; between keys, and under --orbit, each frame checks it.
+        if (key.position.w == 1.0f) {
+            const Camera camera = camera_at(scene.camera, camera_keys, key.time);
+            const glm::dvec3 eye_space(view_from_world_double(camera) * glm::dvec4(key.position));
+            const glm::dvec3 a = glm::abs(eye_space);
+            if (!(a.x <= PHONGCL_POSITION_MAX && a.y <= PHONGCL_POSITION_MAX && a.z <= PHONGCL_POSITION_MAX))
+                fields.fail(position_path, "a positional light must lie within 2^60 of the eye; at this key's time (" +
+                                               format_number(key.time) + ") it lies " +
+                                               format_magnitude(glm::length(eye_space)) + " from it");
+        }
         track.keys.push_back(key);
     }
     return track;
@@ -101,7 +120,7 @@ Animation read_animation(const Json& node, const std::string& path, const Scene&
         fields.expect_array(*v, lights_path);
         for (std::size_t i = 0; i < v->size(); ++i) {
             const std::string track_path = element_path(lights_path, i);
-            LightTrack track = read_light_track((*v)[i], track_path, scene, fields);
+            LightTrack track = read_light_track((*v)[i], track_path, scene, fields, animation.camera);
             for (const LightTrack& earlier : animation.lights)
                 if (earlier.light == track.light)
                     fields.fail(member_path(track_path, "light"),

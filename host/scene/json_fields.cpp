@@ -65,6 +65,12 @@ std::string format_number(double value) {
     return text;
 }
 
+std::string format_magnitude(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", value);
+    return text;
+}
+
 const Json* find_member(const Json& object, const char* key) {
     auto it = object.find(key);
     return it == object.end() ? nullptr : &*it;

@@ -27,6 +27,8 @@ std::string closest_name(const std::string& name, const std::vector<std::string>
 
 // A number as a message shows it: shortest form, no trailing zeros.
 std::string format_number(double value);
+// A magnitude to three digits, where a float's rounding shown in full would only be noise.
+std::string format_magnitude(double value);
 
 class JsonFields {
 public:
