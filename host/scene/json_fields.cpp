@@ -65,6 +65,12 @@ std::string format_number(double value) {
     return text;
 }
 
+std::string format_magnitude(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", value);
+    return text;
+}
+
 const Json* find_member(const Json& object, const char* key) {
     auto it = object.find(key);
     return it == object.end() ? nullptr : &*it;
@@ -166,6 +172,15 @@ glm::vec3 JsonFields::color(const Json& value, const std::string& path) const {
         if (c[i] < 0.0f)
             fail(element_path(path, static_cast<std::size_t>(i)),
                  "a color channel must be ≥ 0, got " + format_number(c[i]));
+    return c;
+}
+
+glm::vec3 JsonFields::unit_color(const Json& value, const std::string& path) const {
+    const glm::vec3 c = color(value, path);
+    for (int i = 0; i < 3; ++i)
+        if (c[i] > 1.0f)
+            fail(element_path(path, static_cast<std::size_t>(i)),
+                 "must be in [0, 1] (a pixel's final color, not light: nothing clamps it), got " + format_number(c[i]));
     return c;
 }
 
