@@ -6,6 +6,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace phongcl {
 
@@ -38,5 +40,47 @@ public:
 private:
     int slot_ = -1;
 };
+
+// A file written under a temporary name in its target's folder and renamed onto the target by
+// commit_staged(); removed when it goes out of scope uncommitted. The temporary is created at
+// once, exclusively, so a target that cannot be written fails here with the system's reason.
+// Its name is short whatever the target's (`.phongcl-PID-N.tmp` and `extension`): a target
+// near NAME_MAX (255 bytes) would otherwise push a name derived from it past the limit.
+class StagedFile {
+public:
+    // `failure` starts every message (`cannot write`, `cannot write the G-buffer`); `extension`
+    // (".png"), if any, ends the temporary's name, for writers that choose the format by it.
+    // Throws InputError naming the target and the reason.
+    StagedFile(std::filesystem::path target, std::string failure, const std::string& extension = "");
+    ~StagedFile();
+    StagedFile(const StagedFile&) = delete;
+    StagedFile& operator=(const StagedFile&) = delete;
+
+    const std::filesystem::path& target() const { return target_; }
+    const std::filesystem::path& temporary() const { return temporary_; }
+
+    // Throws InputError naming the target, `failure` and `reason`, with the temporary's name,
+    // where `reason` holds it, replaced by the target's (the user asked for the target), and
+    // the temporary removed.
+    [[noreturn]] void fail(std::string reason);
+
+private:
+    friend void commit_staged(const std::vector<StagedFile*>& files);
+
+    std::filesystem::path target_;
+    std::string failure_;
+    std::filesystem::path temporary_;
+    bool committed_ = false;
+    InFlightTemporary in_flight_;
+};
+
+// Renames each written temporary onto its target: all of them, or none when one fails (a
+// target that is a folder is found before any rename; a rename that fails anyway removes the
+// targets the earlier ones put in place, so no run leaves half its outputs). Throws InputError
+// naming the target that failed and the system's reason.
+void commit_staged(const std::vector<StagedFile*>& files);
+
+// The system's words for `error_number` (strerror: "No space left on device"), or "" for 0.
+std::string system_reason(int error_number);
 
 }  // namespace phongcl

@@ -2,6 +2,7 @@
 // failed writes and interrupts. Renders here use the reference method on tiny frames, so no
 // kernel program is built.
 #include "cli_runner.h"
+#include "image/image_io.h"
 #include "temp_files.h"
 #include "temp_folder.h"
 
@@ -9,6 +10,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <fstream>
@@ -214,5 +216,46 @@ TEST_CASE("phongcl interrupted during a render exits 130 and leaves the earlier 
     REQUIRE(WIFEXITED(status));  // by the handler, not killed by the signal
     CHECK(WEXITSTATUS(status) == 130);
     CHECK(file_text(target) == "the earlier image");
+    CHECK(temporaries(folder.path).empty());
+}
+
+namespace {
+
+// The names in `folder` (not below it), sorted.
+std::vector<std::string> names_in(const fs::path& folder) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(folder)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// The line that starts `output`.
+std::string first_line(const std::string& output) { return output.substr(0, output.find('\n')); }
+
+}  // namespace
+
+TEST_CASE("Outputs with names up to NAME_MAX are written; a failed write says the system's reason", "[cli][robust]") {
+    TempFolder folder;
+    const std::string s = quoted(folder.write("s.json", kScene));
+    const auto image = folder.path / (std::string(245, 'a') + ".png");     // 249 bytes
+    const auto gbuffer = folder.path / (std::string(251, 'b') + ".exr");   // 255 bytes, NAME_MAX
+    const auto result = run_cli("render " + s + " -o " + quoted(image) + " --gbuffer " + quoted(gbuffer) +
+                                " --method reference");
+    REQUIRE(result.exit_code == 0);
+    const phongcl::RgbImage written = phongcl::read_rgb_image(image);
+    CHECK(written.width == 16);
+    CHECK(written.height == 12);
+    auto in = OIIO::ImageInput::open(gbuffer.string());
+    REQUIRE(in);
+    CHECK(in->spec().width == 16);
+    CHECK(names_in(folder.path) == std::vector<std::string>{image.filename().string(), gbuffer.filename().string(),
+                                                           "s.json"});
+    // One byte past NAME_MAX: the system says why.
+    const auto too_long = folder.path / (std::string(252, 'c') + ".png");
+    const auto refused = run_cli("render " + s + " -o " + quoted(too_long) + " --method reference");
+    CHECK(refused.exit_code == 2);
+    CHECK(first_line(refused.output) == "phongcl: " + too_long.string() +
+                                            ": cannot write: cannot rename the finished file into place: File name "
+                                            "too long");
     CHECK(temporaries(folder.path).empty());
 }

@@ -23,6 +23,14 @@ std::filesystem::path temporary_folder() {
     return folder;
 }
 
+// Whether `folder` holds a writer's temporary (".phongcl-PID-N.tmp", temp_files.h).
+bool holds_temporary(const std::filesystem::path& folder) {
+    if (!std::filesystem::exists(folder)) return false;
+    for (const auto& entry : std::filesystem::directory_iterator(folder))
+        if (entry.path().filename().string().rfind(".phongcl-", 0) == 0) return true;
+    return false;
+}
+
 template <class Plane>
 bool same_bits(const Plane& a, const Plane& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
@@ -78,7 +86,7 @@ TEST_CASE("A G-buffer saved to OpenEXR and loaded back is bit-identical, camera 
     REQUIRE(covered_count(g) < g.pixel_count());
     const auto path = temporary_folder() / "round-trip.exr";
     save_gbuffer_exr(path, g, frame.camera, frame.material_names);
-    REQUIRE_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+    REQUIRE_FALSE(holds_temporary(path.parent_path()));
 
     const GBufferFile loaded = load_gbuffer_exr(path);
     const GBuffer& h = loaded.gbuffer;
@@ -142,5 +150,5 @@ TEST_CASE("Saving a G-buffer where it cannot be written fails and leaves nothing
     const auto path = temporary_folder() / "no-such-folder" / "g.exr";
     REQUIRE_THROWS_WITH(save_gbuffer_exr(path, frame.gbuffer, frame.camera, frame.material_names), Contains(path.string()));
     REQUIRE_FALSE(std::filesystem::exists(path));
-    REQUIRE_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+    REQUIRE_FALSE(holds_temporary(temporary_folder()));
 }

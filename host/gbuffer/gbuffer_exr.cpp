@@ -9,6 +9,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -126,8 +127,9 @@ std::vector<std::string> material_names(const oiio::ImageSpec& spec, const std::
 
 }  // namespace
 
-void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const CameraTransforms& camera,
-                      const std::vector<std::string>& material_names) {
+std::unique_ptr<StagedFile> stage_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g,
+                                              const CameraTransforms& camera,
+                                              const std::vector<std::string>& material_names) {
     const std::string file = path.string();
     if (g.width <= 0 || g.height <= 0 || g.material.size() != g.pixel_count())
         throw InternalError(file + ": cannot save an empty or unsized G-buffer");
@@ -157,30 +159,32 @@ void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const
                      g.covered(i) ? 1.0f : 0.0f};
     }
 
-    std::filesystem::path temporary = path;
-    temporary += ".tmp";
-    const InFlightTemporary in_flight(temporary);
-    auto fail = [&](std::string why) {
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
-        // OpenImageIO's messages name the file it opened: the user asked for the target.
-        for (std::size_t at; (at = why.find(temporary.string())) != std::string::npos;)
-            why.replace(at, temporary.string().size(), file);
-        // A target that cannot be written is the user's to fix, like the image's (image_io.cpp).
-        throw InputError(file, "", "cannot write the G-buffer: " + why);
-    };
+    // A target that cannot be written is the user's to fix, like the image's (image_io.cpp).
+    auto staged = std::make_unique<StagedFile>(path, "cannot write the G-buffer");
     auto out = oiio::ImageOutput::create("openexr");
-    if (!out) fail(oiio::geterror());
-    if (!out->open(temporary.string(), spec)) fail(out->geterror());
-    if (!out->write_image(oiio::TypeDesc::UNKNOWN, pixels.data())) {
-        const std::string why = out->geterror();
-        out->close();
-        fail(why);
-    }
-    if (!out->close()) fail(out->geterror());
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error) fail(error.message());
+    if (!out) staged->fail(oiio::geterror());
+    // errno cleared before each step: OpenImageIO's messages rarely carry the system's reason.
+    auto step = [&](auto&& call, bool close_after_failure) {
+        errno = 0;
+        if (call()) return;
+        const int error = errno;
+        std::string why = out->geterror();
+        // Release the half-written temporary before it is removed.
+        if (close_after_failure) out->close();
+        if (error && why.find(system_reason(error)) == std::string::npos)
+            why += (why.empty() ? "" : " (") + system_reason(error) + (why.empty() ? "" : ")");
+        staged->fail(why);
+    };
+    step([&] { return out->open(staged->temporary().string(), spec); }, false);
+    step([&] { return out->write_image(oiio::TypeDesc::UNKNOWN, pixels.data()); }, true);
+    step([&] { return out->close(); }, false);
+    return staged;
+}
+
+void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& g, const CameraTransforms& camera,
+                      const std::vector<std::string>& material_names) {
+    const std::unique_ptr<StagedFile> staged = stage_gbuffer_exr(path, g, camera, material_names);
+    commit_staged({staged.get()});
 }
 
 GBufferFile load_gbuffer_exr(const std::filesystem::path& path) {

@@ -19,8 +19,10 @@
 
 #include "gbuffer/gbuffer.h"
 #include "geometry/transforms.h"
+#include "temp_files.h"
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,12 @@ struct GBufferFile {
 // index; empty: the file names none. Throws InputError naming the file when it cannot write.
 void save_gbuffer_exr(const std::filesystem::path& path, const GBuffer& gbuffer, const CameraTransforms& camera,
                       const std::vector<std::string>& material_names);
+
+// save_gbuffer_exr but the rename: the file written whole under its temporary name, for
+// commit_staged() to put in place with the image of the same render, or neither.
+std::unique_ptr<StagedFile> stage_gbuffer_exr(const std::filesystem::path& path, const GBuffer& gbuffer,
+                                              const CameraTransforms& camera,
+                                              const std::vector<std::string>& material_names);
 
 // Reads a file saved by save_gbuffer_exr or by another tool following the layout above. Throws
 // InputError naming the file and the channel or attribute that is missing or of the wrong type,

@@ -8,16 +8,13 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <sstream>
 #include <string>
-#include <system_error>
-
-#include <unistd.h>
 
 namespace phongcl {
 
@@ -29,15 +26,6 @@ std::string lowercase_extension(const fs::path& path) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return ext;
-}
-
-// A sibling of `target` that keeps its extension (OpenImageIO picks the format from it) and
-// cannot collide with another writer in this or another process.
-fs::path temporary_sibling(const fs::path& target) {
-    static std::atomic<unsigned> counter{0};
-    const std::string stem = "." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + "_" +
-                             std::to_string(counter++);
-    return target.parent_path() / (stem + target.extension().string());
 }
 
 // Interleaves planar float channels into the RGB layout OpenImageIO writes.
@@ -135,47 +123,53 @@ ShadeRequest request_for(const fs::path& path, bool hdr) {
     return request;
 }
 
-void write_image(const fs::path& path, const ShadedImage& image, bool hdr, PngCompression png) {
+std::unique_ptr<StagedFile> stage_image(const fs::path& path, const ShadedImage& image, bool hdr,
+                                        PngCompression png) {
     const ImageEncoding encoding = encoding_for(path, hdr);
+    const bool unclamped = encoding == ImageEncoding::float32 && hdr;
+    const auto& r = unclamped ? image.unclamped_red : image.red;
+    const auto& g = unclamped ? image.unclamped_green : image.green;
+    const auto& b = unclamped ? image.unclamped_blue : image.blue;
 
-    const fs::path temporary = temporary_sibling(path);
-    const InFlightTemporary in_flight(temporary);
-    auto fail = [&](std::string reason) {
-        std::error_code ignored;
-        fs::remove(temporary, ignored);
-        // OpenImageIO's messages name the file it opened: the user asked for the target.
-        for (std::size_t at; (at = reason.find(temporary.string())) != std::string::npos;)
-            reason.replace(at, temporary.string().size(), path.string());
-        throw InputError(path.string(), "", reason);
-    };
-
+    // The temporary keeps the extension: OpenImageIO's writers may look at the name they open.
+    auto file = std::make_unique<StagedFile>(path, "cannot write", path.extension().string());
     auto out = OIIO::ImageOutput::create(path.string());
-    if (!out) fail("no image format writes this extension");
+    if (!out) file->fail("no image format writes this extension");
+    // Each step with errno cleared first: OpenImageIO's messages rarely carry the system's
+    // reason (a full disk), which errno then holds.
+    auto step = [&](const char* what, auto&& call) {
+        errno = 0;
+        if (call()) return;
+        const int error = errno;
+        std::string reason = std::string(what) + ": " + out->geterror();
+        if (error && reason.find(system_reason(error)) == std::string::npos) reason += " (" + system_reason(error) + ")";
+        file->fail(reason);
+    };
     if (encoding == ImageEncoding::unorm8) {
-        if (image.rgba8.size() != image.pixel_count()) fail("internal: the 8-bit image was not shaded");
+        if (image.rgba8.size() != image.pixel_count()) file->fail("internal: the 8-bit image was not shaded");
         // RGB from the RGBA words (a stride of 4 bytes): the alpha is 1 everywhere, a fourth
         // channel made the encode a third dearer for nothing, and PNM refuses one (JPEG would
         // take four channels for CMYK).
         OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
         if (png == PngCompression::fastest) spec.attribute("png:compressionLevel", 1);
-        if (!out->open(temporary.string(), spec)) fail("cannot write: " + out->geterror());
-        if (!out->write_image(OIIO::TypeDesc::UINT8, image.rgba8.data(), sizeof(std::uint32_t)))
-            fail("cannot write: " + out->geterror());
+        step("cannot open", [&] { return out->open(file->temporary().string(), spec); });
+        step("cannot encode", [&] {
+            return out->write_image(OIIO::TypeDesc::UINT8, image.rgba8.data(), sizeof(std::uint32_t));
+        });
     } else {
-        const auto& r = hdr ? image.unclamped_red : image.red;
-        const auto& g = hdr ? image.unclamped_green : image.green;
-        const auto& b = hdr ? image.unclamped_blue : image.blue;
-        if (r.size() != image.pixel_count()) fail("internal: the float image was not shaded");
+        if (r.size() != image.pixel_count()) file->fail("internal: the float image was not shaded");
         const std::vector<float> rgb = interleave(r, g, b);
         OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
-        if (!out->open(temporary.string(), spec)) fail("cannot write: " + out->geterror());
-        if (!out->write_image(OIIO::TypeDesc::FLOAT, rgb.data())) fail("cannot write: " + out->geterror());
+        step("cannot open", [&] { return out->open(file->temporary().string(), spec); });
+        step("cannot encode", [&] { return out->write_image(OIIO::TypeDesc::FLOAT, rgb.data()); });
     }
-    if (!out->close()) fail("cannot write: " + out->geterror());
+    step("cannot finish", [&] { return out->close(); });
+    return file;
+}
 
-    std::error_code error;
-    fs::rename(temporary, path, error);
-    if (error) fail("cannot rename the finished image into place: " + error.message());
+void write_image(const fs::path& path, const ShadedImage& image, bool hdr, PngCompression png) {
+    const std::unique_ptr<StagedFile> file = stage_image(path, image, hdr, png);
+    commit_staged({file.get()});
 }
 
 RgbImage read_rgb_image(const fs::path& path) {

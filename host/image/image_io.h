@@ -2,8 +2,10 @@
 #pragma once
 
 #include "shading/shaded_image.h"
+#include "temp_files.h"
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,9 +38,15 @@ enum class PngCompression { smallest, fastest };
 // engine's alpha is always opaque, so no file gets one). The image goes to a temporary file in
 // the same folder, renamed into place only once complete, so a failed or interrupted write
 // never leaves a half-written file. `hdr` writes the unclamped sum instead of the clamped
-// color (float formats only). Throws InputError naming the file on failure.
+// color (float formats only). Throws InputError naming the file on failure, with the system's
+// reason where there is one.
 void write_image(const std::filesystem::path& path, const ShadedImage& image, bool hdr = false,
                  PngCompression png = PngCompression::smallest);
+
+// write_image but the rename: the file written whole under its temporary name, for
+// commit_staged() to put in place with the other outputs of the same run.
+std::unique_ptr<StagedFile> stage_image(const std::filesystem::path& path, const ShadedImage& image, bool hdr = false,
+                                        PngCompression png = PngCompression::smallest);
 
 // An image file read as interleaved float RGB, for comparisons and tests.
 struct RgbImage {
