@@ -234,6 +234,66 @@ std::string first_line(const std::string& output) { return output.substr(0, outp
 
 }  // namespace
 
+TEST_CASE("A render whose image cannot be written leaves no G-buffer either", "[cli][robust]") {
+    TempFolder folder;
+    const std::string s = quoted(folder.write("s.json", kScene));
+    fs::create_directories(folder.path / "out");
+    fs::create_directories(folder.path / "taken.png");
+    const auto gbuffer = folder.path / "out" / "g.exr";
+    struct Case {
+        fs::path image;
+        std::string reason;
+    };
+    const std::vector<Case> cases = {
+        {folder.path / "nodir" / "o.png", "cannot write: No such file or directory"},
+        {"/proc/phongcl-test-o.png", "cannot write: No such file or directory"},
+        {folder.path / "taken.png", "cannot write: it is a directory"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.image);
+        const auto result = run_cli("render " + s + " --gbuffer " + quoted(gbuffer) + " -o " + quoted(c.image) +
+                                    " --method reference");
+        CHECK(result.exit_code == 2);
+        CHECK(first_line(result.output) == "phongcl: " + c.image.string() + ": " + c.reason);
+        CHECK_FALSE(fs::exists(gbuffer));
+        CHECK(temporaries(folder.path).empty());
+    }
+    // The other way round: a G-buffer that cannot be written leaves no image.
+    const auto result = run_cli("render " + s + " --gbuffer " + quoted(folder.path / "nodir" / "g.exr") + " -o " +
+                                quoted(folder.path / "out" / "o.png") + " --method reference");
+    CHECK(result.exit_code == 2);
+    CHECK_FALSE(fs::exists(folder.path / "out" / "o.png"));
+    CHECK(names_in(folder.path / "out").empty());
+}
+
+TEST_CASE("Staged files are committed all together, or the ones already in place are removed", "[cli][robust]") {
+    TempFolder folder;
+    auto staged_text = [](const phongcl::StagedFile& file, const std::string& text) {
+        std::ofstream(file.temporary(), std::ios::binary) << text;
+    };
+    {
+        phongcl::StagedFile a(folder.path / "a.txt", "cannot write"), b(folder.path / "b.txt", "cannot write");
+        staged_text(a, "A");
+        staged_text(b, "B");
+        phongcl::commit_staged({&a, &b});
+    }
+    CHECK(file_text(folder.path / "a.txt") == "A");
+    CHECK(file_text(folder.path / "b.txt") == "B");
+    fs::remove(folder.path / "a.txt");
+    fs::remove(folder.path / "b.txt");
+    {
+        // b's rename fails (its temporary is gone) after a's has put a in place.
+        phongcl::StagedFile a(folder.path / "a.txt", "cannot write"), b(folder.path / "b.txt", "cannot write");
+        staged_text(a, "A");
+        fs::remove(b.temporary());
+        CHECK_THROWS_WITH(phongcl::commit_staged({&a, &b}),
+                          Catch::Contains((folder.path / "b.txt").string() +
+                                          ": cannot write: cannot rename the finished file into place: No such file "
+                                          "or directory (" + (folder.path / "a.txt").string()));
+    }
+    CHECK(names_in(folder.path).empty());
+}
+
 TEST_CASE("Outputs with names up to NAME_MAX are written; a failed write says the system's reason", "[cli][robust]") {
     TempFolder folder;
     const std::string s = quoted(folder.write("s.json", kScene));

@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -193,9 +194,15 @@ int run_render_mpi(const CliOptions& options, const MpiJob& job) {
             gather_seconds = seconds_since(start);
             if (job.rank() != 0) return;
             const auto written = std::chrono::steady_clock::now();
-            if (!options.gbuffer_output.empty())
-                save_gbuffer_exr(options.gbuffer_output, gbuffer, frame.camera, frame.material_names);
-            write_image(options.output, image, options.hdr);
+            // Both files or neither, as one process writes them (render_command.cpp).
+            const std::unique_ptr<StagedFile> image_file = stage_image(options.output, image, options.hdr);
+            std::vector<StagedFile*> files{image_file.get()};
+            std::unique_ptr<StagedFile> gbuffer_file;
+            if (!options.gbuffer_output.empty()) {
+                gbuffer_file = stage_gbuffer_exr(options.gbuffer_output, gbuffer, frame.camera, frame.material_names);
+                files.insert(files.begin(), gbuffer_file.get());
+            }
+            commit_staged(files);
             write_seconds = seconds_since(written);
         }))
         return code;

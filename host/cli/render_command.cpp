@@ -17,7 +17,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace phongcl {
 
@@ -84,9 +86,13 @@ int run_render(const CliOptions& options) {
     if (!options.gbuffer_output.empty()) {
         if (render.method != ShadingMethod::phong && render.method != ShadingMethod::reference)
             throw UsageError("--gbuffer needs a per-pixel method (phong or reference)");
-        save_gbuffer_exr(options.gbuffer_output, frame.gbuffer, frame.camera, frame.material_names);
     }
-    write_image(options.output, frame.image, options.hdr);
+    // Both files or neither: each written whole under a temporary name first.
+    const std::unique_ptr<StagedFile> image = stage_image(options.output, frame.image, options.hdr);
+    std::unique_ptr<StagedFile> gbuffer;
+    if (!options.gbuffer_output.empty())
+        gbuffer = stage_gbuffer_exr(options.gbuffer_output, frame.gbuffer, frame.camera, frame.material_names);
+    commit_staged(gbuffer ? std::vector<StagedFile*>{gbuffer.get(), image.get()} : std::vector<StagedFile*>{image.get()});
     std::printf("wrote %s (%dx%d, %s, kernel %s)\n", options.output.c_str(), frame.image.width, frame.image.height,
                 options.method.c_str(), options.kernel.c_str());
     return 0;

@@ -44,7 +44,7 @@ void write_image(const std::filesystem::path& path, const ShadedImage& image, bo
                  PngCompression png = PngCompression::smallest);
 
 // write_image but the rename: the file written whole under its temporary name, for
-// commit_staged() to put in place with the other outputs of the same run.
+// commit_staged() to put in place with the other outputs of the same run, or none of them.
 std::unique_ptr<StagedFile> stage_image(const std::filesystem::path& path, const ShadedImage& image, bool hdr = false,
                                         PngCompression png = PngCompression::smallest);
 
