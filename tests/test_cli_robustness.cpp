@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <limits>
@@ -233,6 +234,70 @@ std::vector<std::string> names_in(const fs::path& folder) {
 std::string first_line(const std::string& output) { return output.substr(0, output.find('\n')); }
 
 }  // namespace
+
+TEST_CASE("An --hdr image whose sum overflows float is refused, counting its pixels; the clamped one is written",
+          "[cli][robust]") {
+    TempFolder folder;
+    // Two lights of ambient 3e38 on a material of ambient 1: every covered pixel sums 6e38,
+    // past float's 3.4e38, and the background stays finite.
+    const auto scene = folder.write("inf.json", R"({"image": {"width": 32, "height": 24},
+      "lights": [{"ambient": [3e38, 3e38, 3e38], "diffuse": [0, 0, 0], "specular": [0, 0, 0]},
+                 {"ambient": [3e38, 3e38, 3e38], "diffuse": [0, 0, 0], "specular": [0, 0, 0]}],
+      "objects": [{"mesh": "sphere", "material": {"ambient": [1, 1, 1]}}]})");
+    const std::string s = quoted(scene);
+
+    // Clamped, the same scene is finite: written, saturated where covered. Its G-buffer's mask
+    // says which pixels the --hdr sum overflows at.
+    const auto clamped = folder.path / "clamped.exr";
+    const auto gbuffer = folder.path / "g.exr";
+    REQUIRE(run_cli("render " + s + " -o " + quoted(clamped) + " --gbuffer " + quoted(gbuffer) + " --method reference")
+                .exit_code == 0);
+    auto in = OIIO::ImageInput::open(gbuffer.string());
+    REQUIRE(in);
+    const int mask_channel = in->spec().channelindex("mask");
+    REQUIRE(mask_channel >= 0);
+    std::vector<float> mask(32 * 24);
+    REQUIRE(in->read_image(0, 0, mask_channel, mask_channel + 1, OIIO::TypeDesc::FLOAT, mask.data()));
+    in.reset();
+    const auto covered = std::size_t(std::count(mask.begin(), mask.end(), 1.0f));
+    const auto first = std::size_t(std::find(mask.begin(), mask.end(), 1.0f) - mask.begin());
+    REQUIRE(covered > 100);
+    REQUIRE(covered < mask.size());
+    const std::string expected = "--hdr: " + std::to_string(covered) + " of 768 pixels hold Inf or NaN, the first at x " +
+                                 std::to_string(first % 32) + ", y " + std::to_string(first / 32) +
+                                 ": the sum of the lights before the clamp overflows float";
+    const phongcl::RgbImage image = phongcl::read_rgb_image(clamped);
+    for (std::size_t i = 0; i < mask.size(); ++i) {
+        INFO("pixel " << i);
+        for (int c = 0; c < 3; ++c) {
+            REQUIRE(std::isfinite(image.rgb[3 * i + c]));
+            if (mask[i] == 1.0f) REQUIRE(image.rgb[3 * i + c] == 1.0f);
+        }
+    }
+
+    const auto before = names_in(folder.path);
+    struct Case {
+        std::string arguments;
+        fs::path target;
+    };
+    const std::vector<Case> cases = {
+        {"render " + s + " -o " + quoted(folder.path / "inf.exr") + " --hdr --method reference", folder.path / "inf.exr"},
+        {"render " + s + " -o " + quoted(folder.path / "inf.tif") + " --hdr --method reference", folder.path / "inf.tif"},
+        {"render " + s + " -o " + quoted(folder.path / "f_%02d.exr") + " --hdr --frames 2 --method reference",
+         folder.path / "f_00.exr"},
+        {"shade " + quoted(gbuffer) + " --scene " + s + " -o " + quoted(folder.path / "shaded.exr") +
+             " --hdr --method reference",
+         folder.path / "shaded.exr"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.arguments);
+        const auto result = run_cli(c.arguments);
+        CHECK(result.exit_code == 2);
+        CHECK_THAT(result.output, Catch::Contains("phongcl: " + c.target.string() + ": " + expected));
+        CHECK_THAT(result.output, Catch::Contains("without --hdr the clamped image is finite"));
+        CHECK(names_in(folder.path) == before);  // no image, no temporary
+    }
+}
 
 TEST_CASE("A render whose image cannot be written leaves no G-buffer either", "[cli][robust]") {
     TempFolder folder;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -71,6 +72,26 @@ std::string format_reading(const std::string& ext) {
     return "";
 }
 
+// A float file holds what it is given, Inf and NaN too: an --hdr sum that overflowed float
+// (bright lights summed, or an attenuation near 1/0 at a light's position, which no scene
+// check can bound) is refused rather than stored.
+void refuse_non_finite(const fs::path& path, const ShadedImage& image, const AlignedVector<float>& r,
+                       const AlignedVector<float>& g, const AlignedVector<float>& b) {
+    std::size_t bad = 0, first = 0;
+    for (std::size_t i = 0; i < r.size(); ++i)
+        if (!std::isfinite(r[i]) || !std::isfinite(g[i]) || !std::isfinite(b[i])) {
+            if (bad++ == 0) first = i;
+        }
+    if (bad == 0) return;
+    const std::size_t width = std::size_t(image.width);
+    throw InputError(path.string(), "--hdr",
+                     std::to_string(bad) + " of " + std::to_string(r.size()) +
+                         " pixels hold Inf or NaN, the first at x " + std::to_string(first % width) + ", y " +
+                         std::to_string(first / width) +
+                         ": the sum of the lights before the clamp overflows float (without --hdr the "
+                         "clamped image is finite); nothing written");
+}
+
 std::string join(const std::vector<std::string>& words) {
     std::string out;
     for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
@@ -130,6 +151,7 @@ std::unique_ptr<StagedFile> stage_image(const fs::path& path, const ShadedImage&
     const auto& r = unclamped ? image.unclamped_red : image.red;
     const auto& g = unclamped ? image.unclamped_green : image.green;
     const auto& b = unclamped ? image.unclamped_blue : image.blue;
+    if (unclamped) refuse_non_finite(path, image, r, g, b);
 
     // The temporary keeps the extension: OpenImageIO's writers may look at the name they open.
     auto file = std::make_unique<StagedFile>(path, "cannot write", path.extension().string());

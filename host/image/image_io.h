@@ -38,8 +38,9 @@ enum class PngCompression { smallest, fastest };
 // engine's alpha is always opaque, so no file gets one). The image goes to a temporary file in
 // the same folder, renamed into place only once complete, so a failed or interrupted write
 // never leaves a half-written file. `hdr` writes the unclamped sum instead of the clamped
-// color (float formats only). Throws InputError naming the file on failure, with the system's
-// reason where there is one.
+// color (float formats only); a sum that holds Inf or NaN is refused (InputError, where
+// "--hdr"), naming how many pixels and the first, before any file is made. Throws InputError
+// naming the file on failure, with the system's reason where there is one.
 void write_image(const std::filesystem::path& path, const ShadedImage& image, bool hdr = false,
                  PngCompression png = PngCompression::smallest);
 
