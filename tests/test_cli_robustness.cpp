@@ -359,6 +359,36 @@ TEST_CASE("Staged files are committed all together, or the ones already in place
     CHECK(names_in(folder.path).empty());
 }
 
+TEST_CASE("--gbuffer takes only a .exr name, refused before the scene is read", "[cli][robust]") {
+    TempFolder folder;
+    const std::string s = quoted(folder.write("s.json", kScene));
+    const std::string o = " -o " + quoted(folder.path / "o.png") + " --method reference";
+    for (const std::string name : {"g.png", "g", "g.exr.png", "g.exr/"}) {
+        INFO(name);
+        const auto value = (folder.path / name).string();
+        // A missing scene: the --gbuffer check comes first.
+        const auto result = run_cli("render " + quoted(folder.path / "missing.json") + " --gbuffer '" + value + "'" + o);
+        CHECK(result.exit_code == 2);
+        CHECK(first_line(result.output) == "phongcl: --gbuffer " + value +
+                                               ": a G-buffer is an OpenEXR file, so its name must end in .exr (see "
+                                               "phongcl render --help)");
+        CHECK(names_in(folder.path) == std::vector<std::string>{"s.json"});
+    }
+    // A per-pixel method too, found before the device is opened (here one that does not exist).
+    const auto gouraud = run_cli("render " + s + " --gbuffer " + quoted(folder.path / "g.exr") + " -o " +
+                                 quoted(folder.path / "o.png") + " --method gouraud --device no-such-device");
+    CHECK(gouraud.exit_code == 2);
+    CHECK(first_line(gouraud.output) == "phongcl: --gbuffer needs a per-pixel method (phong or reference)");
+    CHECK(names_in(folder.path) == std::vector<std::string>{"s.json"});
+
+    const auto upper = folder.path / "g.EXR";
+    REQUIRE(run_cli("render " + s + " --gbuffer " + quoted(upper) + o).exit_code == 0);
+    auto in = OIIO::ImageInput::open(upper.string());
+    REQUIRE(in);
+    CHECK(std::string(in->format_name()) == "openexr");
+    CHECK(in->spec().channelindex("mask") >= 0);
+}
+
 TEST_CASE("Outputs with names up to NAME_MAX are written; a failed write says the system's reason", "[cli][robust]") {
     TempFolder folder;
     const std::string s = quoted(folder.write("s.json", kScene));

@@ -3,8 +3,11 @@
 
 #include "shading/kernel_variants.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 
 namespace phongcl {
@@ -75,6 +78,13 @@ double parse_double(const std::string& option, const std::string& text) {
     if (text.empty() || *end != '\0' || !(value >= 0) || value == std::numeric_limits<double>::infinity())
         throw UsageError(option + " wants a non-negative number, not '" + text + "'");
     return value;
+}
+
+// Whatever the name, the G-buffer is OpenEXR data: another extension would mislabel it.
+bool has_exr_extension(const std::string& name) {
+    std::string ext = std::filesystem::path(name).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == ".exr";
 }
 
 }  // namespace
@@ -172,6 +182,9 @@ CliOptions parse_command_line(const std::vector<std::string>& args) {
             throw UsageError("--orbit turns the camera over a sequence: it needs --frames N" + help_hint);
         if (options.frames && !options.gbuffer_output.empty())
             throw UsageError("--gbuffer saves one frame's G-buffer: not with --frames" + help_hint);
+        if (!options.gbuffer_output.empty() && !has_exr_extension(options.gbuffer_output))
+            throw UsageError("--gbuffer " + options.gbuffer_output +
+                             ": a G-buffer is an OpenEXR file, so its name must end in .exr" + help_hint);
         break;
     case Subcommand::shade:
         expect_positional(1, "one G-buffer file");

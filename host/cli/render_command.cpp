@@ -80,13 +80,11 @@ int run_render(const CliOptions& options) {
     RenderOptions render = render_options(options);
     // Only a G-buffer that is saved needs the planes the scene's shading does not read.
     render.complete_gbuffer = !options.gbuffer_output.empty();
+    if (render.complete_gbuffer && render.method != ShadingMethod::phong && render.method != ShadingMethod::reference)
+        throw UsageError("--gbuffer needs a per-pixel method (phong or reference)");
     if (options.frames) return run_render_sequence(options, scene, render, request);
     ClRuntime runtime(options.device);
     const Frame frame = render_scene(runtime, scene, render, request);
-    if (!options.gbuffer_output.empty()) {
-        if (render.method != ShadingMethod::phong && render.method != ShadingMethod::reference)
-            throw UsageError("--gbuffer needs a per-pixel method (phong or reference)");
-    }
     // Both files or neither: each written whole under a temporary name first.
     const std::unique_ptr<StagedFile> image = stage_image(options.output, frame.image, options.hdr);
     std::unique_ptr<StagedFile> gbuffer;
