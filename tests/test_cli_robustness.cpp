@@ -293,7 +293,7 @@ TEST_CASE("An --hdr image whose sum overflows float is refused, counting its pix
         INFO(c.arguments);
         const auto result = run_cli(c.arguments);
         CHECK(result.exit_code == 2);
-        CHECK_THAT(result.output, Catch::Contains("phongcl: " + c.target.string() + ": " + expected));
+        CHECK(first_line(result.output).rfind("phongcl: " + c.target.string() + ": " + expected, 0) == 0);
         CHECK_THAT(result.output, Catch::Contains("without --hdr the clamped image is finite"));
         CHECK(names_in(folder.path) == before);  // no image, no temporary
     }

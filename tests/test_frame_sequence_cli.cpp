@@ -148,6 +148,19 @@ TEST_CASE("render --frames refuses bad patterns, counts and keys with exit 2 and
     CHECK(folder_names(folder.path) == std::vector<std::string>{"bad.json", "s.json"});
 }
 
+TEST_CASE("A frame that cannot be written is reported on the first line, with no progress line for it",
+          "[sequence][cli][robust]") {
+    TempFolder folder;
+    const std::string s = quoted(folder.write("s.json", kScene));
+    const fs::path missing = folder.path / "nodir" / "f_%04d.png";
+    const auto result = run_cli("render " + s + " -o " + quoted(missing) + " --frames 2 --method reference");
+    CHECK(result.exit_code == 2);
+    // The error is the whole of stderr: frame 0 never reached its file, so no "frame 1/2".
+    CHECK(result.output == "phongcl: " + (folder.path / "nodir" / "f_0000.png").string() +
+                               ": cannot write: No such file or directory\n");
+    CHECK(folder_names(folder.path) == std::vector<std::string>{"s.json"});
+}
+
 TEST_CASE("An interrupted sequence stops after the frame in flight, its frames whole and no temporary left",
           "[sequence][cli][robust]") {
     TempFolder folder;

@@ -142,6 +142,16 @@ SequenceSummary render_sequence(FrameSequence& sequence, const FramePattern& pat
     BackgroundImageWriter writer(hdr, writer_threads, PngCompression::fastest);
     ShadedImage image;
     const SequenceSettings& settings = sequence.settings();
+    // Progress counts frames on disk, not frames handed over: a frame whose write fails then
+    // never shows as done, and its error is the first thing said of it.
+    int reported = 0;
+    auto report_written = [&] {
+        const int written = writer.images_written();
+        if (!on_frame || written <= reported) return;
+        reported = written;
+        on_frame(SequenceProgress{settings.first_frame + (written - 1) * settings.frame_step, sequence.frames(),
+                                  seconds_since(start)});
+    };
     for (int k = settings.first_frame; k < sequence.frames(); k += settings.frame_step) {
         const FrameStageTimes times = sequence.render(k, image);
         summary.raster_seconds += times.raster_seconds;
@@ -153,9 +163,10 @@ SequenceSummary render_sequence(FrameSequence& sequence, const FramePattern& pat
             summary.interrupted_by = signal;
             break;
         }
-        if (on_frame) on_frame(SequenceProgress{k, sequence.frames(), seconds_since(start)});
+        report_written();
     }
     writer.finish();
+    report_written();
     summary.frames_written = writer.images_written();
     summary.encode_seconds = writer.write_seconds();
     summary.wall_seconds = seconds_since(start);

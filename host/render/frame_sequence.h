@@ -83,7 +83,7 @@ private:
 };
 
 struct SequenceProgress {
-    int frame = 0;                  // the frame just handed to the writer
+    int frame = 0;                  // the latest frame whose file is written (in the order handed over)
     int frames = 0;
     double elapsed_seconds = 0.0;   // since the first frame began
 };
@@ -99,12 +99,14 @@ struct SequenceSummary {
     int interrupted_by = 0;         // the signal that stopped the sequence early, or 0
 };
 
-// Renders every frame of `sequence` (those its settings deal to this process) and writes frame k to pattern.name(k) (format by its
-// extension, hdr as write_image, PNG at PngCompression::fastest), encoding on `writer_threads`
-// background threads while the next frame renders. One by default: on the 2-core machine a
-// second writer gained nothing (bench/NOTES.md, "Frames"), as the cores were never idle. After each frame `on_frame` hears of it,
-// and `interrupt_signal` is asked whether to stop: non-zero stops after that frame, once its
-// file and every earlier one is whole.
+// Renders every frame of `sequence` (those its settings deal to this process) and writes frame
+// k to pattern.name(k) (format by its extension, hdr as write_image, PNG at
+// PngCompression::fastest), encoding on `writer_threads` background threads while the next
+// frame renders. One by default: on the 2-core machine a second writer gained nothing
+// (bench/NOTES.md, "Frames"), as the cores were never idle. `on_frame` hears of frames as their
+// files are written, so never of one whose write failed. After each frame `interrupt_signal` is
+// asked whether to stop: non-zero stops after that frame, once its file and every earlier one is
+// whole.
 SequenceSummary render_sequence(FrameSequence& sequence, const FramePattern& pattern, bool hdr,
                                 const std::function<void(const SequenceProgress&)>& on_frame,
                                 const std::function<int()>& interrupt_signal,
