@@ -2,6 +2,7 @@
 // failed writes and interrupts. Renders here use the reference method on tiny frames, so no
 // kernel program is built.
 #include "cli_runner.h"
+#include "image/image_io.h"
 #include "temp_files.h"
 #include "temp_folder.h"
 
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <limits>
@@ -277,5 +279,200 @@ TEST_CASE("phongcl interrupted during a render exits 130 and leaves the earlier 
     REQUIRE(WIFEXITED(status));  // by the handler, not killed by the signal
     CHECK(WEXITSTATUS(status) == 130);
     CHECK(file_text(target) == "the earlier image");
+    CHECK(temporaries(folder.path).empty());
+}
+
+namespace {
+
+// The names in `folder` (not below it), sorted.
+std::vector<std::string> names_in(const fs::path& folder) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(folder)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// The line that starts `output`.
+std::string first_line(const std::string& output) { return output.substr(0, output.find('\n')); }
+
+}  // namespace
+
+TEST_CASE("An --hdr image whose sum overflows float is refused, counting its pixels; the clamped one is written",
+          "[cli][robust]") {
+    TempFolder folder;
+    // Two lights of ambient 3e38 on a material of ambient 1: every covered pixel sums 6e38,
+    // past float's 3.4e38, and the background stays finite.
+    const auto scene = folder.write("inf.json", R"({"image": {"width": 32, "height": 24},
+      "lights": [{"ambient": [3e38, 3e38, 3e38], "diffuse": [0, 0, 0], "specular": [0, 0, 0]},
+                 {"ambient": [3e38, 3e38, 3e38], "diffuse": [0, 0, 0], "specular": [0, 0, 0]}],
+      "objects": [{"mesh": "sphere", "material": {"ambient": [1, 1, 1]}}]})");
+    const std::string s = quoted(scene);
+
+    // Clamped, the same scene is finite: written, saturated where covered. Its G-buffer's mask
+    // says which pixels the --hdr sum overflows at.
+    const auto clamped = folder.path / "clamped.exr";
+    const auto gbuffer = folder.path / "g.exr";
+    REQUIRE(run_cli("render " + s + " -o " + quoted(clamped) + " --gbuffer " + quoted(gbuffer) + " --method reference")
+                .exit_code == 0);
+    auto in = OIIO::ImageInput::open(gbuffer.string());
+    REQUIRE(in);
+    const int mask_channel = in->spec().channelindex("mask");
+    REQUIRE(mask_channel >= 0);
+    std::vector<float> mask(32 * 24);
+    REQUIRE(in->read_image(0, 0, mask_channel, mask_channel + 1, OIIO::TypeDesc::FLOAT, mask.data()));
+    in.reset();
+    const auto covered = std::size_t(std::count(mask.begin(), mask.end(), 1.0f));
+    const auto first = std::size_t(std::find(mask.begin(), mask.end(), 1.0f) - mask.begin());
+    REQUIRE(covered > 100);
+    REQUIRE(covered < mask.size());
+    const std::string expected = "--hdr: " + std::to_string(covered) + " of 768 pixels hold Inf or NaN, the first at x " +
+                                 std::to_string(first % 32) + ", y " + std::to_string(first / 32) +
+                                 ": the sum of the lights before the clamp overflows float";
+    const phongcl::RgbImage image = phongcl::read_rgb_image(clamped);
+    for (std::size_t i = 0; i < mask.size(); ++i) {
+        INFO("pixel " << i);
+        for (int c = 0; c < 3; ++c) {
+            REQUIRE(std::isfinite(image.rgb[3 * i + c]));
+            if (mask[i] == 1.0f) REQUIRE(image.rgb[3 * i + c] == 1.0f);
+        }
+    }
+
+    const auto before = names_in(folder.path);
+    struct Case {
+        std::string arguments;
+        fs::path target;
+    };
+    const std::vector<Case> cases = {
+        {"render " + s + " -o " + quoted(folder.path / "inf.exr") + " --hdr --method reference", folder.path / "inf.exr"},
+        {"render " + s + " -o " + quoted(folder.path / "inf.tif") + " --hdr --method reference", folder.path / "inf.tif"},
+        {"render " + s + " -o " + quoted(folder.path / "f_%02d.exr") + " --hdr --frames 2 --method reference",
+         folder.path / "f_00.exr"},
+        {"shade " + quoted(gbuffer) + " --scene " + s + " -o " + quoted(folder.path / "shaded.exr") +
+             " --hdr --method reference",
+         folder.path / "shaded.exr"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.arguments);
+        const auto result = run_cli(c.arguments);
+        CHECK(result.exit_code == 2);
+        CHECK(first_line(result.output).rfind("phongcl: " + c.target.string() + ": " + expected, 0) == 0);
+        CHECK_THAT(result.output, Catch::Contains("without --hdr the clamped image is finite"));
+        CHECK(names_in(folder.path) == before);  // no image, no temporary
+    }
+}
+
+TEST_CASE("A render whose image cannot be written leaves no G-buffer either", "[cli][robust]") {
+    TempFolder folder;
+    const std::string s = quoted(folder.write("s.json", kScene));
+    fs::create_directories(folder.path / "out");
+    fs::create_directories(folder.path / "taken.png");
+    const auto gbuffer = folder.path / "out" / "g.exr";
+    struct Case {
+        fs::path image;
+        std::string reason;
+    };
+    const std::vector<Case> cases = {
+        {folder.path / "nodir" / "o.png", "cannot write: No such file or directory"},
+        {"/proc/phongcl-test-o.png", "cannot write: No such file or directory"},
+        {folder.path / "taken.png", "cannot write: it is a directory"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.image);
+        const auto result = run_cli("render " + s + " --gbuffer " + quoted(gbuffer) + " -o " + quoted(c.image) +
+                                    " --method reference");
+        CHECK(result.exit_code == 2);
+        CHECK(first_line(result.output) == "phongcl: " + c.image.string() + ": " + c.reason);
+        CHECK_FALSE(fs::exists(gbuffer));
+        CHECK(temporaries(folder.path).empty());
+    }
+    // The other way round: a G-buffer that cannot be written leaves no image.
+    const auto result = run_cli("render " + s + " --gbuffer " + quoted(folder.path / "nodir" / "g.exr") + " -o " +
+                                quoted(folder.path / "out" / "o.png") + " --method reference");
+    CHECK(result.exit_code == 2);
+    CHECK_FALSE(fs::exists(folder.path / "out" / "o.png"));
+    CHECK(names_in(folder.path / "out").empty());
+}
+
+TEST_CASE("Staged files are committed all together, or the ones already in place are removed", "[cli][robust]") {
+    TempFolder folder;
+    auto staged_text = [](const phongcl::StagedFile& file, const std::string& text) {
+        std::ofstream(file.temporary(), std::ios::binary) << text;
+    };
+    {
+        phongcl::StagedFile a(folder.path / "a.txt", "cannot write"), b(folder.path / "b.txt", "cannot write");
+        staged_text(a, "A");
+        staged_text(b, "B");
+        phongcl::commit_staged({&a, &b});
+    }
+    CHECK(file_text(folder.path / "a.txt") == "A");
+    CHECK(file_text(folder.path / "b.txt") == "B");
+    fs::remove(folder.path / "a.txt");
+    fs::remove(folder.path / "b.txt");
+    {
+        // b's rename fails (its temporary is gone) after a's has put a in place.
+        phongcl::StagedFile a(folder.path / "a.txt", "cannot write"), b(folder.path / "b.txt", "cannot write");
+        staged_text(a, "A");
+        fs::remove(b.temporary());
+        CHECK_THROWS_WITH(phongcl::commit_staged({&a, &b}),
+                          Catch::Contains((folder.path / "b.txt").string() +
+                                          ": cannot write: cannot rename the finished file into place: No such file "
+                                          "or directory (" + (folder.path / "a.txt").string()));
+    }
+    CHECK(names_in(folder.path).empty());
+}
+
+TEST_CASE("--gbuffer takes only a .exr name, refused before the scene is read", "[cli][robust]") {
+    TempFolder folder;
+    const std::string s = quoted(folder.write("s.json", kScene));
+    const std::string o = " -o " + quoted(folder.path / "o.png") + " --method reference";
+    for (const std::string name : {"g.png", "g", "g.exr.png", "g.exr/"}) {
+        INFO(name);
+        const auto value = (folder.path / name).string();
+        // A missing scene: the --gbuffer check comes first.
+        const auto result = run_cli("render " + quoted(folder.path / "missing.json") + " --gbuffer '" + value + "'" + o);
+        CHECK(result.exit_code == 2);
+        CHECK(first_line(result.output) == "phongcl: --gbuffer " + value +
+                                               ": a G-buffer is an OpenEXR file, so its name must end in .exr (see "
+                                               "phongcl render --help)");
+        CHECK(names_in(folder.path) == std::vector<std::string>{"s.json"});
+    }
+    // A per-pixel method too, found before the device is opened (here one that does not exist).
+    const auto gouraud = run_cli("render " + s + " --gbuffer " + quoted(folder.path / "g.exr") + " -o " +
+                                 quoted(folder.path / "o.png") + " --method gouraud --device no-such-device");
+    CHECK(gouraud.exit_code == 2);
+    CHECK(first_line(gouraud.output) == "phongcl: --gbuffer needs a per-pixel method (phong or reference)");
+    CHECK(names_in(folder.path) == std::vector<std::string>{"s.json"});
+
+    const auto upper = folder.path / "g.EXR";
+    REQUIRE(run_cli("render " + s + " --gbuffer " + quoted(upper) + o).exit_code == 0);
+    auto in = OIIO::ImageInput::open(upper.string());
+    REQUIRE(in);
+    CHECK(std::string(in->format_name()) == "openexr");
+    CHECK(in->spec().channelindex("mask") >= 0);
+}
+
+TEST_CASE("Outputs with names up to NAME_MAX are written; a failed write says the system's reason", "[cli][robust]") {
+    TempFolder folder;
+    const std::string s = quoted(folder.write("s.json", kScene));
+    const auto image = folder.path / (std::string(245, 'a') + ".png");     // 249 bytes
+    const auto gbuffer = folder.path / (std::string(251, 'b') + ".exr");   // 255 bytes, NAME_MAX
+    const auto result = run_cli("render " + s + " -o " + quoted(image) + " --gbuffer " + quoted(gbuffer) +
+                                " --method reference");
+    REQUIRE(result.exit_code == 0);
+    const phongcl::RgbImage written = phongcl::read_rgb_image(image);
+    CHECK(written.width == 16);
+    CHECK(written.height == 12);
+    auto in = OIIO::ImageInput::open(gbuffer.string());
+    REQUIRE(in);
+    CHECK(in->spec().width == 16);
+    CHECK(names_in(folder.path) == std::vector<std::string>{image.filename().string(), gbuffer.filename().string(),
+                                                           "s.json"});
+    // One byte past NAME_MAX: the system says why.
+    const auto too_long = folder.path / (std::string(252, 'c') + ".png");
+    const auto refused = run_cli("render " + s + " -o " + quoted(too_long) + " --method reference");
+    CHECK(refused.exit_code == 2);
+    CHECK(first_line(refused.output) == "phongcl: " + too_long.string() +
+                                            ": cannot write: cannot rename the finished file into place: File name "
+                                            "too long");
     CHECK(temporaries(folder.path).empty());
 }
