@@ -276,23 +276,24 @@ TEST_CASE("Under mpirun a rank whose OpenCL device fails makes the job exit 3, n
     CHECK(files_in(folder.path) == 0);
 }
 
+namespace {
+
 // A rank that throws in the middle of its band (a device lost, an allocation refused) while
 // the others carry on: at the culling counts, the others are in the counts' exchange; at the
 // gather, in the gather. Every rank must leave at the next exchange with the failed rank's code.
-TEST_CASE("Under mpirun a rank that fails while shading or gathering ends the job: every rank exits 3", "[mpi]") {
+struct FailingRank {
+    int ranks, failing;
+    const char* where;
+    bool culled;            // the many-light scene culled (else the default scene, small)
+    bool plain_mpirun_too;  // also as users run it: mpirun ends the job at the first rank's exit
+};
+
+void check_failing_ranks(std::initializer_list<FailingRank> cases) {
     const std::string culled = "render " + scene("many_lights.json") + " --width 320 --height 256 --error-budget 0.05";
     const std::string small = "render " + scene("default.json") + " --width 64 --height 48";
-    struct Case {
-        int ranks, failing;
-        const char* where;
-        std::string render;
-        bool plain_mpirun_too;  // also as users run it: mpirun ends the job at the first rank's exit
-    };
-    for (const Case& c : {Case{2, 1, "counts", culled, true}, Case{3, 2, "counts", culled, false},
-                          Case{3, 0, "counts", culled, false}, Case{2, 1, "gather", small, false},
-                          Case{3, 0, "gather", small, true}}) {
+    for (const FailingRank& c : cases) {
         const TempFolder folder;
-        const std::string render = c.render + " -o " + quoted(folder.path / "out.png");
+        const std::string render = (c.culled ? culled : small) + " -o " + quoted(folder.path / "out.png");
         const std::string fail = "PHONGCL_TEST_FAIL_RANK=" + std::to_string(c.failing) + ":" + c.where;
         const CliResult job = run_mpi(c.ranks, render, kWaitForEveryRank + " " + fail, kReportEachRank);
         INFO("rank " << c.failing << " of " << c.ranks << " fails at its " << c.where << ": " << job.output);
@@ -318,4 +319,17 @@ TEST_CASE("Under mpirun a rank that fails while shading or gathering ends the jo
             CHECK(files_in(folder.path) == 0);
         }
     }
+}
+
+}  // namespace
+
+// Each exchange once, with a rank other than 0 failing at one and rank 0 at the other, each
+// also under plain mpirun; the other ranks and rank counts are among the slow sweeps.
+TEST_CASE("Under mpirun a rank that fails while shading or gathering ends the job: every rank exits 3", "[mpi]") {
+    check_failing_ranks({{2, 1, "counts", true, true}, {3, 0, "gather", false, true}});
+}
+
+TEST_CASE("Under mpirun a rank that fails while shading or gathering ends the job, at other ranks and rank counts",
+          "[mpi][slow]") {
+    check_failing_ranks({{3, 2, "counts", true, false}, {3, 0, "counts", true, false}, {2, 1, "gather", false, false}});
 }
