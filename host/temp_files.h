@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,13 +72,15 @@ private:
     std::string failure_;
     std::filesystem::path temporary_;
     bool committed_ = false;
-    InFlightTemporary in_flight_;
+    std::optional<InFlightTemporary> in_flight_;
 };
 
-// Renames each written temporary onto its target: all of them, or none when one fails (a
-// target that is a folder is found before any rename; a rename that fails anyway removes the
-// targets the earlier ones put in place, so no run leaves half its outputs). Throws InputError
-// naming the target that failed and the system's reason.
+// Renames each written temporary onto its target: all of them, or none when one fails. A
+// target that is a folder, or whose name is too long for its folder, is found before any
+// rename; a rename that fails anyway puts back the earlier files the ones before it replaced
+// (or removes them where there were none, or no link could keep them), so no run leaves half
+// its outputs. SIGINT and SIGTERM wait until the renames are done or undone. Throws
+// InputError naming the target that failed and the system's reason.
 void commit_staged(const std::vector<StagedFile*>& files);
 
 // The system's words for `error_number` (strerror: "No space left on device"), or "" for 0.

@@ -393,7 +393,7 @@ TEST_CASE("A render whose image cannot be written leaves no G-buffer either", "[
     CHECK(names_in(folder.path / "out").empty());
 }
 
-TEST_CASE("Staged files are committed all together, or the ones already in place are removed", "[cli][robust]") {
+TEST_CASE("Staged files are committed all together, or the ones already in place are undone", "[cli][robust]") {
     TempFolder folder;
     auto staged_text = [](const phongcl::StagedFile& file, const std::string& text) {
         std::ofstream(file.temporary(), std::ios::binary) << text;
@@ -416,9 +416,23 @@ TEST_CASE("Staged files are committed all together, or the ones already in place
         CHECK_THROWS_WITH(phongcl::commit_staged({&a, &b}),
                           Catch::Contains((folder.path / "b.txt").string() +
                                           ": cannot write: cannot rename the finished file into place: No such file "
-                                          "or directory (" + (folder.path / "a.txt").string()));
+                                          "or directory (written with it: " + (folder.path / "a.txt").string() +
+                                          " removed again)"));
     }
     CHECK(names_in(folder.path).empty());
+    {
+        // The same with earlier files at both targets: a's comes back as it was, b's is untouched.
+        std::ofstream(folder.path / "a.txt", std::ios::binary) << "earlier A";
+        std::ofstream(folder.path / "b.txt", std::ios::binary) << "earlier B";
+        phongcl::StagedFile a(folder.path / "a.txt", "cannot write"), b(folder.path / "b.txt", "cannot write");
+        staged_text(a, "A");
+        fs::remove(b.temporary());
+        CHECK_THROWS_WITH(phongcl::commit_staged({&a, &b}),
+                          Catch::EndsWith("(written with it: " + (folder.path / "a.txt").string() + " back as it was)"));
+    }
+    CHECK(file_text(folder.path / "a.txt") == "earlier A");
+    CHECK(file_text(folder.path / "b.txt") == "earlier B");
+    CHECK(names_in(folder.path) == std::vector<std::string>{"a.txt", "b.txt"});
 }
 
 TEST_CASE("--gbuffer takes only a .exr name, refused before the scene is read", "[cli][robust]") {
@@ -467,12 +481,17 @@ TEST_CASE("Outputs with names up to NAME_MAX are written; a failed write says th
     CHECK(in->spec().width == 16);
     CHECK(names_in(folder.path) == std::vector<std::string>{image.filename().string(), gbuffer.filename().string(),
                                                            "s.json"});
-    // One byte past NAME_MAX: the system says why.
+    // One byte past NAME_MAX: refused before any rename, so the G-buffer of the render above,
+    // which this one would replace, is left as it was (a rollback once removed it).
+    const std::string earlier = file_text(gbuffer);
     const auto too_long = folder.path / (std::string(252, 'c') + ".png");
-    const auto refused = run_cli("render " + s + " -o " + quoted(too_long) + " --method reference");
+    const auto refused =
+        run_cli("render " + s + " -o " + quoted(too_long) + " --gbuffer " + quoted(gbuffer) + " --method reference");
     CHECK(refused.exit_code == 2);
     CHECK(first_line(refused.output) == "phongcl: " + too_long.string() +
-                                            ": cannot write: cannot rename the finished file into place: File name "
-                                            "too long");
-    CHECK(temporaries(folder.path).empty());
+                                            ": cannot write: File name too long (its name has 256 bytes, its folder "
+                                            "takes at most 255)");
+    CHECK(file_text(gbuffer) == earlier);
+    CHECK(names_in(folder.path) == std::vector<std::string>{image.filename().string(), gbuffer.filename().string(),
+                                                           "s.json"});
 }

@@ -108,7 +108,7 @@ TEST_CASE("Every G-buffer camera attribute is checked: finite, near < far, its t
     CHECK_THAT(e.reason(), Catch::Contains("must be a float, is int"));
 }
 
-TEST_CASE("A G-buffer's view_from_world must be a rotation and a translation", "[gbuffer][robust]") {
+TEST_CASE("A G-buffer's view_from_world must be orthonormal (a rotation, or a mirror) and a translation", "[gbuffer][robust]") {
     // Each of these was read, then blamed on the scene's first light at shading time.
     TempFolder folder;
     const std::string where = "attribute phongcl:view_from_world";
@@ -126,7 +126,7 @@ TEST_CASE("A G-buffer's view_from_world must be a rotation and a translation", "
     c.view = glm::scale(c.view, glm::vec3(3e38f));
     e = gbuffer_error(write_gbuffer(folder, c));
     CHECK(e.where() == where);
-    CHECK_THAT(e.reason(), Catch::Contains("not a rotation: its columns have lengths 3e+38, 3e+38, 3e+38"));
+    CHECK_THAT(e.reason(), Catch::Contains("not a rotation or a mirror: its columns have lengths 3e+38, 3e+38, 3e+38"));
 
     c = {};
     c.view = glm::scale(c.view, glm::vec3(1.0f, 1.0f, 1.01f));  // a 1% stretch along z
@@ -136,11 +136,10 @@ TEST_CASE("A G-buffer's view_from_world must be a rotation and a translation", "
     c.view[1][3] = 0.5f;
     CHECK_THAT(gbuffer_error(write_gbuffer(folder, c)).reason(), Catch::Contains("its last row is 0 0.5 0 1, not 0 0 0 1"));
 
+    // An eye far from the world's origin is a camera a scene may have, not a bad file.
     c = {};
     c.view[3][0] = 3e38f;
-    e = gbuffer_error(write_gbuffer(folder, c));
-    CHECK(e.where() == where);
-    CHECK_THAT(e.reason(), Catch::Contains("puts the eye more than 2^60 from the world's origin"));
+    CHECK(load_gbuffer_exr(write_gbuffer(folder, c)).camera.view_from_world == c.view);
 
     // Any look-at passes, as does a mirror (an orthonormal matrix of determinant -1) and a
     // rotation rounded to half precision.

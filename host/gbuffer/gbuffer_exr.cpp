@@ -124,11 +124,11 @@ std::vector<std::string> material_names(const oiio::ImageSpec& spec, const std::
     return names;
 }
 
-// phongcl:view_from_world must be what a look-at makes: a rotation and a translation. Shading
-// moves the scene's lights into eye space with it and normalizes their directions, and the
-// attenuation's distances and the spot cones' angles are measured there: a singular matrix
-// maps a direction to zero, and a scale or shear (3e38 entries) changes distances and angles,
-// so either was blamed on a light the scene gives correctly. The tolerance takes any rounding
+// phongcl:view_from_world must be what a look-at makes: a rotation (or a mirror) and a
+// translation. Shading moves the scene's lights into eye space with it and normalizes their
+// directions, and the attenuation's distances and the spot cones' angles are measured there:
+// a singular matrix maps a direction to zero, and a scale or shear (3e38 entries) changes
+// distances and angles, so either was blamed on a light the scene gives correctly. The tolerance takes any rounding
 // of a rotation down to half precision (2^-11 per entry); a float look-at is within 1e-6.
 void require_view_transform(const glm::mat4& view_from_world, const std::string& file) {
     const std::string where = std::string("attribute ") + kViewFromWorld;
@@ -137,7 +137,7 @@ void require_view_transform(const glm::mat4& view_from_world, const std::string&
     const double determinant = glm::determinant(r);
     if (determinant == 0.0)
         throw InputError(file, where,
-                         "must be a view transform (a rotation and a translation), but its 3x3 part is singular "
+                         "must be a view transform (an orthonormal 3x3 part and a translation), but its 3x3 part is singular "
                          "(determinant 0): lights cannot be moved into eye space with it");
     const glm::dmat3 gram = glm::transpose(r) * r;
     double deviation = 0.0;
@@ -151,8 +151,8 @@ void require_view_transform(const glm::mat4& view_from_world, const std::string&
     };
     if (!(deviation <= kTolerance))
         throw InputError(file, where,
-                         "must be a view transform (a rotation and a translation), but its 3x3 part is not a "
-                         "rotation: its columns have lengths " + shown(glm::length(r[0])) + ", " +
+                         "must be a view transform (an orthonormal 3x3 part and a translation), but its 3x3 part is not a "
+                         "rotation or a mirror: its columns have lengths " + shown(glm::length(r[0])) + ", " +
                              shown(glm::length(r[1])) + ", " + shown(glm::length(r[2])) +
                              " and R^T R differs from the identity by " + shown(deviation) + " (at most " +
                              shown(kTolerance) +
@@ -161,18 +161,12 @@ void require_view_transform(const glm::mat4& view_from_world, const std::string&
                              view_from_world[3][3]);
     if (!(glm::length(glm::dvec4(last_row) - glm::dvec4(0.0, 0.0, 0.0, 1.0)) <= kTolerance))
         throw InputError(file, where,
-                         "must be a view transform (a rotation and a translation), but its last row is " +
+                         "must be a view transform (an orthonormal 3x3 part and a translation), but its last row is " +
                              format_number(last_row.x) + " " + format_number(last_row.y) + " " +
                              format_number(last_row.z) + " " + format_number(last_row.w) + ", not 0 0 0 1");
-    // With a rotation, the translation's length is the eye's distance from the world's origin.
-    const glm::vec3 translation(view_from_world[3]);
-    for (int k = 0; k < 3; ++k)
-        if (!(std::abs(translation[k]) <= PHONGCL_POSITION_MAX))
-            throw InputError(file, where,
-                             "its translation (" + format_number(translation.x) + ", " + format_number(translation.y) +
-                                 ", " + format_number(translation.z) +
-                                 ") puts the eye more than 2^60 from the world's origin, beyond where shading can "
-                                 "place a light near that origin");
+    // The translation is not checked here: its entries are finite (every attribute's are), and
+    // how far the eye is from the world's origin is no fault of the file, since a scene may put
+    // its camera anywhere. Shading checks each positional light's distance from the eye.
 }
 
 }  // namespace
@@ -221,8 +215,8 @@ std::unique_ptr<StagedFile> stage_gbuffer_exr(const std::filesystem::path& path,
         std::string why = out->geterror();
         // Release the half-written temporary before it is removed.
         if (close_after_failure) out->close();
-        if (error && why.find(system_reason(error)) == std::string::npos)
-            why += (why.empty() ? "" : " (") + system_reason(error) + (why.empty() ? "" : ")");
+        // errno only where the library said nothing (image_io.cpp's writer says why).
+        if (why.empty()) why = system_reason(error);
         staged->fail(why);
     };
     step([&] { return out->open(staged->temporary().string(), spec); }, false);

@@ -6,8 +6,9 @@
 //             material     UINT   index into phongcl:materials; 4294967295 on background (also
 //                                 read: FLOAT or HALF holding whole numbers, as oiiotool writes it)
 //             mask         FLOAT  1 where a surface covers the pixel, 0 for background
-//   header    phongcl:view_from_world  m44f  world → eye space, as OpenGL lays it out: a
-//                                 rotation and a translation, as a look-at makes (within 1e-3)
+//   header    phongcl:view_from_world  m44f  world → eye space, as OpenGL lays it out: an
+//                                 orthonormal 3x3 part (a rotation as a look-at makes, or a
+//                                 mirror) within 1e-3, and a translation
 //             phongcl:clip_from_view   m44f  eye → clip space (the projection), the same way
 //             phongcl:near, phongcl:far float eye-space distances of the near and far planes
 //             phongcl:materials  string[]  the material each index means, by name, in index

@@ -91,7 +91,9 @@ OIIO::ImageBuf read_or_throw(const std::filesystem::path& path) {
         if (!in) throw InputError(file, "", "cannot read image: " + one_line(OIIO::geterror()));
         const OIIO::ImageSpec& spec = in->spec();
         if (spec.nchannels < 3) throw InputError(file, "", "has fewer than 3 channels");
-        require_image_size(file, "an image", "loading and comparing", spec.width, spec.height * std::max(1, spec.depth),
+        // As the G-buffer reader does: a volume's height times depth could also overflow int.
+        if (spec.depth > 1) throw InputError(file, "", "is a volume image; compare takes 2D images");
+        require_image_size(file, "an image", "loading and comparing", spec.width, spec.height,
                            compare_bytes_per_pixel(spec.nchannels));
     }
     OIIO::ImageBuf image(file);

@@ -163,8 +163,10 @@ std::unique_ptr<StagedFile> stage_image(const fs::path& path, const ShadedImage&
         errno = 0;
         if (call()) return;
         const int error = errno;
-        std::string reason = std::string(what) + ": " + out->geterror();
-        if (error && reason.find(system_reason(error)) == std::string::npos) reason += " (" + system_reason(error) + ")";
+        // errno only where the library said nothing: a step that succeeded inside it may
+        // have left one that has nothing to do with this failure.
+        const std::string said = out->geterror();
+        const std::string reason = std::string(what) + ": " + (said.empty() ? system_reason(error) : said);
         file->fail(reason);
     };
     if (encoding == ImageEncoding::unorm8) {
