@@ -151,6 +151,9 @@ TEST_CASE("Bad animation keys are refused naming the key and the reason", "[sequ
         {R"({"camera": [{"eye": [1, 0, 5]}]})", "animation.camera[0].time", "missing"},
         {R"({"camera": [{"time": 1.5}]})", "animation.camera[0].time", "[0, 1]"},
         {R"({"camera": [{"time": 0.5}, {"time": 0.5}]})", "animation.camera[1].time", "later than the key before"},
+        // A float key time is shown as the file wrote it (0.3), not as its float's nine digits.
+        {R"({"camera": [{"time": 0.3}, {"time": 0.2}]})", "animation.camera[1].time",
+         "later than the key before it (0.3), got 0.2"},
         {R"({"camera": [{"time": 0, "eys": [1, 2, 3]}]})", "animation.camera[0].eys", "did you mean eye"},
         {R"({"camera": [{"time": 0, "eye": [0, 0, 0]}]})", "animation.camera[0].eye", "eye and target must differ"},
         {R"({"camera": [{"time": 0, "up": [0, 0, 2]}]})", "animation.camera[0].up", "parallel"},

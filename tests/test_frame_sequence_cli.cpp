@@ -140,6 +140,8 @@ TEST_CASE("render --frames refuses bad patterns, counts and keys with exit 2 and
         {"render " + s + o + " --frames many", "--frames wants a whole number"},
         {"render " + s + o + " --orbit 90", "--orbit turns the camera over a sequence: it needs --frames"},
         {"render " + s + o + " --frames 2 --orbit north", "--orbit wants an angle"},
+        {"render " + s + o + " --frames 2 --orbit 1e7",
+         "--orbit wants an angle in degrees from -1000000 to 1000000 (e.g. 360, or -90), not '1e7'"},
         {"render " + s + o + " --frames 2 --gbuffer " + quoted(folder.path / "g.exr"), "not with --frames"},
         {"render " + s + " -o " + quoted(folder.path / "f_%d.xyz") + " --frames 2", "no image format"},
         {"render " + bad_key + o + " --frames 2", "animation.camera[1].time: must be later than the key before it"},

@@ -95,8 +95,10 @@ int parse_frames(const std::string& option, const std::string& text) {
 double parse_angle(const std::string& option, const std::string& text) {
     char* end = nullptr;
     const double value = std::strtod(text.c_str(), &end);
+    // A bound against a mistyped value, not a limit of the math: a million degrees is 2,778 turns.
     if (text.empty() || *end != '\0' || !std::isfinite(value) || std::abs(value) > 1e6)
-        throw UsageError(option + " wants an angle in degrees (e.g. 360, or -90), not '" + text + "'");
+        throw UsageError(option + " wants an angle in degrees from -1000000 to 1000000 (e.g. 360, or -90), not '" +
+                         text + "'");
     return value;
 }
 
@@ -133,8 +135,8 @@ std::string usage(std::optional<Subcommand> subcommand) {
                "  --frames N          render N frames in one process; OUT is a pattern with one frame\n"
                "                      number field, e.g. out_%04d.png (frame 7: out_0007.png); the scene's\n"
                "                      animation keys (docs/scene-format.md) move the camera and lights\n"
-               "  --orbit D           with --frames: turn the camera D degrees about its target over the\n"
-               "                      sequence, D*k/N at frame k (360: a loop)\n" + kUnderMpirun;
+               "  --orbit D           with --frames: turn the camera D degrees (at most 1000000 either way)\n"
+               "                      about its target over the sequence, D*k/N at frame k (360: a loop)\n" + kUnderMpirun;
     case Subcommand::shade:
         return "usage: phongcl shade GBUFFER.exr --scene SCENE -o OUT [options]\n"
                "  --scene SCENE       the scene whose lights and materials (matched by the file's names) shade the G-buffer\n"

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace phongcl {
@@ -63,6 +64,15 @@ std::string format_number(double value) {
     char text[32];
     std::snprintf(text, sizeof text, "%.9g", value);
     return text;
+}
+
+std::string format_number(float value) {
+    char text[32];
+    for (int digits = 6; digits < 9; ++digits) {
+        std::snprintf(text, sizeof text, "%.*g", digits, double(value));
+        if (std::strtof(text, nullptr) == value) return text;
+    }
+    return format_number(double(value));
 }
 
 std::string format_magnitude(double value) {

@@ -27,6 +27,9 @@ std::string closest_name(const std::string& name, const std::vector<std::string>
 
 // A number as a message shows it: shortest form, no trailing zeros.
 std::string format_number(double value);
+// A float as its shortest decimal that reads back as the same float: 0.2, where the float's own
+// digits (0.200000003) would read as a different number than the file wrote.
+std::string format_number(float value);
 // A magnitude to three digits, where a float's rounding shown in full would only be noise.
 std::string format_magnitude(double value);
 
