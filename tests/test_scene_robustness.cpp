@@ -92,7 +92,7 @@ TEST_CASE("A number too large for a double is named by its key, as one too large
     const InputError overflow = scene_error(R"({"materials":{"m":{"shininess":1e999}}})");
     CHECK(overflow.where() == "materials.m.shininess");
     CHECK(overflow.reason() ==
-          "must be a finite number that fits a float, got 1e999, too large even for a double (line 1, column 32)");
+          "must be a finite number, got 1e999, too large even for a double (line 1, column 32)");
     CHECK(scene_error(R"({"materials":{"m":{"shininess":1e39}}})").where() == "materials.m.shininess");
     const std::pair<const char*, const char*> keys[] = {
         {R"({"image": {"width": 1e999}})", "image.width"},
@@ -109,6 +109,7 @@ TEST_CASE("A number too large for a double is named by its key, as one too large
         const InputError error = scene_error(text);
         CHECK(error.where() == key);
         CHECK_THAT(error.reason(), Catch::Contains("too large even for a double (line 1, column "));
+        CHECK_THAT(error.reason(), !Catch::Contains("float"));  // image.width wants a whole number
     }
     // No key to name at the root; where an object expects a key, a number is a syntax error.
     const InputError root = scene_error("1e999");

@@ -448,14 +448,16 @@ private:
     // A number too large for a double, spelt `literal` at byte `at`. nlohmann refuses it in
     // place of the value, before the reader sees one, so the key is named here: a number that
     // fits a double but not a float (1e39) is named by its key too (JsonFields::number). The
-    // position stays: it finds the number in a scene written on one line.
+    // reason does not say "float": the key may want a whole number (image.width), and which
+    // the lexer cannot know. The position stays: it finds the number in a scene written on one
+    // line.
     [[noreturn]] void refuse_overflow(const std::string& literal, std::size_t at) const {
         const std::string position = at == std::string::npos ? "" : line_and_column(text_, at);
         const std::string key = stack_.empty() ? "" : path();  // "" at the root
         if (key.empty())
             throw InputError(source_.string(), position, "number overflow: " + literal + " is too large for a double");
         throw InputError(source_.string(), key,
-                         "must be a finite number that fits a float, got " + literal +
+                         "must be a finite number, got " + literal +
                              ", too large even for a double" + (position.empty() ? "" : " (" + position + ")"));
     }
 
