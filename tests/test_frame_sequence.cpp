@@ -55,6 +55,16 @@ InputError parse_error(const std::string& text) {
     throw std::logic_error("unreachable");
 }
 
+// `frames` frames of `scene` shaded by the double reference: for the tests of what the keys
+// do between frames, which no kernel changes.
+FrameSequence reference_sequence(const Scene& scene, int frames) {
+    RenderOptions options;
+    options.method = ShadingMethod::reference;
+    SequenceSettings settings;
+    settings.frames = frames;
+    return FrameSequence(test_runtime(), scene, options, ShadeRequest{}, settings);
+}
+
 bool same_bits(const AlignedVector<float>& a, const AlignedVector<float>& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
@@ -274,11 +284,7 @@ TEST_CASE("A camera that degenerates between two keys is refused naming the fram
         "animation": {"camera": [{"time": 0, "eye": [0, 0, 5], "target": [0, 0, -5]},
                                  {"time": 1, "eye": [0, 0, -5], "target": [0, 0, 5]}]}})",
                                     "swap.json");
-    RenderOptions options;
-    options.method = ShadingMethod::reference;
-    SequenceSettings settings;
-    settings.frames = 5;
-    FrameSequence sequence(test_runtime(), scene, options, ShadeRequest{}, settings);
+    FrameSequence sequence = reference_sequence(scene, 5);
     ShadedImage image;
     sequence.render(0, image);
     sequence.render(1, image);
@@ -295,11 +301,7 @@ TEST_CASE("A light that passes beyond shading's reach between keys is refused na
                       "lights": [{"light": 0, "keys": [{"time": 0, "position": [0, 3, 0, 1]},
                                                        {"time": 1, "position": [0, 3, 1, 1]}]}]}})",
                                     "far.json");
-    RenderOptions options;
-    options.method = ShadingMethod::reference;
-    SequenceSettings settings;
-    settings.frames = 3;
-    FrameSequence sequence(test_runtime(), scene, options, ShadeRequest{}, settings);
+    FrameSequence sequence = reference_sequence(scene, 3);
     ShadedImage image;
     sequence.render(0, image);
     try {
