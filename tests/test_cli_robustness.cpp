@@ -435,6 +435,35 @@ TEST_CASE("Staged files are committed all together, or the ones already in place
     CHECK(names_in(folder.path) == std::vector<std::string>{"a.txt", "b.txt"});
 }
 
+TEST_CASE("A staged file passes over temporary names another writer holds, and leaves theirs alone",
+          "[cli][robust]") {
+    // Ranks on other hosts (or in other PID namespaces) can share this process's PID and so
+    // its names: the names it would take next are made here first, as such a writer would.
+    TempFolder folder;
+    std::string first_name;
+    {
+        const phongcl::StagedFile probe(folder.path / "out.png", "cannot write", ".png");
+        first_name = probe.temporary().filename().string();
+    }
+    // `.phongcl-PID-N.tmp.png`: the same PID and the next numbers.
+    const std::size_t dash = first_name.rfind('-'), dot = first_name.find(".tmp");
+    REQUIRE(dash != std::string::npos);
+    REQUIRE(dot != std::string::npos);
+    const std::string prefix = first_name.substr(0, dash + 1);
+    const unsigned next = unsigned(std::stoul(first_name.substr(dash + 1, dot - dash - 1))) + 1;
+    for (unsigned k = next; k < next + 3; ++k)
+        std::ofstream(folder.path / (prefix + std::to_string(k) + ".tmp.png"), std::ios::binary) << "theirs";
+    {
+        phongcl::StagedFile file(folder.path / "out.png", "cannot write", ".png");
+        CHECK(file.temporary().filename().string() == prefix + std::to_string(next + 3) + ".tmp.png");
+        std::ofstream(file.temporary(), std::ios::binary) << "ours";
+        phongcl::commit_staged({&file});
+    }
+    CHECK(file_text(folder.path / "out.png") == "ours");
+    for (unsigned k = next; k < next + 3; ++k)
+        CHECK(file_text(folder.path / (prefix + std::to_string(k) + ".tmp.png")) == "theirs");
+}
+
 TEST_CASE("--gbuffer takes only a .exr name, refused before the scene is read", "[cli][robust]") {
     TempFolder folder;
     const std::string s = quoted(folder.write("s.json", kScene));
