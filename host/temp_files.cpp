@@ -26,8 +26,10 @@ enum : int { kFree = 0, kClaimed = 1, kReady = 2 };
 std::atomic<int> slot_state[kSlots];
 char slot_path[kSlots][kMaxPath];
 
-// Set while a DeferredInterrupt lives; then the first signal is kept in deferred_signal.
+// Set while a DeferredInterrupt lives; then the first signal is kept in deferred_signal
+// (SIGTERM only while deferring_sigterm is set too).
 std::atomic<bool> deferring{false};
+std::atomic<bool> deferring_sigterm{false};
 std::atomic<int> deferred_signal{0};
 // Set while commit_staged renames a run's outputs into place: a signal then waits in
 // signal_in_commit until they are all in place or all back, so no run leaves half of them.
@@ -36,7 +38,8 @@ std::atomic<int> signal_in_commit{0};
 
 extern "C" void remove_temporaries_and_exit(int signal_number) {
     int none = 0;
-    if (deferring.load() && deferred_signal.compare_exchange_strong(none, signal_number)) return;
+    const bool deferred = deferring.load() && (signal_number != SIGTERM || deferring_sigterm.load());
+    if (deferred && deferred_signal.compare_exchange_strong(none, signal_number)) return;
     if (committing.load()) {
         signal_in_commit.compare_exchange_strong(none, signal_number);
         return;  // whichever thread took it: the committing one acts on it when done
@@ -79,8 +82,9 @@ void install_interrupt_cleanup() {
     ::sigaction(SIGTERM, &action, nullptr);
 }
 
-DeferredInterrupt::DeferredInterrupt() {
+DeferredInterrupt::DeferredInterrupt(bool defer_sigterm) {
     deferred_signal.store(0);
+    deferring_sigterm.store(defer_sigterm);
     deferring.store(true);
 }
 

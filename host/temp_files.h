@@ -18,10 +18,13 @@ void install_interrupt_cleanup();
 
 // While one lives, a first SIGINT or SIGTERM does not end the program: it is recorded for
 // signal() to report, so a loop of many outputs (a sequence's frames) can stop between two of
-// them with every file it wrote whole. A second signal ends the program as above.
+// them with every file it wrote whole. A second signal ends the program as above. With
+// `defer_sigterm` false only SIGINT waits: SIGTERM ends the program at once, for a process
+// whose sender kills it soon after (mpirun sends SIGTERM to its ranks, then SIGKILL a second
+// later, which no handler sees and which would leave the temporary in flight).
 class DeferredInterrupt {
 public:
-    DeferredInterrupt();
+    explicit DeferredInterrupt(bool defer_sigterm = true);
     ~DeferredInterrupt();
     DeferredInterrupt(const DeferredInterrupt&) = delete;
     DeferredInterrupt& operator=(const DeferredInterrupt&) = delete;

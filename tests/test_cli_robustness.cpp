@@ -235,6 +235,36 @@ TEST_CASE("An interrupt removes the temporary file in flight and exits 128 + the
     }
 }
 
+TEST_CASE("A deferred interrupt keeps the first SIGINT, and SIGTERM unless told not to", "[cli][robust]") {
+    // Exit 0: the signal was kept for the loop to read; 128 + the signal: it ended the process.
+    struct Case {
+        bool defer_sigterm;
+        int signal_number;
+        bool kept;
+    };
+    const Case cases[] = {{true, SIGINT, true}, {true, SIGTERM, true}, {false, SIGINT, true}, {false, SIGTERM, false}};
+    TempFolder folder;
+    for (const Case& c : cases) {
+        INFO("defer_sigterm " << c.defer_sigterm << ", signal " << c.signal_number);
+        const auto temporary = folder.write(".out.tmp2_0.png", "half an image");
+        const pid_t child = ::fork();
+        REQUIRE(child >= 0);
+        if (child == 0) {
+            phongcl::install_interrupt_cleanup();
+            const phongcl::InFlightTemporary in_flight(temporary);
+            const phongcl::DeferredInterrupt interrupt(c.defer_sigterm);
+            ::raise(c.signal_number);
+            ::_exit(interrupt.signal() == c.signal_number ? 0 : 1);
+        }
+        int status = 0;
+        REQUIRE(::waitpid(child, &status, 0) == child);
+        REQUIRE(WIFEXITED(status));
+        CHECK(WEXITSTATUS(status) == (c.kept ? 0 : 128 + c.signal_number));
+        CHECK(fs::exists(temporary) == c.kept);
+        fs::remove(temporary);
+    }
+}
+
 namespace {
 
 // Whether `pid` catches `signal`, read from the SigCgt mask of /proc/PID/status, polled for up

@@ -5,6 +5,7 @@
 // Every mpirun here is given Open MPI's two allow-root variables (CI runs as root in a container,
 // where mpirun refuses to start without both).
 #include "cli_runner.h"
+#include "image/image_io.h"
 #include "temp_folder.h"
 #include "undimmed_lights_scene.h"
 
@@ -252,6 +253,44 @@ TEST_CASE("Under mpirun a rank that dies or fails in a split sequence fails the 
     CHECK(count_of(failed.output, "rank exited") == 3);
     CHECK(count_of(failed.output, "phongcl: rank 1 of 3 failed (exit 3): frames 0 on were not written") == 1);
     CHECK(files_in(folder.path) == 0);
+}
+
+TEST_CASE("Ctrl-C on mpirun during a dealt sequence leaves whole frames and no temporary", "[mpi][slow]") {
+    // mpirun turns SIGINT into SIGTERM to every rank and SIGKILL a second later: a rank that
+    // waited out its frame in flight was killed inside its write. 4K float EXRs, about a second
+    // to write each, left both ranks' temporaries in every try; with SIGTERM taken at once,
+    // none in every try.
+    const TempFolder folder;
+    const fs::path log = folder.path / "job.log";
+    const fs::path frames = folder.path / "frames";
+    fs::create_directories(frames);
+    const std::string job = kJobTimeLimit + " env " + kAllowRoot + leak_options() + " '" + PHONGCL_MPIEXEC +
+                            "' -n 2 --oversubscribe '" + PHONGCL_CLI + "' render " + scene("default.json") +
+                            " --width 3840 --height 2160 --hdr --frames 200 -o " + quoted(frames / "f_%04d.exr");
+    // timeout hands the SIGINT on to mpirun. The second frame of rank 0 (frame 2) on disk: the
+    // ranks are writing their next ones.
+    const std::string script = job + " > " + quoted(log) + " 2>&1 & job=$!; for i in $(seq 1200); do [ -e " +
+                               quoted(frames / "f_0002.exr") + " ] && break; sleep 0.1; done; kill -INT $job; wait $job";
+    const fs::path script_file = folder.path / "interrupt.sh";
+    std::ofstream(script_file) << script << "\n";
+    const int status = std::system(("sh " + quoted(script_file)).c_str());
+    INFO(file_bytes(log));
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) != 0);  // mpirun's own, not a finished sequence
+    CHECK(WEXITSTATUS(status) != 124);  // not the time limit
+    std::size_t written = 0;
+    for (const auto& entry : fs::directory_iterator(frames)) {
+        const std::string name = entry.path().filename().string();
+        INFO(name);
+        CHECK(name.find(".tmp") == std::string::npos);
+        REQUIRE(name.rfind("f_", 0) == 0);
+        const phongcl::RgbImage image = phongcl::read_rgb_image(entry.path());
+        CHECK(image.width == 3840);
+        CHECK(image.height == 2160);
+        ++written;
+    }
+    CHECK(written >= 3);
+    CHECK(written < 200);
 }
 
 TEST_CASE("Under mpirun a rank whose OpenCL device fails makes the job exit 3, naming it", "[mpi]") {

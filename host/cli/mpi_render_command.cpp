@@ -113,7 +113,10 @@ int run_render_sequence_mpi(const CliOptions& options, const MpiJob& job, const 
     if (deal_frames) {
         SequenceSummary summary;
         const int code = agreed_step(job, [&] {
-            const DeferredInterrupt interrupt;
+            // Ctrl-C reaches the ranks as mpirun's SIGTERM, and its SIGKILL a second later
+            // (Open MPI's odls_base_sigkill_timeout) would cut a rank that waited out its frame
+            // in the middle of a write: SIGTERM ends a rank at once, its temporary removed.
+            const DeferredInterrupt interrupt(/*defer_sigterm=*/false);
             SequenceProgressLine progress;
             std::function<void(const SequenceProgress&)> on_frame;
             if (job.rank() == 0) on_frame = std::ref(progress);
@@ -121,7 +124,8 @@ int run_render_sequence_mpi(const CliOptions& options, const MpiJob& job, const 
             if (job.rank() == 0) progress.end();
         }, "some of the frames dealt to it are missing");
         if (code) return code;
-        // mpirun hands Ctrl-C to every rank: each stops after its frame in flight, as one process does.
+        // A SIGINT sent to the ranks themselves (not through mpirun) stops each after its frame
+        // in flight, as one process does.
         if (summary.interrupted_by) return 128 + summary.interrupted_by;
     } else {
         // Rank 0 encodes each gathered frame on its writer thread, as a sequence in one process does.
