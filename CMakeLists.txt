@@ -83,6 +83,7 @@ add_custom_command(
 add_library(phongcl_core STATIC
     # support (what every stage may use)
     host/support/worker_pool.cpp
+    host/support/checked_file_output.cpp
     # scene
     host/scene/json_fields.cpp
     host/scene/scene_loader.cpp

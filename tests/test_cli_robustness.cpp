@@ -18,7 +18,9 @@
 #include <limits>
 #include <thread>
 
+#include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -553,4 +555,80 @@ TEST_CASE("Outputs with names up to NAME_MAX are written; a failed write says th
     CHECK(file_text(gbuffer) == earlier);
     CHECK(names_in(folder.path) == std::vector<std::string>{image.filename().string(), gbuffer.filename().string(),
                                                            "s.json"});
+}
+
+namespace {
+
+// phongcl given `words` under a file size limit of `limit` bytes (RLIMIT_FSIZE), with SIGXFSZ
+// ignored: a write past the limit then fails with EFBIG, as one on a full disk fails with
+// ENOSPC, where the same writer calls leave a file cut short. Its exit code and stderr (kept in
+// `log`, which the limit allows: one line).
+std::pair<int, std::string> run_cli_with_file_limit(std::vector<std::string> words, rlim_t limit, const fs::path& log) {
+    words.insert(words.begin(), PHONGCL_CLI);
+    std::vector<char*> argv;
+    for (auto& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    const pid_t child = ::fork();
+    if (child == 0) {
+        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd < 0) ::_exit(125);
+        ::dup2(fd, 1);
+        ::dup2(fd, 2);
+        const struct rlimit file_size {limit, limit};
+        ::setrlimit(RLIMIT_FSIZE, &file_size);
+        ::signal(SIGXFSZ, SIG_IGN);
+        ::execv(argv[0], argv.data());
+        ::_exit(126);
+    }
+    int status = 0;
+    if (child < 0 || ::waitpid(child, &status, 0) != child || !WIFEXITED(status)) return {-1, ""};
+    return {WEXITSTATUS(status), file_text(log)};
+}
+
+}  // namespace
+
+TEST_CASE("A write cut short (a full disk, a file size limit) fails naming the file and the reason, in every "
+          "format, and leaves nothing",
+          "[cli][robust]") {
+    // On a full disk the PNG writer reported success over an empty file, libjpeg ended the
+    // process with its own message and left the temporary, TIFF blamed its format's size limit.
+    TempFolder folder;
+    const fs::path out = folder.path / "out";
+    fs::create_directories(out);
+    const auto scene = folder.write("s.json", R"({"image": {"width": 640, "height": 480}, "objects": [{"mesh": "sphere"}]})");
+    struct Case {
+        std::vector<std::string> options;
+        std::string message;
+    };
+    const std::string too_large = ": cannot write: File too large\n";
+    const Case cases[] = {
+        {{"-o", (out / "a.png").string()}, (out / "a.png").string() + too_large},
+        {{"-o", (out / "a.jpg").string()}, (out / "a.jpg").string() + too_large},
+        {{"-o", (out / "a.exr").string(), "--hdr"}, (out / "a.exr").string() + too_large},
+        {{"-o", (out / "a.tif").string()}, (out / "a.tif").string() + too_large},
+        {{"-o", (out / "f_%d.png").string(), "--frames", "3"}, (out / "f_0.png").string() + too_large},
+        // SGI's writer takes no proxy: the file is read back.
+        {{"-o", (out / "a.sgi").string()},
+         (out / "a.sgi").string() + ": cannot write: the file written does not read back as the image (is the disk full?)\n"},
+    };
+    for (const Case& c : cases) {
+        std::vector<std::string> words = {"render", scene.string(), "--method", "reference"};
+        words.insert(words.end(), c.options.begin(), c.options.end());
+        INFO(c.options[1]);
+        std::ofstream(out / "a.png") << "the earlier image";
+        const auto [code, said] = run_cli_with_file_limit(words, 512, folder.path / "log.txt");
+        CHECK(code == 2);
+        CHECK(said == "phongcl: " + c.message);
+        CHECK(names_in(out) == std::vector<std::string>{"a.png"});  // no image, no temporary
+        CHECK(file_text(out / "a.png") == "the earlier image");
+    }
+    // The G-buffer beside an image that fits: neither is written.
+    std::ofstream(out / "a.png") << "the earlier image";
+    const auto [code, said] = run_cli_with_file_limit(
+        {"render", scene.string(), "--method", "reference", "--width", "8", "--height", "6", "-o",
+         (out / "small.png").string(), "--gbuffer", (out / "g.exr").string()},
+        512, folder.path / "log.txt");
+    CHECK(code == 2);
+    CHECK(said == "phongcl: " + (out / "g.exr").string() + ": cannot write the G-buffer: File too large\n");
+    CHECK(names_in(out) == std::vector<std::string>{"a.png"});
 }

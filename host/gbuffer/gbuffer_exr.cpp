@@ -4,6 +4,7 @@
 #include "errors.h"
 #include "input_file.h"
 #include "scene/json_fields.h"
+#include "support/checked_file_output.h"
 #include "temp_files.h"
 
 #include <OpenImageIO/imageio.h>
@@ -205,8 +206,11 @@ std::unique_ptr<StagedFile> stage_gbuffer_exr(const std::filesystem::path& path,
 
     // A target that cannot be written is the user's to fix, like the image's (image_io.cpp).
     auto staged = std::make_unique<StagedFile>(path, "cannot write the G-buffer");
+    std::unique_ptr<CheckedFileOutput> proxy;  // outlives `out`, which holds it
     auto out = oiio::ImageOutput::create("openexr");
     if (!out) staged->fail(oiio::geterror());
+    // Through a proxy that keeps the first failed write, as the image's writer does.
+    proxy = write_through_checked_file(*out, *staged);
     // errno cleared before each step: OpenImageIO's messages rarely carry the system's reason.
     auto step = [&](auto&& call, bool close_after_failure) {
         errno = 0;
@@ -215,13 +219,17 @@ std::unique_ptr<StagedFile> stage_gbuffer_exr(const std::filesystem::path& path,
         std::string why = out->geterror();
         // Release the half-written temporary before it is removed.
         if (close_after_failure) out->close();
-        // errno only where the library said nothing (image_io.cpp's writer says why).
+        // A failed write the proxy saw is the cause; else errno only where the library said
+        // nothing (image_io.cpp's writer says why).
+        if (proxy && proxy->failure()) why = system_reason(proxy->failure());
         if (why.empty()) why = system_reason(error);
         staged->fail(why);
     };
     step([&] { return out->open(staged->temporary().string(), spec); }, false);
     step([&] { return out->write_image(oiio::TypeDesc::UNKNOWN, pixels.data()); }, true);
     step([&] { return out->close(); }, false);
+    if (proxy)
+        if (const int error = proxy->finish()) staged->fail(system_reason(error));
     return staged;
 }
 

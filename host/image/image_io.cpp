@@ -2,6 +2,7 @@
 #include "image/image_io.h"
 
 #include "errors.h"
+#include "support/checked_file_output.h"
 #include "input_file.h"
 #include "temp_files.h"
 
@@ -12,10 +13,12 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace phongcl {
 
@@ -98,6 +101,20 @@ std::string join(const std::vector<std::string>& words) {
     return out;
 }
 
+// For the few formats that cannot write through a proxy (SGI, ICO, FITS, RLA, HEIF, zfile):
+// the file read back whole, so a failed write their library did not report fails here.
+void require_read_back(StagedFile& file, int width, int height) {
+    auto in = OIIO::ImageInput::open(file.temporary().string());
+    bool whole = in && in->spec().width == width && in->spec().height == height;
+    if (whole) {
+        std::vector<float> pixels(std::size_t(width) * std::size_t(height) * std::size_t(in->spec().nchannels));
+        whole = in->read_image(0, 0, 0, -1, OIIO::TypeDesc::FLOAT, pixels.data());
+    }
+    if (in) in->close();
+    OIIO::geterror();  // the reader's complaint, if any: ours says what it means here
+    if (!whole) file.fail("the file written does not read back as the image (is the disk full?)");
+}
+
 }  // namespace
 
 ImageEncoding encoding_for(const fs::path& path, bool hdr) {
@@ -155,17 +172,24 @@ std::unique_ptr<StagedFile> stage_image(const fs::path& path, const ShadedImage&
 
     // The temporary keeps the extension: OpenImageIO's writers may look at the name they open.
     auto file = std::make_unique<StagedFile>(path, "cannot write", path.extension().string());
+    std::unique_ptr<CheckedFileOutput> proxy;  // outlives `out`, which may hold it
     auto out = OIIO::ImageOutput::create(path.string());
     if (!out) file->fail("no image format writes this extension");
+    // Nearly every format writes through a proxy of ours, which keeps the first failed write
+    // (checked_file_output.h says why the libraries cannot be trusted with it).
+    proxy = write_through_checked_file(*out, *file);
     // Each step with errno cleared first: OpenImageIO's messages rarely carry the system's
     // reason (a full disk), which errno then holds.
     auto step = [&](const char* what, auto&& call) {
         errno = 0;
         if (call()) return;
         const int error = errno;
+        const std::string said = out->geterror();
+        // A failed write the proxy saw is the cause, whatever the library made of it (TIFF's
+        // "Maximum TIFF file size exceeded" on a full disk).
+        if (proxy && proxy->failure()) file->fail(system_reason(proxy->failure()));
         // errno only where the library said nothing: a step that succeeded inside it may
         // have left one that has nothing to do with this failure.
-        const std::string said = out->geterror();
         const std::string reason = std::string(what) + ": " + (said.empty() ? system_reason(error) : said);
         file->fail(reason);
     };
@@ -188,6 +212,11 @@ std::unique_ptr<StagedFile> stage_image(const fs::path& path, const ShadedImage&
         step("cannot encode", [&] { return out->write_image(OIIO::TypeDesc::FLOAT, rgb.data()); });
     }
     step("cannot finish", [&] { return out->close(); });
+    if (!proxy) {
+        require_read_back(*file, image.width, image.height);
+    } else if (const int error = proxy->finish()) {
+        file->fail(system_reason(error));
+    }
     return file;
 }
 
