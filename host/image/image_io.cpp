@@ -2,8 +2,8 @@
 #include "image/image_io.h"
 
 #include "errors.h"
-#include "support/checked_file_output.h"
 #include "input_file.h"
+#include "support/checked_file_output.h"
 #include "temp_files.h"
 
 #include <OpenImageIO/imageio.h>

@@ -11,6 +11,7 @@ CheckedFileOutput::CheckedFileOutput(FILE* stream) : IOFile(stream, Write), stre
 
 CheckedFileOutput::~CheckedFileOutput() {
     if (stream_) std::fclose(stream_);
+    m_file = nullptr;  // IOFile's own close() must not see the closed stream
 }
 
 void CheckedFileOutput::note(bool failed) {

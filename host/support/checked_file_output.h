@@ -24,8 +24,8 @@ public:
     CheckedFileOutput(const CheckedFileOutput&) = delete;
     CheckedFileOutput& operator=(const CheckedFileOutput&) = delete;
 
-    // A seek flushes the stream's buffer, so a full disk may show there first: noted, and
-    // reported as it came (a library that seeks goes wrong whatever this answers).
+    // A seek flushes the stream's buffer, so a full disk may show there first: noted like a
+    // failed write, and its answer passed on (no answer would let a seeking writer go on).
     bool seek(int64_t offset) override;
     // Not "file": OpenImageIO's JPEG writer takes the FILE* out of a "file" proxy and hands it
     // to libjpeg, whose writes would then bypass these checks.
