@@ -16,6 +16,7 @@
 #include <csignal>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <thread>
 
 #include <fcntl.h>
@@ -217,46 +218,32 @@ TEST_CASE("A failed write names the target file, not its temporary", "[cli][robu
     CHECK_THAT(g.output, !Catch::Contains(".tmp"));
 }
 
-TEST_CASE("An interrupt removes the temporary file in flight and exits 128 + the signal", "[cli][robust]") {
+TEST_CASE("An interrupt removes the temporary file in flight and exits 128 + the signal, unless deferred",
+          "[cli][robust]") {
+    // Exit 0: the signal was kept for the loop to read; 128 + the signal: it ended the process.
+    // A DeferredInterrupt keeps the first SIGINT, and SIGTERM unless told not to.
+    enum class Deferral { none, every_signal, sigint_only };
+    struct Case {
+        Deferral deferral;
+        int signal_number;
+        bool kept;
+    };
+    const Case cases[] = {{Deferral::none, SIGINT, false},        {Deferral::none, SIGTERM, false},
+                          {Deferral::every_signal, SIGINT, true}, {Deferral::every_signal, SIGTERM, true},
+                          {Deferral::sigint_only, SIGINT, true},  {Deferral::sigint_only, SIGTERM, false}};
     TempFolder folder;
-    for (const int signal_number : {SIGINT, SIGTERM}) {
+    for (const Case& c : cases) {
+        INFO("deferral " << int(c.deferral) << ", signal " << c.signal_number);
         const auto temporary = folder.write(".out.tmp1_0.png", "half an image");
         const pid_t child = ::fork();
         REQUIRE(child >= 0);
         if (child == 0) {
             phongcl::install_interrupt_cleanup();
             const phongcl::InFlightTemporary in_flight(temporary);
-            ::raise(signal_number);
-            ::_exit(0);  // not reached
-        }
-        int status = 0;
-        REQUIRE(::waitpid(child, &status, 0) == child);
-        REQUIRE(WIFEXITED(status));
-        CHECK(WEXITSTATUS(status) == 128 + signal_number);
-        CHECK_FALSE(fs::exists(temporary));
-    }
-}
-
-TEST_CASE("A deferred interrupt keeps the first SIGINT, and SIGTERM unless told not to", "[cli][robust]") {
-    // Exit 0: the signal was kept for the loop to read; 128 + the signal: it ended the process.
-    struct Case {
-        bool defer_sigterm;
-        int signal_number;
-        bool kept;
-    };
-    const Case cases[] = {{true, SIGINT, true}, {true, SIGTERM, true}, {false, SIGINT, true}, {false, SIGTERM, false}};
-    TempFolder folder;
-    for (const Case& c : cases) {
-        INFO("defer_sigterm " << c.defer_sigterm << ", signal " << c.signal_number);
-        const auto temporary = folder.write(".out.tmp2_0.png", "half an image");
-        const pid_t child = ::fork();
-        REQUIRE(child >= 0);
-        if (child == 0) {
-            phongcl::install_interrupt_cleanup();
-            const phongcl::InFlightTemporary in_flight(temporary);
-            const phongcl::DeferredInterrupt interrupt(c.defer_sigterm);
+            std::optional<phongcl::DeferredInterrupt> interrupt;
+            if (c.deferral != Deferral::none) interrupt.emplace(c.deferral == Deferral::every_signal);
             ::raise(c.signal_number);
-            ::_exit(interrupt.signal() == c.signal_number ? 0 : 1);
+            ::_exit(interrupt && interrupt->signal() == c.signal_number ? 0 : 1);
         }
         int status = 0;
         REQUIRE(::waitpid(child, &status, 0) == child);
