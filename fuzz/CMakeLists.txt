@@ -20,6 +20,7 @@ add_library(phongcl_fuzz_readers STATIC
     ${CMAKE_SOURCE_DIR}/host/scene/obj_loader.cpp
     ${CMAKE_SOURCE_DIR}/host/input_file.cpp
     ${CMAKE_SOURCE_DIR}/host/temp_files.cpp
+    ${CMAKE_SOURCE_DIR}/host/support/checked_file_output.cpp
     ${CMAKE_SOURCE_DIR}/host/gbuffer/gbuffer_exr.cpp
 )
 target_include_directories(phongcl_fuzz_readers PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
